@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.25)
+project(nadc VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(NADC_WITH_DDS "Build the IDL types, the services and the DDS clients" ON)
+option(NADC_WITH_TESTS "Build the tests" ON)
+option(NADC_WITH_BENCH "Build the benchmarks" ON)
+option(NADC_NATIVE "Tune for this CPU (-march=native)" OFF)
+option(NADC_FUZZ "Build the libFuzzer targets (clang)" OFF)
+
+add_library(nadc_warnings INTERFACE)
+target_compile_options(nadc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                                               -Wnon-virtual-dtor -Wcast-align)
+if(NADC_NATIVE)
+  target_compile_options(nadc_warnings INTERFACE -march=native)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+add_subdirectory(core)
+add_subdirectory(services/common)
+add_subdirectory(clients)
+if(NADC_WITH_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(NADC_WITH_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,13 @@
+#pragma once
+// Each `nadc` subcommand registers itself on the CLI11 app and returns the action to run.
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace nadc::cli {
+
+using Action = std::function<int()>;
+
+void addSimCommand(CLI::App& app, Action& action);
+
+
+}  // namespace nadc::cli

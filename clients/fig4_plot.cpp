@@ -1,0 +1,98 @@
+#include "fig4_plot.hpp"
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+namespace nadc::cli {
+namespace {
+
+std::string quoted(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += (c == '\'') ? std::string("''") : std::string(1, c);
+  return q + "'";
+}
+
+// One panel: `curves` are "FILE using … title …" clauses, joined by commas.
+void panel(std::ostream& gp, const std::string& title, const std::string& xlabel,
+           const std::string& ylabel, const std::vector<std::string>& curves,
+           const std::string& extra = "") {
+  gp << "set title " << quoted(title) << "\nset xlabel " << quoted(xlabel)
+     << "\nset ylabel " << quoted(ylabel) << "\n"
+     << extra << "plot ";
+  for (std::size_t i = 0; i < curves.size(); ++i) gp << (i ? ", " : "") << curves[i];
+  gp << "\nunset logscale y\n";
+}
+
+}  // namespace
+
+void plotFig4(const std::string& adaptive_csv, const std::string& nonadaptive_csv,
+              const std::string& png_path, const std::string& title) {
+  const std::string a = adaptive_csv.empty() ? "" : quoted(adaptive_csv);
+  const std::string n = nonadaptive_csv.empty() ? "" : quoted(nonadaptive_csv);
+  const std::string main = a.empty() ? n : a;  // the run whose torques etc. are shown
+  const std::string main_name = a.empty() ? "non-adaptive" : "adaptive";
+  std::ostringstream gp;
+  gp << "set terminal pngcairo size 1600,1500 font 'sans,10'\n"
+     << "set output " << quoted(png_path) << "\n"
+     << "set datafile separator ','\nset datafile columnheaders\nset grid\n"
+     << "set key top right\n"
+     << "set multiplot layout 3,2 title " << quoted(title) << "\n";
+
+  std::vector<std::string> err;
+  if (!a.empty()) err.push_back(a + " using 't':'err_norm' with lines lw 1.5 title 'adaptive'");
+  if (!n.empty()) err.push_back(n + " using 't':'err_norm' with lines lw 1.5 title 'non-adaptive'");
+  panel(gp, "(a) tracking error ||p_r - p||", "t [s]", "error", err, "set logscale y\n");
+
+  std::vector<std::string> path{
+      main + " using (column('t') <= 60 ? column('x_r') : NaN):'y_r' with lines dt 2 lw 2 "
+             "title 'reference'"};
+  if (!a.empty())
+    path.push_back(a + " using (column('t') <= 60 ? column('x') : NaN):'y' with lines title 'adaptive'");
+  if (!n.empty())
+    path.push_back(n + " using (column('t') <= 60 ? column('x') : NaN):'y' with lines title 'non-adaptive'");
+  panel(gp, "(b) path, first 60 s", "x [m]", "y [m]", path, "set size ratio -1\n");
+  gp << "set size noratio\n";
+
+  panel(gp, "(c) wheel torques (" + main_name + ")", "t [s]", "torque [N m]",
+        {main + " using 't':'tau_r' with lines title 'tau_r'",
+         main + " using 't':'tau_l' with lines title 'tau_l'"});
+  panel(gp, "(d) velocities (" + main_name + ")", "t [s]", "v [m/s], omega [rad/s]",
+        {main + " using 't':'v' with lines title 'v'",
+         main + " using 't':'omega' with lines title 'omega'",
+         main + " using 't':'v_r' with lines dt 2 title 'v_r'",
+         main + " using 't':'omega_r' with lines dt 2 title 'omega_r'"});
+  if (!a.empty()) {
+    panel(gp, "(e) innovations (adaptive)", "t [s]", "i_k [N m]",
+          {a + " using 't':'innov_r' with lines title 'i_r'",
+           a + " using 't':'innov_l' with lines title 'i_l'"});
+    panel(gp, "(f) mean of diag(P_k) (adaptive)", "t [s]", "mean diag(P)",
+          {a + " using 't':'p_diag_mean' with lines lw 1.5 title 'mean diag(P)'"},
+          "set logscale y\n");
+  }
+  gp << "unset multiplot\n";
+
+  const std::filesystem::path script =
+      std::filesystem::path(png_path).replace_extension(".gnuplot");
+  {
+    std::ofstream out(script);
+    if (!out) throw std::runtime_error("cannot write " + script.string());
+    out << gp.str();
+  }
+  const std::string command = "gnuplot " + quoted(script.string()) + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) throw std::runtime_error("cannot start gnuplot (install gnuplot-nox)");
+  std::string output;
+  char buf[512];
+  while (fgets(buf, sizeof buf, pipe)) output += buf;
+  const int status = pclose(pipe);
+  if (status != 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error("gnuplot failed on " + script.string() + ": " + output);
+}
+
+}  // namespace nadc::cli

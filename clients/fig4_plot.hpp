@@ -1,0 +1,12 @@
+#pragma once
+// Fig. 4 of the paper as one PNG of six panels, drawn by gnuplot from trace CSVs.
+#include <string>
+
+namespace nadc::cli {
+
+/// Draws `png_path` from the trace files (either may be empty: its curves are left out).
+/// Throws std::runtime_error when gnuplot is missing or fails.
+void plotFig4(const std::string& adaptive_csv, const std::string& nonadaptive_csv,
+              const std::string& png_path, const std::string& title);
+
+}  // namespace nadc::cli

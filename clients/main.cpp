@@ -1,0 +1,26 @@
+// The `nadc` command line.
+#include <iostream>
+
+#include "commands.hpp"
+#include "nadc/common/scenario_file.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"nadc: neuro-adaptive dynamic control of differential-drive robots"};
+  app.require_subcommand(1);
+  nadc::cli::Action action;
+  nadc::cli::addSimCommand(app, action);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    return action ? action() : 0;
+  } catch (const nadc::ConfigError& e) {
+    std::cerr << "nadc: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "nadc: " << e.what() << '\n';
+    return 1;
+  }
+}

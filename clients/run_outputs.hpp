@@ -1,0 +1,23 @@
+#pragma once
+// What a run leaves behind (shared by `nadc sim` and `nadc up`): trace_<controller>.csv,
+// metrics.json, fig4.png, and the results table on stdout.
+#include <map>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "nadc/metrics.hpp"
+#include "nadc/scenario.hpp"
+#include "nadc/trace.hpp"
+
+namespace nadc::cli {
+
+using TracesByController = std::map<std::string, std::vector<TraceRow>>;  // "adaptive" → rows
+
+/// Prints the results table of every run.
+void printResults(std::ostream& out, const TracesByController& traces, double duration_s);
+/// Writes traces, metrics.json (with the scenario) and fig4.png into dir; throws on failure.
+void writeRunOutputs(const std::string& dir, const TracesByController& traces,
+                     const Scenario& scenario);
+
+}  // namespace nadc::cli

@@ -1,0 +1,17 @@
+add_library(nadc_core
+  src/disturbance.cpp
+  src/dynamic_controller.cpp
+  src/kalman_tuner.cpp
+  src/kinematic_controller.cpp
+  src/metrics.cpp
+  src/plant.cpp
+  src/rbf_network.cpp
+  src/robot_model.cpp
+  src/robot_simulator.cpp
+  src/scenario.cpp
+  src/scenario_keys.cpp
+  src/simulation.cpp
+  src/trace.cpp
+  src/trajectory.cpp)
+target_include_directories(nadc_core PUBLIC include)
+target_link_libraries(nadc_core PUBLIC Eigen3::Eigen PRIVATE nadc_warnings)

@@ -1,0 +1,23 @@
+#pragma once
+// The closed loop in one process: robot simulator, planner and controller stepped in order.
+#include <cstdint>
+#include <vector>
+
+#include "nadc/dynamic_controller.hpp"
+#include "nadc/robot_simulator.hpp"
+#include "nadc/scenario.hpp"
+#include "nadc/trace.hpp"
+
+namespace nadc {
+
+/// One trace row from what a step saw and did (shared by the in-process run and the
+/// recorder of a DDS run, so both write the same numbers).
+TraceRow makeTraceRow(long k, double t_s, const PlantState& true_state,
+                      const ReferencePoint& ref_now, const ControllerOutput& out,
+                      const Vec2& tau_applied_Nm, const RobotParams& nominal);
+
+/// Runs robot `robot_id` of the scenario with the given controller; rows k = 0 … N.
+std::vector<TraceRow> simulate(const Scenario& scenario, ControllerKind kind,
+                               std::uint32_t robot_id = 1);
+
+}  // namespace nadc

@@ -1,0 +1,10 @@
+#pragma once
+#include <nlohmann/json.hpp>
+
+#include "nadc/metrics.hpp"
+
+namespace nadc {
+
+nlohmann::json metricsToJson(const RunMetrics& metrics);
+
+}  // namespace nadc

@@ -1,0 +1,36 @@
+#pragma once
+// Scenario files (YAML) and `--set KEY=VALUE` overrides, checked against the key schema.
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "nadc/scenario.hpp"
+
+namespace nadc {
+
+/// Bad configuration: the message names the key, the value and what is allowed.
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Applies a YAML document (nested maps; leaves are scalars) onto `scenario`. Unknown keys,
+/// non-scalar leaves and bad values throw ConfigError naming the key (and the file:line).
+void applyScenarioYaml(Scenario& scenario, const std::string& yaml_text,
+                       const std::string& source_name);
+/// Reads a scenario file onto `scenario`.
+void applyScenarioFile(Scenario& scenario, const std::string& path);
+/// Applies "KEY=VALUE".
+void applyScenarioOverride(Scenario& scenario, const std::string& assignment);
+
+/// The paper scenario, then the file (if any), then the overrides, then validate(): throws
+/// ConfigError listing every violation.
+Scenario loadScenario(const std::string& file, const std::vector<std::string>& overrides);
+
+/// Throws ConfigError listing every violation of scenario.validate().
+void requireValid(const Scenario& scenario);
+
+/// Every key and its value as a YAML document (nested by the dotted names), with comments.
+std::string scenarioToYaml(const Scenario& scenario);
+
+}  // namespace nadc
