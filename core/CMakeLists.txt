@@ -12,6 +12,7 @@ add_library(nadc_core
   src/scenario_keys.cpp
   src/simulation.cpp
   src/trace.cpp
-  src/trajectory.cpp)
+  src/trajectory.cpp
+  src/waypoint_trajectory.cpp)
 target_include_directories(nadc_core PUBLIC include)
 target_link_libraries(nadc_core PUBLIC Eigen3::Eigen PRIVATE nadc_warnings)

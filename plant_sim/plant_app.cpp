@@ -1,0 +1,166 @@
+#include "plant_app.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <thread>
+
+#include "nadc/dds/conversions.hpp"
+
+namespace nadc::plant {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+Clock::duration seconds(double s) {
+  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+}
+
+}  // namespace
+
+PlantApp::PlantApp(const dds::ServiceOptions& options)
+    : scenario_(options.loadScenario()),
+      options_(options),
+      realtime_(scenario_.timing.mode == TimingMode::kRealtime) {
+  const std::uint32_t id = options.robot_id;
+  torque_listener_ = std::make_unique<dds::TakeListener<msg::WheelTorque>>(
+      [this, id](const msg::WheelTorque& w, const dds::fdds::SampleInfo&) {
+        if (w.robot_id() != id) return;
+        if (!dds::isValid(w)) {
+          refused_.fetch_add(1);
+          return;
+        }
+        torque_.put(w);
+      });
+  disturbance_listener_ = std::make_unique<dds::TakeListener<msg::Disturbance>>(
+      [this, id](const msg::Disturbance& d, const dds::fdds::SampleInfo&) {
+        if (d.robot_id() == id || d.robot_id() == 0) disturbances_.push(d);
+      });
+
+  const dds::QosProfiles qos = dds::qosProfiles(realtime_);
+  participant_ = std::make_unique<dds::Participant>(dds::resolveProfileFile(options.profile),
+                                                    options.domain, "plant_" + std::to_string(id));
+  auto* state_topic = dds::topicOf<msg::RobotState>(*participant_, dds::topic::kRobotState);
+  auto* torque_topic = dds::topicOf<msg::WheelTorque>(*participant_, dds::topic::kWheelTorque);
+  auto* disturbance_topic = dds::topicOf<msg::Disturbance>(*participant_, dds::topic::kDisturbance);
+  state_writer_ = participant_->writer(state_topic, qos.control_writer);
+  torque_reader_ = participant_->reader(torque_topic, qos.control_reader, torque_listener_.get());
+  participant_->reader(disturbance_topic, qos.command_reader, disturbance_listener_.get());
+  spdlog::info("robot {} ready ({} mode, T = {} s, {} steps, domain {})", id,
+               realtime_ ? "realtime" : "lockstep", scenario_.timing.T_s, scenario_.steps(),
+               options.domain);
+}
+
+PlantApp::~PlantApp() { participant_.reset(); }
+
+void PlantApp::stop() {
+  stopping_.store(true);
+  torque_.interrupt();
+  disturbances_.interrupt();
+}
+
+bool PlantApp::waitForPeers() {
+  const auto keep = [this] { return !stopping_.load(); };
+  const auto timeout = std::chrono::seconds(60);
+  if (!dds::waitForWriters(torque_reader_, 1, timeout, keep)) return false;
+  return dds::waitForReaders(state_writer_, options_.wait_readers, timeout, keep);
+}
+
+void PlantApp::applyDisturbances(RobotSimulator& robot) {
+  std::vector<msg::Disturbance> pending;
+  disturbances_.drain(pending, Clock::now());
+  for (const msg::Disturbance& d : pending) {
+    std::string why;
+    const auto event = dds::toCore(d, robot.time_s(), why);
+    if (!event) {
+      spdlog::warn("disturbance {} refused: {}", d.request_id(), why);
+      refused_.fetch_add(1);
+      continue;
+    }
+    if (!robot.inject(*event)) {
+      spdlog::warn("disturbance {} refused: queue full", d.request_id());
+      continue;
+    }
+    ++disturbances_applied_;
+    spdlog::info("disturbance {} ({}) queued for t = {} s", d.request_id(),
+                 event->kind == DisturbanceEvent::Kind::kPayload ? "payload" : "friction fault",
+                 event->time_s);
+  }
+}
+
+void PlantApp::publishState(const RobotSimulator& robot, const Measurement& m) {
+  msg::RobotState s = dds::makeRobotState(options_.robot_id, robot.step(), robot.time_s(), m,
+                                          robot.state(), robot.lastApplied());
+  s.stale_intervals(stale_intervals_);
+  s.late_commands(late_commands_);
+  s.disturbances_applied(disturbances_applied_);
+  s.realtime(realtime_);
+  s.sent_ns(dds::steadyNowNs());
+  state_writer_->write(&s);
+}
+
+void PlantApp::idleUntilStopped() {
+  while (!stopping_.load()) {
+    torque_.waitFor([](const msg::WheelTorque&) { return false; },
+                    Clock::now() + std::chrono::milliseconds(200));
+  }
+}
+
+void PlantApp::run() {
+  if (!waitForPeers()) {
+    if (stopping_.load()) return;
+    throw dds::DdsError("no controller (or not every reader) matched within 60 s");
+  }
+  const std::uint32_t id = options_.robot_id;
+  RobotSimulator robot(simulatorConfig(scenario_), initialPlantState(scenario_, id),
+                       noiseSeed(scenario_, id));
+  const long n = scenario_.steps();
+  const double T = scenario_.timing.T_s;
+  const auto period = seconds(T);
+  const auto deadline = seconds(scenario_.timing.deadline_s);
+  // Realtime: how long after sampling the plant waits for the answer to this very sample
+  // before it integrates with the newest command it has.
+  const auto answer_budget = std::min(period / 2, deadline);
+  spdlog::info("robot {}: every peer matched, starting", id);
+
+  const auto t0 = Clock::now();
+  for (long k = 0; k <= n && !stopping_.load(); ++k) {
+    const auto tick = t0 + k * period;
+    if (realtime_) std::this_thread::sleep_until(tick);
+    applyDisturbances(robot);
+    const Measurement m = robot.sample();
+    publishState(robot, m);
+    const auto is_answer = [k](const msg::WheelTorque& w) { return w.k() == k; };
+    if (!realtime_) {
+      std::optional<dds::LatestValue<msg::WheelTorque>::Stamped> answer;
+      while (!answer && !stopping_.load()) {
+        answer = torque_.waitFor(is_answer, Clock::now() + std::chrono::milliseconds(500));
+      }
+      if (!answer) break;
+      if (k < n) robot.advance(Vec2{answer->value.tau_Nm()[0], answer->value.tau_Nm()[1]});
+      continue;
+    }
+    // Realtime: the newest command, unless it is older than the deadline (safe stop).
+    auto newest = torque_.waitFor(is_answer, tick + answer_budget);
+    if (!newest) {
+      ++late_commands_;
+      newest = torque_.peek();
+    }
+    Vec2 tau{0, 0};
+    if (newest && Clock::now() - newest->received <= deadline) {
+      tau = Vec2{newest->value.tau_Nm()[0], newest->value.tau_Nm()[1]};
+    } else {
+      ++stale_intervals_;
+    }
+    if (k < n) robot.advance(tau);
+  }
+  spdlog::info(
+      "robot {}: run finished at step {} (stale intervals {}, late commands {}, "
+      "refused samples {}, malformed samples {})",
+      id, robot.step(), stale_intervals_, late_commands_, refused_.load(),
+      dds::malformedSampleCount().load());
+  idleUntilStopped();
+}
+
+}  // namespace nadc::plant

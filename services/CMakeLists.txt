@@ -1,0 +1,21 @@
+# The DDS services and what they share (services/common/src/dds).
+find_package(fastrtps REQUIRED)
+find_package(fastcdr REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_library(nadc_dds STATIC common/src/dds/participant.cpp common/src/dds/conversions.cpp
+                            common/src/dds/service.cpp)
+target_include_directories(nadc_dds PUBLIC common/include)
+target_link_libraries(nadc_dds PUBLIC nadc_idl nadc_config nadc_core fastrtps fastcdr
+                      spdlog::spdlog CLI11::CLI11 PRIVATE nadc_warnings)
+target_compile_definitions(nadc_dds PRIVATE NADC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(nadc-controller controller/main.cpp controller/controller_app.cpp)
+target_link_libraries(nadc-controller PRIVATE nadc_dds nadc_warnings)
+
+add_executable(nadc-planner planner/main.cpp planner/planner_app.cpp)
+target_link_libraries(nadc-planner PRIVATE nadc_dds nadc_warnings)
+
+add_executable(nadc-monitor health_monitor/main.cpp health_monitor/monitor_app.cpp)
+target_link_libraries(nadc-monitor PRIVATE nadc_dds nadc_warnings)

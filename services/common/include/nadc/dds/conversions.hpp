@@ -1,0 +1,55 @@
+#pragma once
+// IDL ↔ core conversions, and the validation of incoming samples: a non-finite or absurd
+// value is refused at the adapter (and counted by the caller), never handed to core.
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "diagnostics.h"
+#include "disturbance.h"
+#include "nadc/dynamic_controller.hpp"
+#include "nadc/kinematic_controller.hpp"
+#include "nadc/plant.hpp"
+#include "nadc/robot_simulator.hpp"
+#include "nadc/trajectory.hpp"
+#include "plan_request.h"
+#include "reference.h"
+#include "robot_state.h"
+#include "wheel_torque.h"
+
+namespace nadc::dds {
+
+/// Upper bounds of what a sample may carry (far beyond any sane robot).
+inline constexpr double kMaxPosition_m = 1e6;
+inline constexpr double kMaxAngle_rad = 1e6;  ///< φ_r is unwrapped
+inline constexpr double kMaxSpeed = 1e4;      ///< [m/s], [rad/s]
+inline constexpr double kMaxTorque_Nm = 1e6;
+
+msg::ReferencePoint toMsg(const ReferencePoint& ref);
+ReferencePoint toCore(const msg::ReferencePoint& ref);
+
+/// The RobotState of step k (sampled measurement, true state, torque applied before t_k).
+msg::RobotState makeRobotState(std::uint32_t robot_id, long k, double t_s, const Measurement& m,
+                               const PlantState& true_state, const Vec2& tau_applied_Nm);
+/// The controller input of a state and reference.
+ControllerInput makeControllerInput(const msg::RobotState& state, const msg::Reference& ref);
+msg::WheelTorque makeWheelTorque(std::uint32_t robot_id, long k, const ControllerOutput& out);
+msg::EstimatorDiagnostics makeDiagnostics(std::uint32_t robot_id, long k,
+                                          const ControllerOutput& out,
+                                          const ControllerState& state);
+
+bool isValid(const msg::RobotState& s);
+bool isValid(const msg::Reference& r);
+bool isValid(const msg::WheelTorque& w);
+bool isValid(const msg::EstimatorDiagnostics& d);
+
+/// The core event of a Disturbance (`now_s`: the plant's current time, used when d.now);
+/// std::nullopt (with the reason in `why`) when a value is out of range.
+std::optional<DisturbanceEvent> toCore(const msg::Disturbance& d, double now_s, std::string& why);
+
+/// The analytic trajectory of a PlanRequest (figure8, circle, line); std::nullopt with the
+/// reason in `why` when invalid or when it is a waypoint plan.
+std::optional<TrajectoryConfig> analyticTrajectory(const msg::PlanRequest& request,
+                                                   std::string& why);
+
+}  // namespace nadc::dds

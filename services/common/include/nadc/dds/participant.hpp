@@ -1,0 +1,90 @@
+#pragma once
+// One DDS participant created from the XML profile file (never from hand-made QoS), with
+// helpers that create topics, writers and readers from named profiles. The destructor deletes
+// every contained entity, then the participant.
+#include <chrono>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <functional>
+#include <map>
+#include <stdexcept>
+#include <string>
+
+namespace nadc::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+/// A DDS setup problem (profile missing, entity refused): the message says which.
+class DdsError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The profile file to use: `requested` if not empty, else deploy/profiles/localhost.xml
+/// searched relative to the executable (../share/nadc/profiles, ../../deploy/profiles, …)
+/// and to the source tree. Throws DdsError if none exists.
+std::string resolveProfileFile(const std::string& requested);
+
+/// The participant profile every nadc participant is created from.
+inline constexpr const char* kParticipantProfile = "nadc_participant";
+
+/// Topic names.
+namespace topic {
+inline constexpr const char* kRobotState = "nadc/RobotState";
+inline constexpr const char* kReference = "nadc/Reference";
+inline constexpr const char* kWheelTorque = "nadc/WheelTorque";
+inline constexpr const char* kDiagnostics = "nadc/EstimatorDiagnostics";
+inline constexpr const char* kHealth = "nadc/HealthStatus";
+inline constexpr const char* kDisturbance = "nadc/Disturbance";
+inline constexpr const char* kPlanRequest = "nadc/PlanRequest";
+}  // namespace topic
+
+class Participant {
+ public:
+  /// Loads `profile_file` (once per process) and creates the participant from
+  /// kParticipantProfile on `domain`. Throws DdsError.
+  Participant(const std::string& profile_file, int domain, const std::string& name);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  /// Registers `type` (once per name) and creates (or returns) the topic.
+  fdds::Topic* topic(const std::string& name, fdds::TypeSupport type);
+  fdds::DataWriter* writer(fdds::Topic* topic, const std::string& profile,
+                           fdds::DataWriterListener* listener = nullptr,
+                           const fdds::StatusMask& mask = fdds::StatusMask::all());
+  fdds::DataReader* reader(fdds::Topic* topic, const std::string& profile,
+                           fdds::DataReaderListener* listener,
+                           const fdds::StatusMask& mask = fdds::StatusMask::all());
+
+  fdds::DomainParticipant* get() const { return participant_; }
+
+ private:
+  fdds::DomainParticipant* participant_{nullptr};
+  fdds::Publisher* publisher_{nullptr};
+  fdds::Subscriber* subscriber_{nullptr};
+  std::map<std::string, fdds::Topic*> topics_;
+};
+
+/// Waits until `writer` has at least `count` matched readers (true), `timeout` passes or
+/// `keep_waiting()` turns false (false).
+bool waitForReaders(fdds::DataWriter* writer, int count, std::chrono::milliseconds timeout,
+                    const std::function<bool()>& keep_waiting);
+/// Same for a reader's matched writers.
+bool waitForWriters(fdds::DataReader* reader, int count, std::chrono::milliseconds timeout,
+                    const std::function<bool()>& keep_waiting);
+
+/// The QoS profile names of a timing mode: control topics (RobotState, WheelTorque), other
+/// streaming topics, and commands.
+struct QosProfiles {
+  std::string control_writer, control_reader, stream_writer, stream_reader;
+  std::string command_writer{"command_writer"}, command_reader{"command_reader"};
+};
+QosProfiles qosProfiles(bool realtime);
+
+}  // namespace nadc::dds

@@ -1,0 +1,202 @@
+#include "nadc/dds/conversions.hpp"
+
+#include <cmath>
+
+namespace nadc::dds {
+
+namespace {
+
+bool finiteWithin(double v, double bound) { return std::isfinite(v) && std::abs(v) <= bound; }
+
+template <std::size_t N>
+bool allWithin(const std::array<double, N>& a, double bound) {
+  for (double v : a) {
+    if (!finiteWithin(v, bound)) return false;
+  }
+  return true;
+}
+
+bool isValidPoint(const msg::ReferencePoint& p) {
+  return finiteWithin(p.pose()[0], kMaxPosition_m) && finiteWithin(p.pose()[1], kMaxPosition_m) &&
+         finiteWithin(p.pose()[2], kMaxAngle_rad) && finiteWithin(p.v_mps(), kMaxSpeed) &&
+         finiteWithin(p.omega_radps(), kMaxSpeed);
+}
+
+}  // namespace
+
+msg::ReferencePoint toMsg(const ReferencePoint& ref) {
+  msg::ReferencePoint m;
+  m.pose({ref.pose(0), ref.pose(1), ref.pose(2)});
+  m.v_mps(ref.v_mps);
+  m.omega_radps(ref.omega_radps);
+  return m;
+}
+
+ReferencePoint toCore(const msg::ReferencePoint& m) {
+  ReferencePoint ref;
+  ref.pose = Pose{m.pose()[0], m.pose()[1], m.pose()[2]};
+  ref.v_mps = m.v_mps();
+  ref.omega_radps = m.omega_radps();
+  return ref;
+}
+
+msg::RobotState makeRobotState(std::uint32_t robot_id, long k, double t_s, const Measurement& m,
+                               const PlantState& x, const Vec2& tau_applied_Nm) {
+  msg::RobotState s;
+  s.robot_id(robot_id);
+  s.k(k);
+  s.t_s(t_s);
+  s.pose({m.pose(0), m.pose(1), m.pose(2)});
+  s.nu_radps({m.nu_radps(0), m.nu_radps(1)});
+  s.true_state({x(0), x(1), x(2), x(3), x(4), x(5), x(6)});
+  s.tau_applied_Nm({tau_applied_Nm(0), tau_applied_Nm(1)});
+  return s;
+}
+
+ControllerInput makeControllerInput(const msg::RobotState& s, const msg::Reference& r) {
+  ControllerInput in;
+  in.pose = Pose{s.pose()[0], s.pose()[1], s.pose()[2]};
+  in.nu_radps = Vec2{s.nu_radps()[0], s.nu_radps()[1]};
+  in.tau_applied_Nm = Vec2{s.tau_applied_Nm()[0], s.tau_applied_Nm()[1]};
+  in.ref_now = toCore(r.ref_now());
+  in.ref_next = toCore(r.ref_next());
+  return in;
+}
+
+msg::WheelTorque makeWheelTorque(std::uint32_t robot_id, long k, const ControllerOutput& out) {
+  msg::WheelTorque w;
+  w.robot_id(robot_id);
+  w.k(k);
+  w.tau_Nm({out.tau_Nm(0), out.tau_Nm(1)});
+  w.tau_cmd_Nm({out.tau_cmd_Nm(0), out.tau_cmd_Nm(1)});
+  return w;
+}
+
+msg::EstimatorDiagnostics makeDiagnostics(std::uint32_t robot_id, long k,
+                                          const ControllerOutput& out,
+                                          const ControllerState& state) {
+  msg::EstimatorDiagnostics d;
+  d.robot_id(robot_id);
+  d.k(k);
+  d.innovation_Nm({out.innovation_Nm(0), out.innovation_Nm(1)});
+  d.nis(out.nis);
+  d.p_trace(out.p_trace);
+  d.p_diag_mean(out.p_diag_mean);
+  std::vector<double> diag(static_cast<std::size_t>(kNumWeights));
+  for (int i = 0; i < kNumWeights; ++i) diag[static_cast<std::size_t>(i)] = state.kalman.P(i, i);
+  d.p_diag(std::move(diag));
+  d.f_hat_Nm({out.f_hat_Nm(0), out.f_hat_Nm(1)});
+  d.g1(out.G_hat(0, 0));
+  d.g2(out.G_hat(0, 1));
+  d.tracking_error({out.tracking_error(0), out.tracking_error(1), out.tracking_error(2)});
+  d.nu_c_now_radps({out.nu_c_now(0), out.nu_c_now(1)});
+  d.nu_c_next_radps({out.nu_c_next(0), out.nu_c_next(1)});
+  d.tau_cmd_Nm({out.tau_cmd_Nm(0), out.tau_cmd_Nm(1)});
+  d.tau_Nm({out.tau_Nm(0), out.tau_Nm(1)});
+  d.kalman_result(static_cast<std::uint8_t>(out.kalman));
+  d.step_status(static_cast<std::uint8_t>(out.status));
+  d.saturated(out.saturated);
+  d.rejected_inputs(state.rejected);
+  return d;
+}
+
+bool isValid(const msg::RobotState& s) {
+  return s.k() >= 0 && std::isfinite(s.t_s()) && s.t_s() >= 0 &&
+         finiteWithin(s.pose()[0], kMaxPosition_m) && finiteWithin(s.pose()[1], kMaxPosition_m) &&
+         finiteWithin(s.pose()[2], kMaxAngle_rad) && allWithin(s.nu_radps(), kMaxSpeed) &&
+         allWithin(s.tau_applied_Nm(), kMaxTorque_Nm) && allWithin(s.true_state(), 1e9);
+}
+
+bool isValid(const msg::Reference& r) {
+  return r.k() >= 0 && isValidPoint(r.ref_now()) && isValidPoint(r.ref_next());
+}
+
+bool isValid(const msg::WheelTorque& w) {
+  return w.k() >= 0 && allWithin(w.tau_Nm(), kMaxTorque_Nm);
+}
+
+bool isValid(const msg::EstimatorDiagnostics& d) { return d.k() >= 0; }
+
+std::optional<DisturbanceEvent> toCore(const msg::Disturbance& d, double now_s, std::string& why) {
+  DisturbanceEvent e;
+  e.time_s = d.now() ? now_s : d.time_s();
+  if (!std::isfinite(e.time_s) || e.time_s < 0) {
+    why = "time_s must be finite and >= 0";
+    return std::nullopt;
+  }
+  if (d.kind() == msg::DISTURBANCE_PAYLOAD) {
+    if (!std::isfinite(d.payload_mass_kg()) || d.payload_mass_kg() < 0 ||
+        d.payload_mass_kg() > 1000) {
+      why = "payload_mass_kg must be in [0, 1000]";
+      return std::nullopt;
+    }
+    if (!finiteWithin(d.payload_offset_m(), 10)) {
+      why = "payload_offset_m must be in [-10, 10]";
+      return std::nullopt;
+    }
+    e.kind = DisturbanceEvent::Kind::kPayload;
+    e.payload = Payload{d.payload_mass_kg(), d.payload_offset_m()};
+    return e;
+  }
+  if (d.kind() == msg::DISTURBANCE_FRICTION_FAULT) {
+    if (d.wheel() > 1) {
+      why = "wheel must be 0 (right) or 1 (left)";
+      return std::nullopt;
+    }
+    if (!std::isfinite(d.friction_factor()) || d.friction_factor() <= 0 ||
+        d.friction_factor() > 1000) {
+      why = "friction_factor must be in (0, 1000]";
+      return std::nullopt;
+    }
+    e.kind = DisturbanceEvent::Kind::kFrictionFault;
+    e.fault = FrictionFault{d.wheel() == 0 ? Wheel::kRight : Wheel::kLeft, d.friction_factor()};
+    return e;
+  }
+  why = "unknown disturbance kind";
+  return std::nullopt;
+}
+
+std::optional<TrajectoryConfig> analyticTrajectory(const msg::PlanRequest& p, std::string& why) {
+  TrajectoryConfig c;
+  c.speed_mps = p.speed_mps();
+  c.amplitude_x_m = p.amplitude_x_m();
+  c.amplitude_y_m = p.amplitude_y_m();
+  c.radius_m = p.radius_m();
+  c.heading_rad = p.heading_rad();
+  c.origin_x_m = p.origin_x_m();
+  c.origin_y_m = p.origin_y_m();
+  if (!(std::isfinite(c.speed_mps) && c.speed_mps > 0 && c.speed_mps <= 10)) {
+    why = "speed_mps must be in (0, 10]";
+    return std::nullopt;
+  }
+  if (!finiteWithin(c.origin_x_m, kMaxPosition_m) || !finiteWithin(c.origin_y_m, kMaxPosition_m) ||
+      !finiteWithin(c.heading_rad, kMaxAngle_rad)) {
+    why = "origin and heading must be finite";
+    return std::nullopt;
+  }
+  switch (p.kind()) {
+    case msg::PLAN_FIGURE8:
+      if (!(finiteWithin(c.amplitude_x_m, 1e4) && c.amplitude_x_m > 0 &&
+            finiteWithin(c.amplitude_y_m, 1e4) && c.amplitude_y_m > 0)) {
+        why = "figure8 amplitudes must be in (0, 1e4]";
+        return std::nullopt;
+      }
+      c.kind = TrajectoryKind::kFigureEight;
+      return c;
+    case msg::PLAN_CIRCLE:
+      if (!(finiteWithin(c.radius_m, 1e4) && c.radius_m > 0)) {
+        why = "circle radius_m must be in (0, 1e4]";
+        return std::nullopt;
+      }
+      c.kind = TrajectoryKind::kCircle;
+      return c;
+    case msg::PLAN_LINE:
+      c.kind = TrajectoryKind::kLine;
+      return c;
+    default:
+      why = "not an analytic plan";
+      return std::nullopt;
+  }
+}
+
+}  // namespace nadc::dds

@@ -1,0 +1,171 @@
+#include "nadc/dds/participant.hpp"
+
+#include <unistd.h>
+
+#include <array>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <filesystem>
+#include <mutex>
+#include <thread>
+
+#include "nadc/dds/safe_type_support.hpp"
+
+namespace nadc::dds {
+
+namespace fs = std::filesystem;
+
+std::atomic<std::uint64_t>& malformedSampleCount() {
+  static std::atomic<std::uint64_t> count{0};
+  return count;
+}
+
+namespace {
+
+fs::path executableDir() {
+  std::array<char, 4096> buf{};
+  const ssize_t n = ::readlink("/proc/self/exe", buf.data(), buf.size() - 1);
+  if (n <= 0) return fs::current_path();
+  return fs::path(std::string(buf.data(), static_cast<std::size_t>(n))).parent_path();
+}
+
+void loadProfilesOnce(const std::string& file) {
+  static std::mutex mutex;
+  static std::string loaded;
+  std::lock_guard lock(mutex);
+  if (loaded == file) return;
+  if (!loaded.empty()) throw DdsError("a different profile file is already loaded: " + loaded);
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  if (factory->load_XML_profiles_file(file) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError("cannot load Fast DDS profiles from " + file);
+  }
+  loaded = file;
+}
+
+}  // namespace
+
+std::string resolveProfileFile(const std::string& requested) {
+  if (!requested.empty()) {
+    if (!fs::is_regular_file(requested)) throw DdsError("profile file not found: " + requested);
+    return requested;
+  }
+  const fs::path exe = executableDir();
+  const std::array<fs::path, 4> candidates{
+      exe / "../share/nadc/profiles/localhost.xml", exe / "../../deploy/profiles/localhost.xml",
+      exe / "../deploy/profiles/localhost.xml",
+      fs::path(NADC_SOURCE_DIR) / "deploy/profiles/localhost.xml"};
+  for (const fs::path& p : candidates) {
+    if (fs::is_regular_file(p)) return fs::weakly_canonical(p).string();
+  }
+  throw DdsError("no profile file given and deploy/profiles/localhost.xml not found");
+}
+
+Participant::Participant(const std::string& profile_file, int domain, const std::string& name) {
+  loadProfilesOnce(profile_file);
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  participant_ = factory->create_participant_with_profile(static_cast<fdds::DomainId_t>(domain),
+                                                          kParticipantProfile);
+  if (participant_ == nullptr) {
+    throw DdsError("cannot create participant '" + name + "' from profile " + kParticipantProfile +
+                   " of " + profile_file);
+  }
+  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (publisher_ == nullptr || subscriber_ == nullptr) {
+    participant_->delete_contained_entities();
+    factory->delete_participant(participant_);
+    throw DdsError("cannot create publisher/subscriber for " + name);
+  }
+}
+
+Participant::~Participant() {
+  if (participant_ == nullptr) return;
+  participant_->set_listener(nullptr);
+  participant_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+fdds::Topic* Participant::topic(const std::string& name, fdds::TypeSupport type) {
+  if (auto it = topics_.find(name); it != topics_.end()) return it->second;
+  const std::string type_name = type.get_type_name();
+  if (participant_->find_type(type_name).empty() &&
+      type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError("cannot register type " + type_name);
+  }
+  fdds::Topic* t = participant_->create_topic(name, type_name, fdds::TOPIC_QOS_DEFAULT);
+  if (t == nullptr) throw DdsError("cannot create topic " + name);
+  topics_[name] = t;
+  return t;
+}
+
+fdds::DataWriter* Participant::writer(fdds::Topic* t, const std::string& profile,
+                                      fdds::DataWriterListener* listener,
+                                      const fdds::StatusMask& mask) {
+  fdds::DataWriter* w = publisher_->create_datawriter_with_profile(t, profile, listener, mask);
+  if (w == nullptr) {
+    throw DdsError("cannot create writer of " + t->get_name() + " from profile " + profile);
+  }
+  return w;
+}
+
+fdds::DataReader* Participant::reader(fdds::Topic* t, const std::string& profile,
+                                      fdds::DataReaderListener* listener,
+                                      const fdds::StatusMask& mask) {
+  fdds::DataReader* r = subscriber_->create_datareader_with_profile(t, profile, listener, mask);
+  if (r == nullptr) {
+    throw DdsError("cannot create reader of " + t->get_name() + " from profile " + profile);
+  }
+  return r;
+}
+
+namespace {
+
+template <class Count>
+bool waitUntil(Count count_now, int count, std::chrono::milliseconds timeout,
+               const std::function<bool()>& keep_waiting) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (count_now() < count) {
+    if (!keep_waiting() || std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return true;
+}
+
+}  // namespace
+
+bool waitForReaders(fdds::DataWriter* writer, int count, std::chrono::milliseconds timeout,
+                    const std::function<bool()>& keep_waiting) {
+  return waitUntil(
+      [writer] {
+        fdds::PublicationMatchedStatus s;
+        writer->get_publication_matched_status(s);
+        return s.current_count;
+      },
+      count, timeout, keep_waiting);
+}
+
+bool waitForWriters(fdds::DataReader* reader, int count, std::chrono::milliseconds timeout,
+                    const std::function<bool()>& keep_waiting) {
+  return waitUntil(
+      [reader] {
+        fdds::SubscriptionMatchedStatus s;
+        reader->get_subscription_matched_status(s);
+        return s.current_count;
+      },
+      count, timeout, keep_waiting);
+}
+
+QosProfiles qosProfiles(bool realtime) {
+  QosProfiles q;
+  if (realtime) {
+    q.control_writer = "realtime_control_writer";
+    q.control_reader = "realtime_control_reader";
+    q.stream_writer = "realtime_writer";
+    q.stream_reader = "realtime_reader";
+  } else {
+    q.control_writer = q.stream_writer = "lockstep_writer";
+    q.control_reader = q.stream_reader = "lockstep_reader";
+  }
+  return q;
+}
+
+}  // namespace nadc::dds

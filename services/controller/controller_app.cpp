@@ -1,0 +1,133 @@
+#include "controller_app.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+
+#include "nadc/dds/conversions.hpp"
+
+namespace nadc::controller {
+
+ControllerApp::ControllerApp(const dds::ServiceOptions& options, ControllerKind kind)
+    : scenario_(options.loadScenario()),
+      options_(options),
+      realtime_(scenario_.timing.mode == TimingMode::kRealtime),
+      controller_(controllerConfig(scenario_, kind)) {
+  state_listener_ = std::make_unique<dds::TakeListener<msg::RobotState>>(
+      [this](const msg::RobotState& s, const dds::fdds::SampleInfo&) {
+        if (!dds::isValid(s)) {
+          refused_.fetch_add(1);
+          return;
+        }
+        inbox_.push(s);
+      });
+  reference_listener_ = std::make_unique<dds::TakeListener<msg::Reference>>(
+      [this](const msg::Reference& r, const dds::fdds::SampleInfo&) {
+        if (!dds::isValid(r)) {
+          refused_.fetch_add(1);
+          return;
+        }
+        inbox_.push(r);
+      });
+  const dds::QosProfiles qos = dds::qosProfiles(realtime_);
+  participant_ = std::make_unique<dds::Participant>(dds::resolveProfileFile(options.profile),
+                                                    options.domain, "controller");
+  auto* state_topic = dds::topicOf<msg::RobotState>(*participant_, dds::topic::kRobotState);
+  auto* ref_topic = dds::topicOf<msg::Reference>(*participant_, dds::topic::kReference);
+  auto* torque_topic = dds::topicOf<msg::WheelTorque>(*participant_, dds::topic::kWheelTorque);
+  auto* diag_topic =
+      dds::topicOf<msg::EstimatorDiagnostics>(*participant_, dds::topic::kDiagnostics);
+  torque_writer_ = participant_->writer(torque_topic, qos.control_writer);
+  diagnostics_writer_ = participant_->writer(diag_topic, qos.stream_writer);
+  participant_->reader(state_topic, qos.control_reader, state_listener_.get());
+  participant_->reader(ref_topic, qos.stream_reader, reference_listener_.get());
+  spdlog::info("{} controller ready ({} mode, domain {})",
+               kind == ControllerKind::kAdaptive ? "adaptive" : "non-adaptive",
+               realtime_ ? "realtime" : "lockstep", options.domain);
+}
+
+ControllerApp::~ControllerApp() { participant_.reset(); }
+
+void ControllerApp::stop() {
+  stopping_.store(true);
+  inbox_.interrupt();
+}
+
+ControllerApp::Robot& ControllerApp::robot(std::uint32_t id) {
+  auto it = robots_.find(id);
+  if (it != robots_.end()) return it->second;
+  Robot& r = robots_[id];
+  r.state = std::make_unique<ControllerState>();
+  controller_.initialise(*r.state, weightSeed(scenario_, id));
+  spdlog::info("serving robot {}", id);
+  // Lockstep: nothing may be lost, so the first answer to a new robot waits until the torque
+  // writer has matched one reader per robot and the diagnostics writer every recorder.
+  if (!realtime_) {
+    const auto keep = [this] { return !stopping_.load(); };
+    const auto timeout = std::chrono::seconds(10);
+    if (!dds::waitForReaders(torque_writer_, static_cast<int>(robots_.size()), timeout, keep) ||
+        !dds::waitForReaders(diagnostics_writer_, options_.wait_readers, timeout, keep)) {
+      spdlog::warn("robot {}: not every reader matched within 10 s", id);
+    }
+  }
+  return r;
+}
+
+void ControllerApp::accept(const Event& event) {
+  if (const auto* s = std::get_if<msg::RobotState>(&event)) {
+    Robot& r = robot(s->robot_id());
+    if (s->k() <= r.last_k) return;  // a duplicate or an old sample
+    r.pending = *s;
+    return;
+  }
+  const auto& ref = std::get<msg::Reference>(event);
+  Robot& r = robot(ref.robot_id());
+  if (ref.k() <= r.last_k) return;
+  r.references[static_cast<long>(ref.k())] = ref;
+  if (!r.latest_reference || ref.k() >= r.latest_reference->k()) r.latest_reference = ref;
+}
+
+void ControllerApp::stepIfReady(std::uint32_t id, Robot& r) {
+  if (!r.pending) return;
+  const msg::RobotState& s = *r.pending;
+  const long k = static_cast<long>(s.k());
+  const msg::Reference* ref = nullptr;
+  if (auto it = r.references.find(k); it != r.references.end()) {
+    ref = &it->second;
+  } else if (realtime_ && r.latest_reference) {
+    // Realtime: a late reference must not stall the loop; the newest one is used (counted).
+    ref = &*r.latest_reference;
+    ++r.missing_reference;
+  } else {
+    return;  // lockstep: wait for Reference k
+  }
+  const ControllerOutput out = controller_.step(*r.state, dds::makeControllerInput(s, *ref));
+  msg::WheelTorque torque = dds::makeWheelTorque(id, k, out);
+  torque.state_sent_ns(s.sent_ns());
+  torque.sent_ns(dds::steadyNowNs());
+  torque_writer_->write(&torque);
+  msg::EstimatorDiagnostics diag = dds::makeDiagnostics(id, k, out, *r.state);
+  diag.dropped_samples(refused_.load() + dds::malformedSampleCount().load());
+  diag.missing_reference(r.missing_reference);
+  diagnostics_writer_->write(&diag);
+  r.last_k = k;
+  r.pending.reset();
+  r.references.erase(r.references.begin(), r.references.upper_bound(k));
+}
+
+void ControllerApp::run() {
+  std::vector<Event> events;
+  while (!stopping_.load()) {
+    inbox_.drain(events, std::chrono::steady_clock::now() + std::chrono::milliseconds(200));
+    for (const Event& e : events) accept(e);
+    for (auto& [id, r] : robots_) stepIfReady(id, r);
+  }
+  for (const auto& [id, r] : robots_) {
+    spdlog::info("robot {}: {} steps, {} rejected inputs, {} without their reference", id,
+                 r.last_k + 1, r.state->rejected, r.missing_reference);
+  }
+  spdlog::info("refused samples {}, malformed samples {}, inbox overflows {}", refused_.load(),
+               dds::malformedSampleCount().load(), inbox_.overflowed());
+}
+
+}  // namespace nadc::controller

@@ -1,0 +1,58 @@
+#pragma once
+// The controller service: for every robot_id it sees, one estimator state; on RobotState k
+// and Reference k it runs one DynamicController step and publishes WheelTorque k and
+// EstimatorDiagnostics k. Listeners only validate and queue; the loop thread steps.
+#include <atomic>
+#include <map>
+#include <memory>
+#include <optional>
+#include <variant>
+
+#include "nadc/dds/mailbox.hpp"
+#include "nadc/dds/participant.hpp"
+#include "nadc/dds/service.hpp"
+#include "nadc/dds/types.hpp"
+#include "nadc/dynamic_controller.hpp"
+#include "nadc/scenario.hpp"
+
+namespace nadc::controller {
+
+class ControllerApp : public dds::Service {
+ public:
+  ControllerApp(const dds::ServiceOptions& options, ControllerKind kind);
+  ~ControllerApp() override;
+  void run() override;
+  void stop() override;
+
+ private:
+  struct Robot {
+    std::unique_ptr<ControllerState> state;     ///< ~80 kB: on the heap
+    std::map<long, msg::Reference> references;  ///< by k, received ahead of the state
+    std::optional<msg::Reference> latest_reference;
+    std::optional<msg::RobotState> pending;  ///< the newest state not yet answered
+    long last_k{-1};
+    std::uint64_t missing_reference{0};
+  };
+  using Event = std::variant<msg::RobotState, msg::Reference>;
+
+  Robot& robot(std::uint32_t id);
+  void accept(const Event& event);
+  void stepIfReady(std::uint32_t id, Robot& r);
+
+  Scenario scenario_;
+  dds::ServiceOptions options_;
+  bool realtime_;
+  DynamicController controller_;
+  std::map<std::uint32_t, Robot> robots_;
+  std::atomic<bool> stopping_{false};
+  dds::Mailbox<Event> inbox_{16384};
+  std::atomic<std::uint64_t> refused_{0};
+
+  std::unique_ptr<dds::TakeListener<msg::RobotState>> state_listener_;
+  std::unique_ptr<dds::TakeListener<msg::Reference>> reference_listener_;
+  std::unique_ptr<dds::Participant> participant_;
+  dds::fdds::DataWriter* torque_writer_{nullptr};
+  dds::fdds::DataWriter* diagnostics_writer_{nullptr};
+};
+
+}  // namespace nadc::controller

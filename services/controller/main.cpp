@@ -1,0 +1,17 @@
+// nadc-controller: the dynamic controller (32)/(34) as a DDS service, for every robot it sees.
+#include "controller_app.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App cli{"nadc-controller: adaptive or non-adaptive dynamic controller (WheelTorque)"};
+  nadc::dds::ServiceOptions options;
+  options.addTo(cli, /*with_robot_id=*/false, /*default_wait_readers=*/0);
+  std::string kind = "adaptive";
+  cli.add_option("--controller", kind, "adaptive or nonadaptive")
+      ->check(CLI::IsMember({"adaptive", "nonadaptive"}))
+      ->capture_default_str();
+  return nadc::dds::serviceMain(argc, argv, cli, options, "controller", [&] {
+    return std::make_unique<nadc::controller::ControllerApp>(
+        options,
+        kind == "adaptive" ? nadc::ControllerKind::kAdaptive : nadc::ControllerKind::kNonAdaptive);
+  });
+}

@@ -1,0 +1,122 @@
+#include "planner_app.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+
+#include "nadc/dds/conversions.hpp"
+
+namespace nadc::planner {
+
+ReferencePoint Plan::at(double t_s) const {
+  if (const auto* c = std::get_if<TrajectoryConfig>(&curve)) {
+    // Plan 0 is the scenario's curve at the run's own time: exactly nadc sim's expression.
+    return sampleTrajectory(*c, id == 0 ? t_s : t_s - start_s);
+  }
+  return std::get<WaypointTrajectory>(curve).sample(t_s - start_s);
+}
+
+PlannerApp::PlannerApp(const dds::ServiceOptions& options)
+    : scenario_(options.loadScenario()),
+      options_(options),
+      realtime_(scenario_.timing.mode == TimingMode::kRealtime) {
+  plan_.curve = trajectoryForRobot(scenario_, options.robot_id);
+  const std::uint32_t id = options.robot_id;
+  state_listener_ = std::make_unique<dds::TakeListener<msg::RobotState>>(
+      [this, id](const msg::RobotState& s, const dds::fdds::SampleInfo&) {
+        if (s.robot_id() != id) return;
+        if (!dds::isValid(s)) {
+          refused_.fetch_add(1);
+          return;
+        }
+        inbox_.push(s);
+      });
+  plan_listener_ = std::make_unique<dds::TakeListener<msg::PlanRequest>>(
+      [this, id](const msg::PlanRequest& p, const dds::fdds::SampleInfo&) {
+        if (p.robot_id() == id) inbox_.push(p);
+      });
+  const dds::QosProfiles qos = dds::qosProfiles(realtime_);
+  participant_ = std::make_unique<dds::Participant>(
+      dds::resolveProfileFile(options.profile), options.domain, "planner_" + std::to_string(id));
+  auto* state_topic = dds::topicOf<msg::RobotState>(*participant_, dds::topic::kRobotState);
+  auto* ref_topic = dds::topicOf<msg::Reference>(*participant_, dds::topic::kReference);
+  auto* plan_topic = dds::topicOf<msg::PlanRequest>(*participant_, dds::topic::kPlanRequest);
+  reference_writer_ = participant_->writer(ref_topic, qos.stream_writer);
+  participant_->reader(state_topic, qos.control_reader, state_listener_.get());
+  participant_->reader(plan_topic, qos.command_reader, plan_listener_.get());
+  spdlog::info("robot {} planner ready ({} mode, domain {})", id,
+               realtime_ ? "realtime" : "lockstep", options.domain);
+}
+
+PlannerApp::~PlannerApp() { participant_.reset(); }
+
+void PlannerApp::stop() {
+  stopping_.store(true);
+  inbox_.interrupt();
+}
+
+void PlannerApp::publish(long k) {
+  const double T = scenario_.timing.T_s;
+  msg::Reference r;
+  r.robot_id(options_.robot_id);
+  r.k(k);
+  // The same expressions as the in-process loop: t = k·T as a double product.
+  r.ref_now(dds::toMsg(plan_.at(static_cast<double>(k) * T)));
+  r.ref_next(dds::toMsg(plan_.at(static_cast<double>(k + 1) * T)));
+  r.plan_id(plan_.id);
+  reference_writer_->write(&r);
+}
+
+void PlannerApp::acceptPlan(const msg::PlanRequest& p, long next_k) {
+  const double start_s = static_cast<double>(next_k) * scenario_.timing.T_s;
+  std::string why;
+  Plan plan;
+  plan.id = p.plan_id();
+  plan.start_s = start_s;
+  if (p.plan_id() == 0 || p.plan_id() <= plan_.id) {
+    why = "plan_id must be > 0 and increasing";
+  } else if (p.kind() == msg::PLAN_WAYPOINTS) {
+    WaypointLimits limits{p.speed_mps(), p.accel_mps2()};
+    std::vector<Eigen::Vector2d> points;
+    for (const msg::Waypoint& w : p.waypoints()) points.emplace_back(w.x_m(), w.y_m());
+    auto path = WaypointTrajectory::make(points, limits, why);
+    if (path) plan.curve = std::move(*path);
+  } else if (auto c = dds::analyticTrajectory(p, why)) {
+    plan.curve = *c;
+  }
+  if (!why.empty()) {
+    spdlog::warn("plan {} refused: {}", p.plan_id(), why);
+    refused_.fetch_add(1);
+    return;
+  }
+  plan_ = std::move(plan);
+  spdlog::info("plan {} accepted, from reference {} (t = {} s)", plan_.id, next_k, start_s);
+}
+
+void PlannerApp::run() {
+  const auto keep = [this] { return !stopping_.load(); };
+  if (!dds::waitForReaders(reference_writer_, options_.wait_readers, std::chrono::seconds(60),
+                           keep)) {
+    if (stopping_.load()) return;
+    throw dds::DdsError("not every Reference reader matched within 60 s");
+  }
+  publish(0);
+  publish(1);
+  next_k_ = 2;
+  std::vector<Event> events;
+  while (!stopping_.load()) {
+    inbox_.drain(events, std::chrono::steady_clock::now() + std::chrono::milliseconds(200));
+    for (const Event& e : events) {
+      if (const auto* p = std::get_if<msg::PlanRequest>(&e)) {
+        acceptPlan(*p, next_k_);
+        continue;
+      }
+      const auto& s = std::get<msg::RobotState>(e);
+      // On state k, the reference of step k+2 (so k+1 is always already there).
+      while (next_k_ <= static_cast<long>(s.k()) + 2) publish(next_k_++);
+    }
+  }
+  spdlog::info("published references 0..{}, refused samples {}", next_k_ - 1, refused_.load());
+}
+
+}  // namespace nadc::planner

@@ -1,0 +1,56 @@
+#pragma once
+// The planner service for one robot: Reference 0 and 1 at start, then Reference k+2 when it
+// sees RobotState k, so the controller always has the reference of its step (one ahead).
+// Reference j carries p_r, v_r, ω_r at t_j and at t_{j+1}. A PlanRequest replaces the plan
+// from the next reference it publishes; the new plan's time starts there.
+#include <atomic>
+#include <memory>
+#include <variant>
+
+#include "nadc/dds/mailbox.hpp"
+#include "nadc/dds/participant.hpp"
+#include "nadc/dds/service.hpp"
+#include "nadc/dds/types.hpp"
+#include "nadc/scenario.hpp"
+#include "nadc/trajectory.hpp"
+#include "nadc/waypoint_trajectory.hpp"
+
+namespace nadc::planner {
+
+/// The active plan: an analytic curve or a waypoint path, with the time it started.
+struct Plan {
+  std::uint32_t id{0};
+  std::variant<TrajectoryConfig, WaypointTrajectory> curve;
+  double start_s{0};  ///< [s] plan time 0 is this run time
+
+  ReferencePoint at(double t_s) const;
+};
+
+class PlannerApp : public dds::Service {
+ public:
+  explicit PlannerApp(const dds::ServiceOptions& options);
+  ~PlannerApp() override;
+  void run() override;
+  void stop() override;
+
+ private:
+  using Event = std::variant<msg::RobotState, msg::PlanRequest>;
+  void publish(long k);
+  void acceptPlan(const msg::PlanRequest& request, long next_k);
+
+  Scenario scenario_;
+  dds::ServiceOptions options_;
+  bool realtime_;
+  Plan plan_;
+  long next_k_{0};  ///< the next reference index to publish
+  std::atomic<bool> stopping_{false};
+  dds::Mailbox<Event> inbox_{4096};
+  std::atomic<std::uint64_t> refused_{0};
+
+  std::unique_ptr<dds::TakeListener<msg::RobotState>> state_listener_;
+  std::unique_ptr<dds::TakeListener<msg::PlanRequest>> plan_listener_;
+  std::unique_ptr<dds::Participant> participant_;
+  dds::fdds::DataWriter* reference_writer_{nullptr};
+};
+
+}  // namespace nadc::planner
