@@ -22,8 +22,8 @@ std::string quoted(const std::string& s) {
 void panel(std::ostream& gp, const std::string& title, const std::string& xlabel,
            const std::string& ylabel, const std::vector<std::string>& curves,
            const std::string& extra = "") {
-  gp << "set title " << quoted(title) << "\nset xlabel " << quoted(xlabel)
-     << "\nset ylabel " << quoted(ylabel) << "\n"
+  gp << "set title " << quoted(title) << "\nset xlabel " << quoted(xlabel) << "\nset ylabel "
+     << quoted(ylabel) << "\n"
      << extra << "plot ";
   for (std::size_t i = 0; i < curves.size(); ++i) gp << (i ? ", " : "") << curves[i];
   gp << "\nunset logscale y\n";
@@ -50,12 +50,15 @@ void plotFig4(const std::string& adaptive_csv, const std::string& nonadaptive_cs
   panel(gp, "(a) tracking error ||p_r - p||", "t [s]", "error", err, "set logscale y\n");
 
   std::vector<std::string> path{
-      main + " using (column('t') <= 60 ? column('x_r') : NaN):'y_r' with lines dt 2 lw 2 "
-             "title 'reference'"};
+      main +
+      " using (column('t') <= 60 ? column('x_r') : NaN):'y_r' with lines dt 2 lw 2 "
+      "title 'reference'"};
   if (!a.empty())
-    path.push_back(a + " using (column('t') <= 60 ? column('x') : NaN):'y' with lines title 'adaptive'");
+    path.push_back(
+        a + " using (column('t') <= 60 ? column('x') : NaN):'y' with lines title 'adaptive'");
   if (!n.empty())
-    path.push_back(n + " using (column('t') <= 60 ? column('x') : NaN):'y' with lines title 'non-adaptive'");
+    path.push_back(
+        n + " using (column('t') <= 60 ? column('x') : NaN):'y' with lines title 'non-adaptive'");
   panel(gp, "(b) path, first 60 s", "x [m]", "y [m]", path, "set size ratio -1\n");
   gp << "set size noratio\n";
 

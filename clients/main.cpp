@@ -9,6 +9,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   nadc::cli::Action action;
   nadc::cli::addSimCommand(app, action);
+#ifdef NADC_WITH_DDS
+  nadc::cli::addUpCommand(app, action);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -37,19 +37,21 @@ void printResults(std::ostream& out, const TracesByController& traces, double du
   if (metrics.count("adaptive") && metrics.count("nonadaptive")) {
     const double a = metrics["adaptive"].windows.back().rms_m;
     const double n = metrics["nonadaptive"].windows.back().rms_m;
-    std::snprintf(line, sizeof line, "  after the disturbance, %s: non-adaptive / adaptive RMS = %.1fx\n",
+    std::snprintf(line, sizeof line,
+                  "  after the disturbance, %s: non-adaptive / adaptive RMS = %.1fx\n",
                   first.windows.back().name.c_str(), a > 0 ? n / a : 0.0);
     out << line;
   }
   for (const auto& [name, m] : metrics) {
-    std::snprintf(line, sizeof line,
-                  "  %-12s saturated samples %.1f %%", name.c_str(), 100.0 * m.saturation_fraction);
+    std::snprintf(line, sizeof line, "  %-12s saturated samples %.1f %%", name.c_str(),
+                  100.0 * m.saturation_fraction);
     out << line;
     if (name == "adaptive") {
-      std::snprintf(line, sizeof line,
-                    ", innovation norm mean %.3g N m (max %.3g), NIS mean %.3g, mean diag(P) %.3g -> %.3g",
-                    m.innovation_norm_mean_Nm, m.innovation_norm_max_Nm, m.nis_mean,
-                    m.p_diag_mean_first, m.p_diag_mean_last);
+      std::snprintf(
+          line, sizeof line,
+          ", innovation norm mean %.3g N m (max %.3g), NIS mean %.3g, mean diag(P) %.3g -> %.3g",
+          m.innovation_norm_mean_Nm, m.innovation_norm_max_Nm, m.nis_mean, m.p_diag_mean_first,
+          m.p_diag_mean_last);
       out << line;
     }
     out << '\n';

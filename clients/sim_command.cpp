@@ -22,8 +22,9 @@ void addSimCommand(CLI::App& app, Action& action) {
       for (ControllerKind kind : options->controllers()) {
         const auto start = std::chrono::steady_clock::now();
         traces[controllerName(kind)] = simulate(scenario, kind);
-        const double ms = std::chrono::duration<double, std::milli>(
-                              std::chrono::steady_clock::now() - start).count();
+        const double ms =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                .count();
         std::cout << "simulated " << scenario.timing.duration_s << " s with the "
                   << controllerName(kind) << " controller in " << ms << " ms\n";
       }

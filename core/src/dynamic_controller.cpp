@@ -23,6 +23,7 @@ void DynamicController::initialise(ControllerState& state, std::uint64_t seed) c
     w0(2 * kNumCentres + 1) = config_.init.g2_0;
   }
   state.nu_prev.setZero();
+  state.phi_prev.setZero();
   state.pose_prev.setZero();
   state.nu_c_now.setZero();
   state.last_tau_Nm.setZero();
@@ -78,12 +79,13 @@ ControllerOutput DynamicController::step(ControllerState& s, const ControllerInp
     s.nu_c_now = kinematicCommand(config_.kinematic, r, b, in.ref_now, in.pose);
     s.pose_prev = in.pose;
     s.nu_prev = in.nu_radps;
+    s.phi_prev = network_.activations(in.nu_radps);
   }
 
   const bool adaptive = config_.kind == ControllerKind::kAdaptive;
   // Step 2: Kalman update with H(ν_{k−1}, ν_k) and the applied τ_{k−1} (23)–(28).
   if (adaptive && !first) {
-    const Regressor H{network_.activations(s.nu_prev), in.nu_radps - s.nu_prev};
+    const Regressor H{s.phi_prev, in.nu_radps - s.nu_prev};
     out.kalman = kalmanUpdate(config_.kalman, H, in.tau_applied_Nm, s.kalman);
     out.innovation_Nm = s.kalman.innovation;
     out.nis = s.kalman.nis;
@@ -92,8 +94,9 @@ ControllerOutput DynamicController::step(ControllerState& s, const ControllerInp
   // Step 3: f̂_k, Ĝ_k from ŵ_{k+1} at ν_k (13)–(14), or the nominal model's f_k, G (8)–(9).
   Vec2 f;
   Mat2 G;
+  const RbfVector phi = adaptive ? network_.activations(in.nu_radps) : RbfVector::Zero();
   if (adaptive) {
-    f = estimatedF(s.kalman.w, network_.activations(in.nu_radps));
+    f = estimatedF(s.kalman.w, phi);
     G = usableGain(estimatedG(s.kalman.w));
   } else {
     f = nominal_.nonInertialTorque(in.nu_radps, in.pose(2));
@@ -105,8 +108,7 @@ ControllerOutput DynamicController::step(ControllerState& s, const ControllerInp
   const Vec2 nu_c_next = kinematicCommand(config_.kinematic, r, b, in.ref_next, predicted);
 
   // Step 5: τ_k = f + G (ν^c_{k+1} − ν_k + k_d (ν^c_k − ν_k))  (32)/(34).
-  out.tau_cmd_Nm =
-      f + G * (nu_c_next - in.nu_radps + config_.kd * (s.nu_c_now - in.nu_radps));
+  out.tau_cmd_Nm = f + G * (nu_c_next - in.nu_radps + config_.kd * (s.nu_c_now - in.nu_radps));
   out.tau_Nm = saturateTorque(out.tau_cmd_Nm, config_.torque_limit_Nm);
   out.saturated = (out.tau_Nm - out.tau_cmd_Nm).cwiseAbs().maxCoeff() > 0.0;
   out.nu_c_now = s.nu_c_now;
@@ -118,6 +120,7 @@ ControllerOutput DynamicController::step(ControllerState& s, const ControllerInp
   out.p_diag_mean = s.kalman.trace / kNumWeights;
 
   s.nu_prev = in.nu_radps;
+  s.phi_prev = phi;
   s.pose_prev = in.pose;
   s.nu_c_now = nu_c_next;
   s.last_tau_Nm = out.tau_Nm;

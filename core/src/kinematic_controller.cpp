@@ -12,8 +12,8 @@ Vec3 trackingError(const Pose& reference, const Pose& pose) {
   return {c * dx + s * dy, -s * dx + c * dy, wrapAngle(reference(2) - pose(2))};  // (29)
 }
 
-Vec2 kinematicCommand(const KinematicGains& g, double r_m, double b_m,
-                      const ReferencePoint& ref, const Pose& pose) {
+Vec2 kinematicCommand(const KinematicGains& g, double r_m, double b_m, const ReferencePoint& ref,
+                      const Pose& pose) {
   const Vec3 e = trackingError(ref.pose, pose);
   const double v_c = ref.v_mps * std::cos(e(2)) + g.k1_per_s * e(0);  // (30)
   const double w_c =

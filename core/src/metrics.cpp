@@ -67,7 +67,8 @@ RunMetrics computeMetrics(const std::vector<TraceRow>& trace, double duration_s)
     m.innovation_norm_mean_Nm = innov_sum / innov_n;
     m.nis_mean = nis_sum / innov_n;
   }
-  if (innov_after_n > 0) m.innovation_norm_rms_after_fault_Nm = std::sqrt(innov_after2 / innov_after_n);
+  if (innov_after_n > 0)
+    m.innovation_norm_rms_after_fault_Nm = std::sqrt(innov_after2 / innov_after_n);
   if (trace.size() > 1) m.p_diag_mean_first = trace[1].p_diag_mean;
   if (!trace.empty()) m.p_diag_mean_last = trace.back().p_diag_mean;
   if (!trace.empty()) m.saturation_fraction = static_cast<double>(saturated) / trace.size();

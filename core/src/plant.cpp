@@ -9,14 +9,16 @@ PlantState plantDerivative(const RobotParams& p, const RobotDynamics& dyn, const
                            const Vec2& tau_Nm) {
   const Vec2 nu = s.tail<2>();
   const double v = p.r_m * (nu(0) + nu(1)) / 2.0;  // (4)
+  double sin_phi = 0, cos_phi = 0;
+  ::sincos(s(2), &sin_phi, &cos_phi);  // one call for both (glibc; same values as sin, cos)
   PlantState ds;
-  ds(0) = v * std::cos(s(2));
-  ds(1) = v * std::sin(s(2));
+  ds(0) = v * cos_phi;
+  ds(1) = v * sin_phi;
   ds(2) = dyn.omega_per_nu * (nu(0) - nu(1));
   ds(3) = nu(0);
   ds(4) = nu(1);
-  // (6): ν̇ = M̄⁻¹ (τ − V̄ ν − F̄), solved with the precomputed Cholesky factor.
-  ds.tail<2>() = dyn.mass_llt.solve(tau_Nm - dyn.nonInertialTorque(nu, s(2)));
+  // (6): ν̇ = M̄⁻¹ (τ − V̄ ν − F̄).
+  ds.tail<2>() = dyn.mass_inverse * (tau_Nm - dyn.nonInertialTorque(nu, s(2)));
   return ds;
 }
 

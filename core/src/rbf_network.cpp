@@ -4,8 +4,7 @@
 
 namespace nadc {
 
-RbfNetwork::RbfNetwork(const RbfGridConfig& config)
-    : half_inv_variance_(0.5 / config.variance) {
+RbfNetwork::RbfNetwork(const RbfGridConfig& config) : half_inv_variance_(0.5 / config.variance) {
   const double step_r = (config.nu_r_max_radps - config.nu_r_min_radps) / (kGridPerAxis - 1);
   const double step_l = (config.nu_l_max_radps - config.nu_l_min_radps) / (kGridPerAxis - 1);
   for (int ir = 0; ir < kGridPerAxis; ++ir)

@@ -80,10 +80,10 @@ std::vector<std::string> Scenario::validate() const {
   v.positive("controller.k3_per_m", kinematic.k3_per_m);
   v.openRange("controller.kd", kd, -1.0, 1.0);
   v.positive("controller.torque_limit_Nm", torque_limit_Nm);
-  v.check(rbf.nu_r_max_radps > rbf.nu_r_min_radps, "estimator.nu_r_max_radps",
-          rbf.nu_r_max_radps, "must be > estimator.nu_r_min_radps");
-  v.check(rbf.nu_l_max_radps > rbf.nu_l_min_radps, "estimator.nu_l_max_radps",
-          rbf.nu_l_max_radps, "must be > estimator.nu_l_min_radps");
+  v.check(rbf.nu_r_max_radps > rbf.nu_r_min_radps, "estimator.nu_r_max_radps", rbf.nu_r_max_radps,
+          "must be > estimator.nu_r_min_radps");
+  v.check(rbf.nu_l_max_radps > rbf.nu_l_min_radps, "estimator.nu_l_max_radps", rbf.nu_l_max_radps,
+          "must be > estimator.nu_l_min_radps");
   v.positive("estimator.rbf_variance", rbf.variance);
   v.positive("estimator.p0", kalman.p0);
   v.positive("estimator.r_Nm2", kalman.r_Nm2);

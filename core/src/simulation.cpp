@@ -60,10 +60,10 @@ std::vector<TraceRow> simulate(const Scenario& scenario, ControllerKind kind,
     const ControllerOutput out =
         controller.step(*state, {m.pose, m.nu_radps, robot.lastApplied(), ref_now, ref_next});
     const PlantState x = robot.state();
-    const Vec2 applied = k < n ? robot.advance(out.tau_Nm)
-                               : saturateTorque(out.tau_Nm, robot.torqueLimit());
-    trace.push_back(makeTraceRow(k, static_cast<double>(k) * T, x, ref_now, out, applied,
-                                 scenario.robot));
+    const Vec2 applied =
+        k < n ? robot.advance(out.tau_Nm) : saturateTorque(out.tau_Nm, robot.torqueLimit());
+    trace.push_back(
+        makeTraceRow(k, static_cast<double>(k) * T, x, ref_now, out, applied, scenario.robot));
     ref_now = ref_next;
   }
   return trace;

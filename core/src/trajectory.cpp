@@ -55,8 +55,8 @@ ReferencePoint sampleTrajectory(const TrajectoryConfig& c, double t) {
       break;
     }
     case TrajectoryKind::kLine:
-      r.pose << c.speed_mps * t * std::cos(c.heading_rad), c.speed_mps * t * std::sin(c.heading_rad),
-          c.heading_rad;
+      r.pose << c.speed_mps * t * std::cos(c.heading_rad),
+          c.speed_mps * t * std::sin(c.heading_rad), c.heading_rad;
       r.v_mps = c.speed_mps;
       r.omega_radps = 0.0;
       break;

@@ -35,8 +35,7 @@ struct DisturbanceEvent {
   FrictionFault fault{};
 
   RobotParams applyTo(const RobotParams& params) const {
-    return kind == Kind::kPayload ? withPayload(params, payload)
-                                  : withFrictionFault(params, fault);
+    return kind == Kind::kPayload ? withPayload(params, payload) : withFrictionFault(params, fault);
   }
 };
 

@@ -14,11 +14,11 @@ namespace nadc {
 enum class ControllerKind { kAdaptive, kNonAdaptive };
 
 struct EstimatorInit {
-  double w0_sigma{0.01};       ///< ŵ_0 ~ N(0, σ² I), from the scenario seed
-  bool fixed_gain{false};      ///< true: ĝ1, ĝ2 start at the values below instead
-  double g1_0{1.0};            ///< [N·m·s/rad] initial ĝ1 when fixed_gain
-  double g2_0{0.0};            ///< [N·m·s/rad] initial ĝ2 when fixed_gain
-  bool zero_network{false};    ///< true: ŵ1 = ŵ2 = 0 (deterministic mode)
+  double w0_sigma{0.01};     ///< ŵ_0 ~ N(0, σ² I), from the scenario seed
+  bool fixed_gain{false};    ///< true: ĝ1, ĝ2 start at the values below instead
+  double g1_0{1.0};          ///< [N·m·s/rad] initial ĝ1 when fixed_gain
+  double g2_0{0.0};          ///< [N·m·s/rad] initial ĝ2 when fixed_gain
+  bool zero_network{false};  ///< true: ŵ1 = ŵ2 = 0 (deterministic mode)
 };
 
 struct ControllerConfig {
@@ -31,8 +31,8 @@ struct ControllerConfig {
   RbfGridConfig rbf{};
   KalmanTunerConfig kalman{};
   EstimatorInit init{};
-  bool project_gain{false};      ///< use Ĝ projected onto ĝ1 ≥ |ĝ2| + margin in (34)
-  double gain_margin{0.1};       ///< [N·m·s/rad] margin of that projection
+  bool project_gain{false};             ///< use Ĝ projected onto ĝ1 ≥ |ĝ2| + margin in (34)
+  double gain_margin{0.1};              ///< [N·m·s/rad] margin of that projection
   double max_wheel_speed_radps{200.0};  ///< inputs beyond this are rejected
   double max_position_m{1e4};           ///< |x|, |y| beyond this are rejected
 };
@@ -44,22 +44,22 @@ enum class StepStatus : std::uint8_t {
 };
 
 struct ControllerInput {
-  Pose pose{0, 0, 0};          ///< sampled p_k
-  Vec2 nu_radps{0, 0};         ///< sampled ν_k
-  Vec2 tau_applied_Nm{0, 0};   ///< torque really applied on [t_{k−1}, t_k) (τ_{k−1} of (25))
-  ReferencePoint ref_now{};    ///< reference at t_k (tracking error e_k, ν^c_0 at start-up)
-  ReferencePoint ref_next{};   ///< reference at t_{k+1} (ν^c_{k+1})
+  Pose pose{0, 0, 0};         ///< sampled p_k
+  Vec2 nu_radps{0, 0};        ///< sampled ν_k
+  Vec2 tau_applied_Nm{0, 0};  ///< torque really applied on [t_{k−1}, t_k) (τ_{k−1} of (25))
+  ReferencePoint ref_now{};   ///< reference at t_k (tracking error e_k, ν^c_0 at start-up)
+  ReferencePoint ref_next{};  ///< reference at t_{k+1} (ν^c_{k+1})
 };
 
 struct ControllerOutput {
-  Vec2 tau_cmd_Nm{0, 0};       ///< τ_k of (32)/(34) before saturation
-  Vec2 tau_Nm{0, 0};           ///< saturated τ_k, to apply on [t_k, t_{k+1})
-  Vec2 nu_c_now{0, 0};         ///< ν^c_k [rad/s]
-  Vec2 nu_c_next{0, 0};        ///< ν^c_{k+1} [rad/s]
+  Vec2 tau_cmd_Nm{0, 0};         ///< τ_k of (32)/(34) before saturation
+  Vec2 tau_Nm{0, 0};             ///< saturated τ_k, to apply on [t_k, t_{k+1})
+  Vec2 nu_c_now{0, 0};           ///< ν^c_k [rad/s]
+  Vec2 nu_c_next{0, 0};          ///< ν^c_{k+1} [rad/s]
   Vec3 tracking_error{0, 0, 0};  ///< e_k (29) against ref_now
-  Vec2 f_hat_Nm{0, 0};         ///< f̂_k (or the nominal f_k)
-  Mat2 G_hat = Mat2::Zero();   ///< Ĝ_k as used in the law (after projection)
-  Vec2 innovation_Nm{0, 0};    ///< i_k (zero at k = 0 and for the non-adaptive law)
+  Vec2 f_hat_Nm{0, 0};           ///< f̂_k (or the nominal f_k)
+  Mat2 G_hat = Mat2::Zero();     ///< Ĝ_k as used in the law (after projection)
+  Vec2 innovation_Nm{0, 0};      ///< i_k (zero at k = 0 and for the non-adaptive law)
   double nis{0};
   double p_trace{0};
   double p_diag_mean{0};
@@ -71,11 +71,12 @@ struct ControllerOutput {
 struct ControllerState {
   KalmanTunerState kalman;
   Vec2 nu_prev{0, 0};
+  RbfVector phi_prev = RbfVector::Zero();  ///< φ(ν_{k−1}), computed once at step k−1
   Pose pose_prev{0, 0, 0};
   Vec2 nu_c_now{0, 0};
   Vec2 last_tau_Nm{0, 0};
-  std::uint64_t steps{0};       ///< control steps taken (k of the next step)
-  std::uint64_t rejected{0};    ///< steps whose input was rejected
+  std::uint64_t steps{0};     ///< control steps taken (k of the next step)
+  std::uint64_t rejected{0};  ///< steps whose input was rejected
 };
 
 /// The controller's immutable structure: config plus what is derived from it once.

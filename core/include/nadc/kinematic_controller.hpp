@@ -5,15 +5,15 @@
 namespace nadc {
 
 struct KinematicGains {
-  double k1_per_s{6.0};   ///< [1/s]
-  double k2_per_m2{10.0}; ///< [1/m²]
-  double k3_per_m{5.0};   ///< [1/m]
+  double k1_per_s{6.0};    ///< [1/s]
+  double k2_per_m2{10.0};  ///< [1/m²]
+  double k3_per_m{5.0};    ///< [1/m]
 };
 
 /// One sample of a reference trajectory.
 struct ReferencePoint {
-  Pose pose{0, 0, 0};  ///< p_r = [x_r m, y_r m, φ_r rad] (φ_r unwrapped)
-  double v_mps{0};     ///< v_r [m/s]
+  Pose pose{0, 0, 0};     ///< p_r = [x_r m, y_r m, φ_r rad] (φ_r unwrapped)
+  double v_mps{0};        ///< v_r [m/s]
   double omega_radps{0};  ///< ω_r [rad/s]
 };
 

@@ -15,8 +15,8 @@ inline Pose poseOf(const PlantState& s) { return s.head<3>(); }
 inline Vec2 wheelVelocityOf(const PlantState& s) { return s.tail<2>(); }
 
 /// ṡ for a held torque τ [N·m].
-PlantState plantDerivative(const RobotParams& params, const RobotDynamics& dyn,
-                           const PlantState& s, const Vec2& tau_Nm);
+PlantState plantDerivative(const RobotParams& params, const RobotDynamics& dyn, const PlantState& s,
+                           const Vec2& tau_Nm);
 
 /// One classical RK4 step of length h_s.
 PlantState rk4Step(const RobotParams& params, const RobotDynamics& dyn, const PlantState& s,
@@ -25,8 +25,7 @@ PlantState rk4Step(const RobotParams& params, const RobotDynamics& dyn, const Pl
 /// Integrates over one sampling interval of length T_s with RK4 substeps no longer than
 /// substep_s (the interval is split into ceil(T/substep) equal substeps).
 PlantState integrateInterval(const RobotParams& params, const RobotDynamics& dyn,
-                             const PlantState& s, const Vec2& tau_Nm, double T_s,
-                             double substep_s);
+                             const PlantState& s, const Vec2& tau_Nm, double T_s, double substep_s);
 
 /// Each wheel torque clipped to ±limit (actuator saturation). Non-finite torques give 0.
 Vec2 saturateTorque(const Vec2& tau_Nm, double limit_Nm);

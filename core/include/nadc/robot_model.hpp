@@ -25,12 +25,12 @@ inline Vec2 bodyVelocity(const RobotParams& params, const Vec2& nu_radps) {
 
 /// The terms of M̄ ν̇ + V̄(φ̇) ν + F̄ = τ (7) for one parameter set, precomputed once per set.
 struct RobotDynamics {
-  Mat2 mass;                 ///< M̄ [kg·m²]
-  Eigen::LLT<Mat2> mass_llt;  ///< M̄ = L Lᵀ, to solve for ν̇
-  double coriolis_coeff{0};  ///< r² m_c d /(2b): V̄ = [0, c φ̇; −c φ̇, 0]
-  Mat2 friction;             ///< Sᵀ F_c S at φ = 0 [N·m·s]
+  Mat2 mass;                         ///< M̄ [kg·m²]
+  Mat2 mass_inverse;                 ///< M̄⁻¹, from the Cholesky factor once per parameter set
+  double coriolis_coeff{0};          ///< r² m_c d /(2b): V̄ = [0, c φ̇; −c φ̇, 0]
+  Mat2 friction;                     ///< Sᵀ F_c S at φ = 0 [N·m·s]
   double friction_xy_anisotropy{0};  ///< (r/2)² (F_y − F_x): Sᵀ F_c S gains this · sin²φ · 1 1ᵀ
-  double omega_per_nu{0};    ///< r/(2b): φ̇ = (r/(2b)) (νr − νl)
+  double omega_per_nu{0};            ///< r/(2b): φ̇ = (r/(2b)) (νr − νl)
 
   static RobotDynamics from(const RobotParams& params);
 

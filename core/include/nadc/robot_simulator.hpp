@@ -10,24 +10,24 @@
 namespace nadc {
 
 struct MeasurementNoise {
-  double sigma_xy_m{0.001};        ///< [m] on x and y
-  double sigma_phi_rad{0.001};     ///< [rad] on φ
-  double sigma_nu_radps{0.01};     ///< [rad/s] on each wheel velocity
+  double sigma_xy_m{0.001};     ///< [m] on x and y
+  double sigma_phi_rad{0.001};  ///< [rad] on φ
+  double sigma_nu_radps{0.01};  ///< [rad/s] on each wheel velocity
   bool enabled{true};
 };
 
 struct RobotSimulatorConfig {
-  RobotParams params{};            ///< the robot at t = 0
+  RobotParams params{};  ///< the robot at t = 0
   DisturbanceSchedule disturbances{};
   MeasurementNoise noise{};
-  double T_s{0.05};                ///< [s] sampling interval
-  double substep_s{0.001};         ///< [s] longest RK4 substep
-  double torque_limit_Nm{50.0};    ///< [N·m] per wheel
+  double T_s{0.05};              ///< [s] sampling interval
+  double substep_s{0.001};       ///< [s] longest RK4 substep
+  double torque_limit_Nm{50.0};  ///< [N·m] per wheel
 };
 
 struct Measurement {
-  Pose pose{0, 0, 0};     ///< sampled p_k (noisy)
-  Vec2 nu_radps{0, 0};    ///< sampled ν_k (noisy)
+  Pose pose{0, 0, 0};   ///< sampled p_k (noisy)
+  Vec2 nu_radps{0, 0};  ///< sampled ν_k (noisy)
 };
 
 class RobotSimulator {

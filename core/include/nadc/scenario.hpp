@@ -13,9 +13,9 @@ namespace nadc {
 enum class TimingMode { kLockstep, kRealtime };
 
 struct StartOffset {
-  double dx_m{-0.2};     ///< p_0 − p_r(0), x [m]
-  double dy_m{0.2};      ///< [m]
-  double dphi_rad{-0.1}; ///< [rad]
+  double dx_m{-0.2};      ///< p_0 − p_r(0), x [m]
+  double dy_m{0.2};       ///< [m]
+  double dphi_rad{-0.1};  ///< [rad]
 };
 
 struct TimingConfig {
@@ -23,7 +23,7 @@ struct TimingConfig {
   double substep_s{0.001};   ///< [s] plant RK4 substep
   double duration_s{180.0};  ///< [s] run length (N = duration / T samples after k = 0)
   TimingMode mode{TimingMode::kLockstep};
-  double deadline_s{0.1};    ///< [s] realtime: a command older than this is not applied
+  double deadline_s{0.1};  ///< [s] realtime: a command older than this is not applied
 };
 
 struct FleetConfig {
@@ -32,14 +32,14 @@ struct FleetConfig {
 };
 
 struct Scenario {
-  RobotParams robot{};            ///< the true robot at t = 0, and the model of (32)
+  RobotParams robot{};  ///< the true robot at t = 0, and the model of (32)
   DisturbanceSchedule disturbances{};
   MeasurementNoise noise{};
   TrajectoryConfig trajectory{};
   StartOffset start{};
   KinematicGains kinematic{};
-  double kd{0.5};                 ///< (32)/(34), |kd| < 1
-  double torque_limit_Nm{50.0};   ///< [N·m]
+  double kd{0.5};                ///< (32)/(34), |kd| < 1
+  double torque_limit_Nm{50.0};  ///< [N·m]
   RbfGridConfig rbf{};
   KalmanTunerConfig kalman{};
   EstimatorInit init{};
@@ -48,7 +48,7 @@ struct Scenario {
   TimingConfig timing{};
   FleetConfig fleet{};
   std::uint64_t seed{1};
-  bool deterministic{false};      ///< MODEL.md "Deterministic mode"
+  bool deterministic{false};  ///< MODEL.md "Deterministic mode"
 
   /// Every violated range, one message each naming the key and the value; empty if valid.
   std::vector<std::string> validate() const;

@@ -21,10 +21,10 @@ struct TraceRow {
 
 /// Column names in file order (the first 12 are MODEL.md's required ones).
 inline constexpr std::array<std::string_view, 28> kTraceColumns{
-    "k",       "t",       "x",     "y",         "phi",     "nu_r",   "nu_l",
-    "tau_r",   "tau_l",   "x_r",   "y_r",       "phi_r",   "err_norm", "innov_r",
-    "innov_l", "nis",     "p_diag_mean", "p_trace", "g1",  "g2",     "nu_c_r",
-    "nu_c_l",  "tau_cmd_r", "tau_cmd_l", "v",     "omega",   "v_r",    "omega_r"};
+    "k",       "t",         "x",           "y",       "phi",   "nu_r",     "nu_l",
+    "tau_r",   "tau_l",     "x_r",         "y_r",     "phi_r", "err_norm", "innov_r",
+    "innov_l", "nis",       "p_diag_mean", "p_trace", "g1",    "g2",       "nu_c_r",
+    "nu_c_l",  "tau_cmd_r", "tau_cmd_l",   "v",       "omega", "v_r",      "omega_r"};
 
 /// The row's values in kTraceColumns order.
 std::array<double, kTraceColumns.size()> traceValues(const TraceRow& row);

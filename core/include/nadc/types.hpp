@@ -5,7 +5,7 @@
 
 namespace nadc {
 
-inline constexpr int kGridPerAxis = 7;                         ///< RBF centres per input axis
+inline constexpr int kGridPerAxis = 7;                           ///< RBF centres per input axis
 inline constexpr int kNumCentres = kGridPerAxis * kGridPerAxis;  ///< L
 inline constexpr int kNumWeights = 2 * kNumCentres + 2;          ///< [ŵ1; ŵ2; ĝ1; ĝ2]
 

@@ -8,7 +8,10 @@ namespace nadc {
 
 std::string traceCsvHeader() {
   std::string header;
-  for (const auto& name : kTraceColumns) header += (header.empty() ? "" : ",") + std::string(name);
+  for (const auto& name : kTraceColumns) {
+    if (!header.empty()) header += ',';
+    header.append(name);
+  }
   return header;
 }
 

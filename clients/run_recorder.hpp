@@ -1,0 +1,73 @@
+#pragma once
+// Records every topic of a `nadc up` run (its own participant, created before the services)
+// and rebuilds the trace rows exactly as the in-process loop writes them.
+#include <atomic>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "nadc/dds/participant.hpp"
+#include "nadc/dds/types.hpp"
+#include "nadc/scenario.hpp"
+#include "nadc/trace.hpp"
+
+namespace nadc::cli {
+
+/// Live figures of one robot.
+struct RobotProgress {
+  long k{-1};
+  double t_s{0};
+  double tracking_error{0};  ///< ‖e_k‖ of the newest diagnostics
+  double innovation_norm_Nm{0};
+  std::uint64_t stale_intervals{0};
+  std::uint64_t late_commands{0};
+};
+
+/// Round-trip latency state → torque as seen by the recorder (both stamps from one host's
+/// steady clock): sent_ns(WheelTorque k) − sent_ns(RobotState k).
+struct LatencyStats {
+  std::vector<double> round_trip_us;
+};
+
+class RunRecorder {
+ public:
+  RunRecorder(const std::string& profile_file, int domain, bool realtime,
+              const std::vector<std::uint32_t>& robot_ids);
+  ~RunRecorder();
+
+  /// True once every robot has state, reference and diagnostics for k = 0 … last_k.
+  bool complete(long last_k) const;
+  std::map<std::uint32_t, RobotProgress> progress() const;
+  /// Robot `id`'s trace rows (k = 0 … last_k that are complete; `missing` counts the others).
+  std::vector<TraceRow> trace(std::uint32_t id, const Scenario& scenario, long last_k,
+                              long& missing) const;
+  LatencyStats latency() const;
+  std::uint64_t healthSamples() const { return health_samples_.load(); }
+  std::uint64_t torqueSamples() const { return torque_samples_.load(); }
+
+ private:
+  struct Robot {
+    std::map<long, msg::RobotState> states;
+    std::map<long, msg::Reference> references;
+    std::map<long, msg::EstimatorDiagnostics> diagnostics;
+    std::vector<double> round_trip_us;
+    long contiguous_complete{-1};
+  };
+  void updateComplete(Robot& r);
+
+  mutable std::mutex mutex_;
+  std::map<std::uint32_t, Robot> robots_;
+  std::atomic<std::uint64_t> health_samples_{0};
+  std::atomic<std::uint64_t> torque_samples_{0};
+
+  std::unique_ptr<dds::TakeListener<msg::RobotState>> state_listener_;
+  std::unique_ptr<dds::TakeListener<msg::Reference>> reference_listener_;
+  std::unique_ptr<dds::TakeListener<msg::EstimatorDiagnostics>> diag_listener_;
+  std::unique_ptr<dds::TakeListener<msg::WheelTorque>> torque_listener_;
+  std::unique_ptr<dds::TakeListener<msg::HealthStatus>> health_listener_;
+  std::unique_ptr<dds::Participant> participant_;
+};
+
+}  // namespace nadc::cli

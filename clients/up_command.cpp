@@ -1,0 +1,217 @@
+// `nadc up`: the whole system over loopback DDS — plant(s), controller, planner(s), monitor
+// as child processes, every topic recorded, the same outputs as `nadc sim`.
+#include <signal.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <filesystem>
+#include <iostream>
+#include <thread>
+
+#include "child_processes.hpp"
+#include "commands.hpp"
+#include "nadc/common/scenario_file.hpp"
+#include "run_outputs.hpp"
+#include "run_recorder.hpp"
+#include "scenario_options.hpp"
+
+namespace nadc::cli {
+
+namespace {
+
+volatile std::sig_atomic_t g_interrupted = 0;
+extern "C" void onInterrupt(int) { g_interrupted = 1; }
+
+struct UpOptions {
+  ScenarioOptions scenario;
+  std::string mode{"lockstep"};
+  int robots{1};
+  int domain{0};
+  std::string profile;
+  bool quiet{false};
+};
+
+std::string formatDouble(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+/// The scenario arguments every service gets (so all of them load the same scenario).
+std::vector<std::string> scenarioArgs(const UpOptions& o) {
+  std::vector<std::string> a;
+  if (!o.scenario.scenario_file.empty()) a.insert(a.end(), {"--scenario", o.scenario.scenario_file});
+  for (const std::string& s : o.scenario.overrides) a.insert(a.end(), {"--set", s});
+  if (o.scenario.seed) a.insert(a.end(), {"--set", "seed=" + std::to_string(*o.scenario.seed)});
+  if (o.scenario.duration_s) {
+    a.insert(a.end(), {"--set", "timing.duration_s=" + formatDouble(*o.scenario.duration_s)});
+  }
+  if (o.scenario.deterministic) a.insert(a.end(), {"--set", "deterministic=true"});
+  a.insert(a.end(), {"--mode", o.mode, "--domain", std::to_string(o.domain)});
+  if (!o.profile.empty()) a.insert(a.end(), {"--profile", o.profile});
+  return a;
+}
+
+struct RunResult {
+  std::map<std::uint32_t, std::vector<TraceRow>> traces;
+  double wall_s{0};
+  LatencyStats latency;
+};
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const auto i = static_cast<std::size_t>(std::min<double>(
+      static_cast<double>(v.size() - 1), std::floor(q * static_cast<double>(v.size() - 1) + 0.5)));
+  return v[i];
+}
+
+/// One system run with one controller kind; throws std::runtime_error when a service fails.
+RunResult runSystem(const UpOptions& o, const Scenario& scenario, ControllerKind kind,
+                    const std::string& log_dir) {
+  const bool realtime = o.mode == "realtime";
+  std::vector<std::uint32_t> ids;
+  for (int i = 1; i <= o.robots; ++i) ids.push_back(static_cast<std::uint32_t>(i));
+  const std::string profile = dds::resolveProfileFile(o.profile);
+  RunRecorder recorder(profile, o.domain, realtime, ids);  // before the services: sees all
+
+  const std::string bin = executableDirectory();
+  const std::vector<std::string> common = scenarioArgs(o);
+  const auto logFile = [&](const std::string& name) {
+    return log_dir.empty() ? std::string() : log_dir + "/" + name + ".log";
+  };
+  const std::string log_level = log_dir.empty() ? "warn" : "info";
+  const auto spec = [&](const std::string& name, const std::string& exe,
+                        std::vector<std::string> extra) {
+    ChildSpec s{name, bin + "/" + exe, common, logFile(name)};
+    s.args.insert(s.args.end(), extra.begin(), extra.end());
+    s.args.insert(s.args.end(), {"--log-level", log_level});
+    return s;
+  };
+  const int n_robots = o.robots;
+  ChildProcesses children;
+  // RobotState readers: controller, one planner per robot, monitor, recorder.
+  const std::string state_readers = std::to_string(n_robots + 3);
+  children.start(spec("nadc-monitor", "nadc-monitor", {}));
+  children.start(spec("nadc-controller", "nadc-controller",
+                      {"--controller", controllerName(kind), "--wait-readers", "2",
+                       "--torque-observers", "1"}));
+  for (std::uint32_t id : ids) {
+    const std::string sid = std::to_string(id);
+    children.start(spec("nadc-planner-" + sid, "nadc-planner",
+                        {"--robot-id", sid, "--wait-readers", "2"}));
+    children.start(spec("nadc-plant-" + sid, "nadc-plant",
+                        {"--robot-id", sid, "--wait-readers", state_readers}));
+  }
+
+  const long n = scenario.steps();
+  const auto start = std::chrono::steady_clock::now();
+  // Lockstep ends when every row is recorded; realtime after the duration plus a margin.
+  const double limit_s =
+      (realtime ? scenario.timing.duration_s : 0.0) + 60.0 + 0.01 * static_cast<double>(n);
+  auto last_print = start;
+  while (!recorder.complete(n)) {
+    if (g_interrupted) throw std::runtime_error("interrupted; services stopped");
+    if (auto ended = children.reapEnded()) {
+      const auto others = children.stopAll();
+      throw std::runtime_error("a service ended before the run was complete: " + *ended);
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - start).count() > limit_s) {
+      throw std::runtime_error("the run did not complete within " + formatDouble(limit_s) +
+                               " s (services stopped)");
+    }
+    if (!o.quiet && now - last_print > std::chrono::milliseconds(500)) {
+      last_print = now;
+      for (const auto& [id, p] : recorder.progress()) {
+        std::printf("  [%s] robot %u  t = %7.2f s  |e| = %.4f  |i| = %.3f N·m%s\n",
+                    controllerName(kind), id, p.t_s, p.tracking_error, p.innovation_norm_Nm,
+                    p.stale_intervals ? "  (stale commands!)" : "");
+      }
+      std::fflush(stdout);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(realtime ? 50 : 2));
+  }
+  RunResult result;
+  result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const auto bad = children.stopAll();
+  for (const std::string& b : bad) std::cerr << "nadc up: warning: " << b << '\n';
+  for (std::uint32_t id : ids) {
+    long missing = 0;
+    result.traces[id] = recorder.trace(id, scenario, n, missing);
+    if (missing > 0) std::cerr << "nadc up: robot " << id << ": " << missing << " rows missing\n";
+  }
+  for (const auto& [id, p] : recorder.progress()) {
+    if (p.stale_intervals || p.late_commands) {
+      std::cout << "robot " << id << ": " << p.stale_intervals << " stale intervals, "
+                << p.late_commands << " late commands\n";
+    }
+  }
+  result.latency = recorder.latency();
+  return result;
+}
+
+}  // namespace
+
+void addUpCommand(CLI::App& app, Action& action) {
+  auto o = std::make_shared<UpOptions>();
+  CLI::App* c = app.add_subcommand(
+      "up", "Run the whole system: plant, controller, planner, monitor over loopback DDS");
+  c->footer("Example: nadc up --controller both --out results/\n"
+            "Run DDS only where loopback is the only network, e.g. under "
+            "tests/support/netns_run.sh.");
+  o->scenario.addTo(*c);
+  c->add_option("--mode", o->mode, "lockstep (bit-exact, as fast as possible) or realtime")
+      ->check(CLI::IsMember({"lockstep", "realtime"}))
+      ->capture_default_str();
+  c->add_option("--robots", o->robots, "number of robots (ids 1..N)")
+      ->check(CLI::Range(1, 50))
+      ->capture_default_str();
+  c->add_option("--domain", o->domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
+  c->add_option("--profile", o->profile, "Fast DDS XML profile (default: localhost.xml)")
+      ->check(CLI::ExistingFile);
+  c->add_flag("--quiet", o->quiet, "no live progress");
+  c->callback([o, &action] {
+    action = [o] {
+      Scenario scenario = o->scenario.load();
+      applyScenarioOverride(scenario, "timing.mode=" + o->mode);
+      std::signal(SIGINT, onInterrupt);
+      std::signal(SIGTERM, onInterrupt);
+      std::string log_dir;
+      if (!o->scenario.out_dir.empty()) {
+        log_dir = o->scenario.out_dir + "/logs";
+        std::filesystem::create_directories(log_dir);
+      }
+      std::map<std::uint32_t, TracesByController> by_robot;
+      for (ControllerKind kind : o->scenario.controllers()) {
+        RunResult r = runSystem(*o, scenario, kind, log_dir);
+        const double sim_s = scenario.timing.duration_s * o->robots;
+        std::cout << "ran " << scenario.timing.duration_s << " s x " << o->robots
+                  << " robot(s) with the " << controllerName(kind) << " controller over DDS ("
+                  << o->mode << ") in " << r.wall_s << " s wall (" << sim_s / r.wall_s
+                  << "x real time)\n";
+        if (!r.latency.round_trip_us.empty()) {
+          std::cout << "state -> torque round trip: p50 " << percentile(r.latency.round_trip_us, 0.5)
+                    << " us, p99 " << percentile(r.latency.round_trip_us, 0.99) << " us ("
+                    << r.latency.round_trip_us.size() << " samples)\n";
+        }
+        for (auto& [id, rows] : r.traces) by_robot[id][controllerName(kind)] = std::move(rows);
+      }
+      for (const auto& [id, traces] : by_robot) {
+        if (o->robots > 1) std::cout << "robot " << id << ":\n";
+        printResults(std::cout, traces, scenario.timing.duration_s);
+        if (o->scenario.out_dir.empty()) continue;
+        const std::string dir = o->robots > 1
+                                    ? o->scenario.out_dir + "/robot_" + std::to_string(id)
+                                    : o->scenario.out_dir;
+        writeRunOutputs(dir, traces, scenario);
+        std::cout << "wrote traces, metrics.json and fig4.png to " << dir << '\n';
+      }
+      return g_interrupted ? 130 : 0;
+    };
+  });
+}
+
+}  // namespace nadc::cli
