@@ -8,6 +8,7 @@ namespace nadc::cli {
 using Action = std::function<int()>;
 
 void addSimCommand(CLI::App& app, Action& action);
+void addScenarioCommand(CLI::App& app, Action& action);
 #ifdef NADC_WITH_DDS
 /// `nadc up`: the services as child processes over loopback DDS.
 void addUpCommand(CLI::App& app, Action& action);

@@ -9,6 +9,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   nadc::cli::Action action;
   nadc::cli::addSimCommand(app, action);
+  nadc::cli::addScenarioCommand(app, action);
 #ifdef NADC_WITH_DDS
   nadc::cli::addUpCommand(app, action);
 #endif
