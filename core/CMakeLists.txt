@@ -1,6 +1,7 @@
 add_library(nadc_core
   src/disturbance.cpp
   src/dynamic_controller.cpp
+  src/failsafe.cpp
   src/kalman_tuner.cpp
   src/kinematic_controller.cpp
   src/metrics.cpp
