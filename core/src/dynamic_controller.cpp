@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "nadc/finite.hpp"
 #include "nadc/plant.hpp"
 #include "nadc/random.hpp"
 
@@ -34,11 +35,11 @@ void DynamicController::initialise(ControllerState& state, std::uint64_t seed) c
 
 bool DynamicController::inputIsValid(const ControllerInput& in) const {
   const auto refOk = [&](const ReferencePoint& r) {
-    return r.pose.allFinite() && std::isfinite(r.v_mps) && std::isfinite(r.omega_radps) &&
+    return isFinite(r.pose) && std::isfinite(r.v_mps) && std::isfinite(r.omega_radps) &&
            std::abs(r.pose(0)) <= config_.max_position_m &&
            std::abs(r.pose(1)) <= config_.max_position_m;
   };
-  return in.pose.allFinite() && in.nu_radps.allFinite() && in.tau_applied_Nm.allFinite() &&
+  return isFinite(in.pose) && isFinite(in.nu_radps) && isFinite(in.tau_applied_Nm) &&
          std::abs(in.pose(0)) <= config_.max_position_m &&
          std::abs(in.pose(1)) <= config_.max_position_m &&
          in.nu_radps.cwiseAbs().maxCoeff() <= config_.max_wheel_speed_radps &&

@@ -18,8 +18,10 @@ FailsafeLevel demandedLevel(const FailsafeConfig& c, const FailsafeState& s,
       !std::isfinite(in.nis_exceedance_rate))
     raise(FailsafeLevel::kEstop, kReasonNonFinite);
   if (in.estop_request) raise(FailsafeLevel::kEstop, kReasonEstopRequest);
-  if (in.tracking_error_m > c.estop_error_m) raise(FailsafeLevel::kEstop, kReasonTrackingError);
-  else if (in.tracking_error_m > c.stop_error_m) raise(FailsafeLevel::kStop, kReasonTrackingError);
+  if (in.tracking_error_m > c.estop_error_m)
+    raise(FailsafeLevel::kEstop, kReasonTrackingError);
+  else if (in.tracking_error_m > c.stop_error_m)
+    raise(FailsafeLevel::kStop, kReasonTrackingError);
   else if (in.tracking_error_m > c.degraded_error_m)
     raise(FailsafeLevel::kDegraded, kReasonTrackingError);
   if (in.command_age_s > c.command_timeout_s) raise(FailsafeLevel::kStop, kReasonCommandStale);
@@ -31,8 +33,7 @@ FailsafeLevel demandedLevel(const FailsafeConfig& c, const FailsafeState& s,
   return level;
 }
 
-FailsafeAction failsafeUpdate(const FailsafeConfig& c, FailsafeState& s,
-                              const FailsafeInputs& in) {
+FailsafeAction failsafeUpdate(const FailsafeConfig& c, FailsafeState& s, const FailsafeInputs& in) {
   if (in.estimator_reset) s.last_reset_s = in.t_s;
   std::uint32_t reasons = kReasonNone;
   const FailsafeLevel demanded = demandedLevel(c, s, in, reasons);
@@ -76,10 +77,14 @@ FailsafeAction failsafeUpdate(const FailsafeConfig& c, FailsafeState& s,
 
 const char* failsafeLevelName(FailsafeLevel level) {
   switch (level) {
-    case FailsafeLevel::kNominal: return "nominal";
-    case FailsafeLevel::kDegraded: return "degraded";
-    case FailsafeLevel::kStop: return "stop";
-    case FailsafeLevel::kEstop: return "estop";
+    case FailsafeLevel::kNominal:
+      return "nominal";
+    case FailsafeLevel::kDegraded:
+      return "degraded";
+    case FailsafeLevel::kStop:
+      return "stop";
+    case FailsafeLevel::kEstop:
+      return "estop";
   }
   return "?";
 }

@@ -3,6 +3,8 @@
 #include <Eigen/Cholesky>
 #include <cmath>
 
+#include "nadc/finite.hpp"
+
 namespace nadc {
 namespace {
 
@@ -68,7 +70,7 @@ Mat2 regressorTimes(const Regressor& H, const WeightGain& U) {
 // With finite gains and a finite P before the update, P after it can only be non-finite by
 // overflow, which shows on the diagonal (|P_ij| ≤ √(P_ii P_jj) for P ⪰ 0): checking w and
 // the trace is O(n) instead of O(n²).
-bool allFinite(const KalmanTunerState& s) { return s.w.allFinite() && std::isfinite(s.trace); }
+bool allFinite(const KalmanTunerState& s) { return isFinite(s.w) && std::isfinite(s.trace); }
 
 void symmetrise(WeightCovariance& P) {
   for (int j = 0; j < kNumWeights; ++j)
@@ -106,7 +108,7 @@ void resetKalmanState(const KalmanTunerConfig& config, const WeightVector& w0,
 
 KalmanUpdateResult kalmanUpdate(const KalmanTunerConfig& config, const Regressor& H,
                                 const Vec2& tau_Nm, KalmanTunerState& s) {
-  if (!H.phi.allFinite() || !H.dnu.allFinite() || !tau_Nm.allFinite())
+  if (!isFinite(H.phi) || !isFinite(H.dnu) || !isFinite(tau_Nm))
     return KalmanUpdateResult::kRejectedInput;
 
   const WeightGain U = covarianceTimesRegressor(s.P, H);
@@ -142,7 +144,7 @@ KalmanUpdateResult kalmanUpdate(const KalmanTunerConfig& config, const Regressor
   const Mat2 L_inv = S_llt.matrixL().solve(Mat2::Identity());
   const Mat2 S_inv = L_inv.transpose() * L_inv;
   const WeightGain K = U.lazyProduct(S_inv);
-  if (!K.allFinite()) return KalmanUpdateResult::kRejectedInput;
+  if (!isFinite(K)) return KalmanUpdateResult::kRejectedInput;
   s.w.noalias() += K * innovation;  // (26)
   if (config.form == CovarianceForm::kJoseph) {
     // (I − KH) P (I − KH)ᵀ + K R Kᵀ = P − K Uᵀ − U Kᵀ + K S Kᵀ (with S = HPHᵀ + R): three

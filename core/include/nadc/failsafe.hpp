@@ -19,30 +19,30 @@ enum class FailsafeAction : std::uint8_t {
 /// Bit flags naming why the level is what it is.
 enum FailsafeReason : std::uint32_t {
   kReasonNone = 0,
-  kReasonCommandStale = 1u << 0,      ///< newest torque older than command_timeout_s
-  kReasonTrackingError = 1u << 1,     ///< ‖p_r − p‖ above a threshold
-  kReasonInnovation = 1u << 2,        ///< filtered NIS exceedance rate above threshold
-  kReasonEstimatorReset = 1u << 3,    ///< the Kalman tuner reset within clear_hold_s
-  kReasonInputRejected = 1u << 4,     ///< the controller refused its input
-  kReasonNonFinite = 1u << 5,         ///< a non-finite state or command reached the check
-  kReasonEstopRequest = 1u << 6,      ///< an operator asked for the E-stop
+  kReasonCommandStale = 1u << 0,    ///< newest torque older than command_timeout_s
+  kReasonTrackingError = 1u << 1,   ///< ‖p_r − p‖ above a threshold
+  kReasonInnovation = 1u << 2,      ///< filtered NIS exceedance rate above threshold
+  kReasonEstimatorReset = 1u << 3,  ///< the Kalman tuner reset within clear_hold_s
+  kReasonInputRejected = 1u << 4,   ///< the controller refused its input
+  kReasonNonFinite = 1u << 5,       ///< a non-finite state or command reached the check
+  kReasonEstopRequest = 1u << 6,    ///< an operator asked for the E-stop
 };
 
 struct FailsafeConfig {
-  double command_timeout_s{0.1};      ///< [s] stale command → Stop
-  double degraded_error_m{0.2};       ///< [m] tracking error → Degraded
-  double stop_error_m{1.0};           ///< [m] tracking error → Stop
-  double estop_error_m{3.0};          ///< [m] tracking error → E-stop
-  double degraded_nis_rate{0.2};      ///< filtered fraction of NIS > χ²₂(99 %) → Degraded
-  double clear_hold_s{1.0};           ///< [s] clear this long before stepping down one level
+  double command_timeout_s{0.1};  ///< [s] stale command → Stop
+  double degraded_error_m{0.2};   ///< [m] tracking error → Degraded
+  double stop_error_m{1.0};       ///< [m] tracking error → Stop
+  double estop_error_m{3.0};      ///< [m] tracking error → E-stop
+  double degraded_nis_rate{0.2};  ///< filtered fraction of NIS > χ²₂(99 %) → Degraded
+  double clear_hold_s{1.0};       ///< [s] clear this long before stepping down one level
 };
 
 struct FailsafeInputs {
-  double t_s{0};                      ///< [s] now
-  double command_age_s{0};            ///< [s] age of the newest torque command
-  double tracking_error_m{0};         ///< ‖p_r − p‖
-  double nis_exceedance_rate{0};      ///< filtered, in [0, 1]
-  bool estimator_reset{false};        ///< a reset happened at this step
+  double t_s{0};                  ///< [s] now
+  double command_age_s{0};        ///< [s] age of the newest torque command
+  double tracking_error_m{0};     ///< ‖p_r − p‖
+  double nis_exceedance_rate{0};  ///< filtered, in [0, 1]
+  bool estimator_reset{false};    ///< a reset happened at this step
   bool input_rejected{false};
   bool estop_request{false};
   bool estop_reset_request{false};
@@ -52,8 +52,8 @@ struct FailsafeState {
   FailsafeLevel level{FailsafeLevel::kNominal};
   std::uint32_t reasons{kReasonNone};  ///< of the current level's trigger(s)
   double level_since_s{0};             ///< [s] when the level was entered
-  double clear_since_s{-1};            ///< [s] since when the level's conditions are clear; < 0: not clear
-  double last_reset_s{-1e300};         ///< [s] time of the last estimator reset
+  double clear_since_s{-1};     ///< [s] since when the level's conditions are clear; < 0: not clear
+  double last_reset_s{-1e300};  ///< [s] time of the last estimator reset
   std::uint32_t escalations{0};
   std::uint32_t estop_resets{0};
 };
