@@ -10,6 +10,8 @@ packages=(
   libspdlog-dev libyaml-cpp-dev libcli11-dev libcpp-httplib-dev nlohmann-json3-dev
   libgtest-dev googletest libbenchmark-dev
   gnuplot-nox iproute2 tcpdump util-linux procps
+  clang libclang-rt-14-dev
+  curl  # dds tests of nadc-monitor query /healthz and /metrics
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,0 +1,3 @@
+controller:
+  kd: 1.5
+foo: [1,2]
