@@ -1,0 +1,85 @@
+# nadc on docker compose: one container per service on one bridge network, realtime mode.
+#
+#   deploy/docker/stage-context.sh build/bin          # binaries → build/docker-context
+#   docker-compose -f deploy/docker-compose.yml build
+#   docker-compose -f deploy/docker-compose.yml up -d
+#   curl -s http://127.0.0.1:9464/healthz             # the monitor, published on the host
+#   docker-compose -f deploy/docker-compose.yml down
+# See deploy/README.md. Variables (all optional):
+#   NADC_DOCKER_CONTEXT  build context made by stage-context.sh (default ../build/docker-context)
+#   NADC_TAG             image tag                                (default latest)
+#   NADC_DOMAIN          DDS domain id                            (default 0)
+#   NADC_HTTP_PUBLISH    host address:port of the monitor's HTTP  (default 127.0.0.1:9464)
+#   NADC_RECORD_NAME     folder of the recorder in the records volume (default latest)
+
+x-service: &service
+  init: true                # tini as PID 1: signals reach the service, `down` is quick
+  restart: unless-stopped
+  networks: [nadc]
+  volumes:
+    - ./docker/scenario.yaml:/etc/nadc/scenario.yaml:ro
+    - ./profiles/compose.xml:/etc/nadc/profiles/compose.xml:ro
+
+services:
+  plant:
+    <<: *service
+    image: nadc/plant:${NADC_TAG:-latest}
+    build: {context: "${NADC_DOCKER_CONTEXT:-../build/docker-context}", target: plant}
+    command: [--scenario, /etc/nadc/scenario.yaml, --profile, /etc/nadc/profiles/compose.xml,
+              --mode, realtime, --domain, "${NADC_DOMAIN:-0}", --robot-id, "1"]
+
+  controller:
+    <<: *service
+    image: nadc/controller:${NADC_TAG:-latest}
+    build: {context: "${NADC_DOCKER_CONTEXT:-../build/docker-context}", target: controller}
+    command: [--scenario, /etc/nadc/scenario.yaml, --profile, /etc/nadc/profiles/compose.xml,
+              --mode, realtime, --domain, "${NADC_DOMAIN:-0}"]
+
+  planner:
+    <<: *service
+    image: nadc/planner:${NADC_TAG:-latest}
+    build: {context: "${NADC_DOCKER_CONTEXT:-../build/docker-context}", target: planner}
+    command: [--scenario, /etc/nadc/scenario.yaml, --profile, /etc/nadc/profiles/compose.xml,
+              --mode, realtime, --domain, "${NADC_DOMAIN:-0}", --robot-id, "1"]
+
+  monitor:
+    <<: *service
+    image: nadc/monitor:${NADC_TAG:-latest}
+    build: {context: "${NADC_DOCKER_CONTEXT:-../build/docker-context}", target: monitor}
+    # In a container the HTTP server must listen on every interface of the container.
+    command: [--scenario, /etc/nadc/scenario.yaml, --profile, /etc/nadc/profiles/compose.xml,
+              --mode, realtime, --domain, "${NADC_DOMAIN:-0}", --http, "0.0.0.0:9464"]
+    ports:
+      - "${NADC_HTTP_PUBLISH:-127.0.0.1:9464}:9464"
+
+  # `docker-compose --profile recorder up -d recorder`: every topic to CSV in the volume
+  # `records` (folder $NADC_RECORD_NAME), until it is stopped.
+  recorder:
+    <<: *service
+    profiles: [recorder]
+    image: nadc/cli:${NADC_TAG:-latest}
+    build: {context: "${NADC_DOCKER_CONTEXT:-../build/docker-context}", target: cli}
+    restart: "no"
+    command: [record, --out, "/var/lib/nadc/records/${NADC_RECORD_NAME:-latest}",
+              --profile, /etc/nadc/profiles/compose.xml, --domain, "${NADC_DOMAIN:-0}"]
+    volumes:
+      - ./docker/scenario.yaml:/etc/nadc/scenario.yaml:ro
+      - ./profiles/compose.xml:/etc/nadc/profiles/compose.xml:ro
+      - records:/var/lib/nadc/records
+
+  # `docker-compose run --rm cli COMMAND …`: the nadc command on the compose network, e.g.
+  #   docker-compose run --rm cli echo HealthStatus --count 5 --json \
+  #     --profile /etc/nadc/profiles/compose.xml
+  cli:
+    <<: *service
+    profiles: [tools]
+    image: nadc/cli:${NADC_TAG:-latest}
+    build: {context: "${NADC_DOCKER_CONTEXT:-../build/docker-context}", target: cli}
+    restart: "no"
+
+networks:
+  nadc:
+    driver: bridge
+
+volumes:
+  records:
