@@ -41,8 +41,8 @@ RunRecorder::RunRecorder(const std::string& profile_file, int domain, bool realt
         std::lock_guard lock(mutex_);
         auto it = robots_.find(w.robot_id());
         if (it == robots_.end() || w.state_sent_ns() <= 0) return;
-        it->second.round_trip_us.push_back(
-            static_cast<double>(w.sent_ns() - w.state_sent_ns()) * 1e-3);
+        it->second.round_trip_us.push_back(static_cast<double>(w.sent_ns() - w.state_sent_ns()) *
+                                           1e-3);
       });
   health_listener_ = std::make_unique<dds::TakeListener<msg::HealthStatus>>(
       [this](const msg::HealthStatus&, const dds::fdds::SampleInfo&) {
@@ -104,8 +104,8 @@ std::map<std::uint32_t, RobotProgress> RunRecorder::progress() const {
   return out;
 }
 
-std::vector<TraceRow> RunRecorder::trace(std::uint32_t id, const Scenario& scenario,
-                                         long last_k, long& missing) const {
+std::vector<TraceRow> RunRecorder::trace(std::uint32_t id, const Scenario& scenario, long last_k,
+                                         long& missing) const {
   std::lock_guard lock(mutex_);
   std::vector<TraceRow> rows;
   missing = 0;
@@ -142,8 +142,7 @@ std::vector<TraceRow> RunRecorder::trace(std::uint32_t id, const Scenario& scena
       applied = Vec2{next->second.tau_applied_Nm()[0], next->second.tau_applied_Nm()[1]};
     }
     rows.push_back(makeTraceRow(k, static_cast<double>(k) * T, x,
-                                dds::toCore(ref->second.ref_now()), out, applied,
-                                scenario.robot));
+                                dds::toCore(ref->second.ref_now()), out, applied, scenario.robot));
   }
   return rows;
 }

@@ -42,7 +42,8 @@ std::string formatDouble(double v) {
 /// The scenario arguments every service gets (so all of them load the same scenario).
 std::vector<std::string> scenarioArgs(const UpOptions& o) {
   std::vector<std::string> a;
-  if (!o.scenario.scenario_file.empty()) a.insert(a.end(), {"--scenario", o.scenario.scenario_file});
+  if (!o.scenario.scenario_file.empty())
+    a.insert(a.end(), {"--scenario", o.scenario.scenario_file});
   for (const std::string& s : o.scenario.overrides) a.insert(a.end(), {"--set", s});
   if (o.scenario.seed) a.insert(a.end(), {"--set", "seed=" + std::to_string(*o.scenario.seed)});
   if (o.scenario.duration_s) {
@@ -95,13 +96,13 @@ RunResult runSystem(const UpOptions& o, const Scenario& scenario, ControllerKind
   // RobotState readers: controller, one planner per robot, monitor, recorder.
   const std::string state_readers = std::to_string(n_robots + 3);
   children.start(spec("nadc-monitor", "nadc-monitor", {}));
-  children.start(spec("nadc-controller", "nadc-controller",
-                      {"--controller", controllerName(kind), "--wait-readers", "2",
-                       "--torque-observers", "1"}));
+  children.start(spec(
+      "nadc-controller", "nadc-controller",
+      {"--controller", controllerName(kind), "--wait-readers", "2", "--torque-observers", "1"}));
   for (std::uint32_t id : ids) {
     const std::string sid = std::to_string(id);
-    children.start(spec("nadc-planner-" + sid, "nadc-planner",
-                        {"--robot-id", sid, "--wait-readers", "2"}));
+    children.start(
+        spec("nadc-planner-" + sid, "nadc-planner", {"--robot-id", sid, "--wait-readers", "2"}));
     children.start(spec("nadc-plant-" + sid, "nadc-plant",
                         {"--robot-id", sid, "--wait-readers", state_readers}));
   }
@@ -159,9 +160,10 @@ void addUpCommand(CLI::App& app, Action& action) {
   auto o = std::make_shared<UpOptions>();
   CLI::App* c = app.add_subcommand(
       "up", "Run the whole system: plant, controller, planner, monitor over loopback DDS");
-  c->footer("Example: nadc up --controller both --out results/\n"
-            "Run DDS only where loopback is the only network, e.g. under "
-            "tests/support/netns_run.sh.");
+  c->footer(
+      "Example: nadc up --controller both --out results/\n"
+      "Run DDS only where loopback is the only network, e.g. under "
+      "tests/support/netns_run.sh.");
   o->scenario.addTo(*c);
   c->add_option("--mode", o->mode, "lockstep (bit-exact, as fast as possible) or realtime")
       ->check(CLI::IsMember({"lockstep", "realtime"}))
@@ -169,7 +171,9 @@ void addUpCommand(CLI::App& app, Action& action) {
   c->add_option("--robots", o->robots, "number of robots (ids 1..N)")
       ->check(CLI::Range(1, 50))
       ->capture_default_str();
-  c->add_option("--domain", o->domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
+  c->add_option("--domain", o->domain, "DDS domain id")
+      ->check(CLI::Range(0, 232))
+      ->capture_default_str();
   c->add_option("--profile", o->profile, "Fast DDS XML profile (default: localhost.xml)")
       ->check(CLI::ExistingFile);
   c->add_flag("--quiet", o->quiet, "no live progress");
@@ -193,8 +197,9 @@ void addUpCommand(CLI::App& app, Action& action) {
                   << o->mode << ") in " << r.wall_s << " s wall (" << sim_s / r.wall_s
                   << "x real time)\n";
         if (!r.latency.round_trip_us.empty()) {
-          std::cout << "state -> torque round trip: p50 " << percentile(r.latency.round_trip_us, 0.5)
-                    << " us, p99 " << percentile(r.latency.round_trip_us, 0.99) << " us ("
+          std::cout << "state -> torque round trip: p50 "
+                    << percentile(r.latency.round_trip_us, 0.5) << " us, p99 "
+                    << percentile(r.latency.round_trip_us, 0.99) << " us ("
                     << r.latency.round_trip_us.size() << " samples)\n";
         }
         for (auto& [id, rows] : r.traces) by_robot[id][controllerName(kind)] = std::move(rows);
@@ -203,9 +208,8 @@ void addUpCommand(CLI::App& app, Action& action) {
         if (o->robots > 1) std::cout << "robot " << id << ":\n";
         printResults(std::cout, traces, scenario.timing.duration_s);
         if (o->scenario.out_dir.empty()) continue;
-        const std::string dir = o->robots > 1
-                                    ? o->scenario.out_dir + "/robot_" + std::to_string(id)
-                                    : o->scenario.out_dir;
+        const std::string dir = o->robots > 1 ? o->scenario.out_dir + "/robot_" + std::to_string(id)
+                                              : o->scenario.out_dir;
         writeRunOutputs(dir, traces, scenario);
         std::cout << "wrote traces, metrics.json and fig4.png to " << dir << '\n';
       }

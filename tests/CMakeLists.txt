@@ -1,1 +1,4 @@
 
+if(NADC_WITH_DDS)
+  add_subdirectory(integration)
+endif()

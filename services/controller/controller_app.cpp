@@ -8,10 +8,12 @@
 
 namespace nadc::controller {
 
-ControllerApp::ControllerApp(const dds::ServiceOptions& options, ControllerKind kind)
+ControllerApp::ControllerApp(const dds::ServiceOptions& options, ControllerKind kind,
+                             int torque_observers)
     : scenario_(options.loadScenario()),
       options_(options),
       realtime_(scenario_.timing.mode == TimingMode::kRealtime),
+      torque_observers_(torque_observers),
       controller_(controllerConfig(scenario_, kind)) {
   state_listener_ = std::make_unique<dds::TakeListener<msg::RobotState>>(
       [this](const msg::RobotState& s, const dds::fdds::SampleInfo&) {
@@ -61,11 +63,13 @@ ControllerApp::Robot& ControllerApp::robot(std::uint32_t id) {
   controller_.initialise(*r.state, weightSeed(scenario_, id));
   spdlog::info("serving robot {}", id);
   // Lockstep: nothing may be lost, so the first answer to a new robot waits until the torque
-  // writer has matched one reader per robot and the diagnostics writer every recorder.
+  // writer has matched one reader per robot (plus the observers) and the diagnostics writer every
+  // recorder.
   if (!realtime_) {
     const auto keep = [this] { return !stopping_.load(); };
     const auto timeout = std::chrono::seconds(10);
-    if (!dds::waitForReaders(torque_writer_, static_cast<int>(robots_.size()), timeout, keep) ||
+    if (!dds::waitForReaders(torque_writer_, static_cast<int>(robots_.size()) + torque_observers_,
+                             timeout, keep) ||
         !dds::waitForReaders(diagnostics_writer_, options_.wait_readers, timeout, keep)) {
       spdlog::warn("robot {}: not every reader matched within 10 s", id);
     }

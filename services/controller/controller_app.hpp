@@ -19,7 +19,7 @@ namespace nadc::controller {
 
 class ControllerApp : public dds::Service {
  public:
-  ControllerApp(const dds::ServiceOptions& options, ControllerKind kind);
+  ControllerApp(const dds::ServiceOptions& options, ControllerKind kind, int torque_observers);
   ~ControllerApp() override;
   void run() override;
   void stop() override;
@@ -42,6 +42,7 @@ class ControllerApp : public dds::Service {
   Scenario scenario_;
   dds::ServiceOptions options_;
   bool realtime_;
+  int torque_observers_;
   DynamicController controller_;
   std::map<std::uint32_t, Robot> robots_;
   std::atomic<bool> stopping_{false};

@@ -9,9 +9,15 @@ int main(int argc, char** argv) {
   cli.add_option("--controller", kind, "adaptive or nonadaptive")
       ->check(CLI::IsMember({"adaptive", "nonadaptive"}))
       ->capture_default_str();
+  int torque_observers = 0;
+  cli.add_option("--torque-observers", torque_observers,
+                 "lockstep: WheelTorque readers besides the plants (recorders) to wait for")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
   return nadc::dds::serviceMain(argc, argv, cli, options, "controller", [&] {
     return std::make_unique<nadc::controller::ControllerApp>(
         options,
-        kind == "adaptive" ? nadc::ControllerKind::kAdaptive : nadc::ControllerKind::kNonAdaptive);
+        kind == "adaptive" ? nadc::ControllerKind::kAdaptive : nadc::ControllerKind::kNonAdaptive,
+        torque_observers);
   });
 }

@@ -1,0 +1,24 @@
+# Integration tests (label `dds`): the real executables over loopback DDS, each test inside a
+# private network namespace (tests/support/netns_run.sh), with a TIMEOUT, children under
+# `timeout`, a DDS domain id derived from its PID, and a positive control.
+# They share Fast DDS shared-memory files in /dev/shm, so they hold one resource lock.
+set(NADC_NETNS_RUN ${PROJECT_SOURCE_DIR}/tests/support/netns_run.sh)
+
+# nadc_dds_test(NAME SCRIPT TIMEOUT): runs `sh SCRIPT <build/bin>` in a private netns.
+function(nadc_dds_test name script timeout)
+  add_test(NAME ${name}
+           COMMAND ${NADC_NETNS_RUN} sh ${CMAKE_CURRENT_SOURCE_DIR}/${script}
+                   ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
+  set_tests_properties(${name} PROPERTIES LABELS dds TIMEOUT ${timeout}
+                       RESOURCE_LOCK nadc_dds_shm)
+endfunction()
+
+nadc_dds_test(dds_lockstep_equals_sim lockstep_equals_sim.sh 180)
+nadc_dds_test(dds_robots_three robots_three.sh 180)
+nadc_dds_test(dds_realtime_tracking realtime_tracking.sh 90)
+
+add_executable(nadc_dds_send dds_send.cpp)
+target_link_libraries(nadc_dds_send PRIVATE nadc_dds nadc_warnings)
+
+nadc_dds_test(dds_inject_changes_run inject_changes_run.sh 120)
+nadc_dds_test(dds_no_packet_leaves_loopback no_packet_leaves_loopback.sh 240)

@@ -1,0 +1,37 @@
+#!/bin/sh
+# GIVEN a realtime, deterministic run without scheduled disturbances
+# WHEN a payload Disturbance is sent at ~3 s and a waypoint PlanRequest at ~6 s
+# THEN up to the disturbance the trace equals the undisturbed in-process one, the plant
+#      changes after it (the torque needed changes), and the reference changes after the plan.
+. "$(dirname "$0")/common.sh"
+SET="--set disturbances.payload_enabled=false --set disturbances.fault_enabled=false"
+"$BIN/nadc" sim --deterministic --duration 10 --controller adaptive $SET --out "$WORK/sim" >/dev/null
+timeout 60 "$BIN/nadc" up --mode realtime --deterministic --duration 10 --controller adaptive \
+  $SET --domain "$DOMAIN" --quiet --out "$WORK/up" > "$WORK/up.txt" 2>&1 &
+UP=$!
+sleep 4
+timeout 20 "$BIN/nadc_dds_send" --domain "$DOMAIN" --hold 1 payload || fail "send payload"
+sleep 3
+timeout 20 "$BIN/nadc_dds_send" --domain "$DOMAIN" --hold 1 waypoints || fail "send plan"
+wait $UP || { cat "$WORK/up.txt"; tail -n 20 "$WORK"/up/logs/*.log; fail "nadc up failed"; }
+grep -q "disturbance 1 (payload) queued" "$WORK/up/logs/nadc-plant-1.log" || fail "plant did not take the disturbance"
+grep -q "plan 1 accepted" "$WORK/up/logs/nadc-planner-1.log" || fail "planner did not take the plan"
+python3 - "$WORK/sim/trace_adaptive.csv" "$WORK/up/trace_adaptive.csv" <<'PY' || fail "the changes did not show"
+import csv, sys
+sim = list(csv.DictReader(open(sys.argv[1])))
+up = list(csv.DictReader(open(sys.argv[2])))
+assert len(up) == len(sim) == 201, (len(sim), len(up))
+def first_diff(col, tol):
+    for a, b in zip(sim, up):
+        if abs(float(a[col]) - float(b[col])) > tol:
+            return float(a["t"])
+    return None
+t_plant = first_diff("tau_r", 1e-6)
+t_ref = first_diff("x_r", 1e-9)
+print(f"torque first departs from the undisturbed run at t = {t_plant} s, reference at {t_ref} s")
+# Positive control: before the first message arrived the run equals nadc sim (deterministic,
+# so the realtime loop on time computes the same numbers).
+assert t_plant is not None and 1.0 < t_plant < 9.0, t_plant
+assert t_ref is not None and t_plant < t_ref < 9.9, t_ref
+PY
+ok "disturbance changed the plant, plan request changed the reference"

@@ -1,0 +1,34 @@
+#!/bin/sh
+# GIVEN a namespace with a veth pair up, an address and a default route on it
+# WHEN nadc up runs (lockstep and realtime) with the default profile
+# THEN a capture on the veth sees no UDP from nadc, while it does see a test datagram sent
+#      through the same route (positive control: the capture works).
+NADC_ALLOW_EXTRA_LINKS=1
+. "$(dirname "$0")/common.sh"
+ip link add nadc_v0 type veth peer name nadc_v1
+ip addr add 10.251.0.1/24 dev nadc_v0
+ip link set nadc_v0 up
+ip link set nadc_v1 up
+ip link set nadc_v0 multicast on
+ip route add default via 10.251.0.2 dev nadc_v0
+# neighbour entry so datagrams to the gateway leave without ARP failure
+ip neigh add 10.251.0.2 lladdr 02:00:00:00:00:02 dev nadc_v0 nud permanent
+timeout 60 tcpdump -i nadc_v0 -n -U -w "$WORK/cap.pcap" udp 2> "$WORK/tcpdump.err" &
+TCPDUMP=$!
+sleep 1
+python3 -c "import socket; s=socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.sendto(b'positive-control', ('10.251.0.99', 7400))"
+timeout 120 "$BIN/nadc" up --deterministic --duration 20 --controller adaptive \
+  --domain "$DOMAIN" --quiet > "$WORK/up1.txt" || fail "nadc up (lockstep) failed"
+timeout 60 "$BIN/nadc" up --mode realtime --duration 3 --controller adaptive \
+  --domain "$DOMAIN" --quiet > "$WORK/up2.txt" || fail "nadc up (realtime) failed"
+python3 -c "import socket; s=socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.sendto(b'positive-control', ('10.251.0.99', 7400))"
+sleep 1
+kill -INT $TCPDUMP; wait $TCPDUMP || true
+tcpdump -n -r "$WORK/cap.pcap" 2>/dev/null > "$WORK/cap.txt" || true
+cat "$WORK/cap.txt"
+total=$(wc -l < "$WORK/cap.txt")
+control=$(grep -c "10.251.0.99.7400" "$WORK/cap.txt" || true)
+[ "$control" -eq 2 ] || fail "positive control: expected the 2 test datagrams, captured $control"
+[ "$total" -eq "$control" ] || fail "$((total - control)) UDP packet(s) left loopback"
+grep -q "x real time" "$WORK/up1.txt" || fail "positive control: the lockstep run did not run"
+ok "no UDP on the veth during both runs; the 2 control datagrams were captured"

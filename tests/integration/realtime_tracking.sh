@@ -1,0 +1,24 @@
+#!/bin/sh
+# GIVEN the paper scenario in realtime mode, T = 50 ms, for 10 s
+# WHEN nadc up --mode realtime runs on an idle machine
+# THEN the robot keeps tracking (error bounded) and no interval ran on a stale command.
+. "$(dirname "$0")/common.sh"
+timeout 60 "$BIN/nadc" up --mode realtime --duration 10 --controller adaptive --seed 3 \
+  --domain "$DOMAIN" --quiet --out "$WORK/up" > "$WORK/up.txt" || {
+  cat "$WORK/up.txt"; tail -n 20 "$WORK"/up/logs/*.log; fail "nadc up failed"; }
+cat "$WORK/up.txt"
+grep -q "stale intervals" "$WORK/up.txt" && fail "missed deadlines: $(grep stale "$WORK/up.txt")"
+grep -q "x real time" "$WORK/up.txt" || fail "no run summary"
+python3 - "$WORK/up/trace_adaptive.csv" <<'PY' || fail "tracking not bounded"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert len(rows) == 201, f"{len(rows)} rows, expected 201"
+t = [float(r["t"]) for r in rows]
+assert abs(t[-1] - 10.0) < 1e-9
+late = [float(r["err_norm"]) for r in rows if float(r["t"]) >= 5.0]
+start = float(rows[0]["err_norm"])
+print(f"ok: error at t=0 {start:.3f}, max over [5,10] s {max(late):.4f}")
+assert start > 0.2, "positive control: the robot starts off the reference"
+assert max(late) < 0.1, "error over [5, 10] s should stay small"
+PY
+ok "realtime tracking bounded, no stale commands"
