@@ -1,10 +1,12 @@
 add_library(nadc_core
   src/disturbance.cpp
   src/dynamic_controller.cpp
+  src/health_rules.cpp
   src/failsafe.cpp
   src/kalman_tuner.cpp
   src/kinematic_controller.cpp
   src/metrics.cpp
+  src/period_stats.cpp
   src/plant.cpp
   src/rbf_network.cpp
   src/robot_model.cpp

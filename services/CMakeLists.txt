@@ -17,5 +17,4 @@ target_link_libraries(nadc-controller PRIVATE nadc_dds nadc_warnings)
 add_executable(nadc-planner planner/main.cpp planner/planner_app.cpp)
 target_link_libraries(nadc-planner PRIVATE nadc_dds nadc_warnings)
 
-add_executable(nadc-monitor health_monitor/main.cpp health_monitor/monitor_app.cpp)
-target_link_libraries(nadc-monitor PRIVATE nadc_dds nadc_warnings)
+add_subdirectory(health_monitor)  # nadc-monitor and its libraries

@@ -2,3 +2,4 @@
 if(NADC_WITH_DDS)
   add_subdirectory(integration)
 endif()
+add_subdirectory(unit/health)

@@ -110,7 +110,9 @@ std::vector<std::string> Scenario::validate() const {
   v.positive("timing.deadline_s", timing.deadline_s);
   v.finite("fleet.spacing_x_m", fleet.spacing_x_m);
   v.finite("fleet.spacing_y_m", fleet.spacing_y_m);
-  return v.take();
+  std::vector<std::string> messages = v.take();
+  for (std::string& m : health.validate()) messages.push_back(std::move(m));  // health.*
+  return messages;
 }
 
 long Scenario::steps() const {

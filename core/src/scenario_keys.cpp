@@ -252,6 +252,37 @@ std::vector<KeyEntry> makeTable() {
                      NADC_FIELD(fleet.spacing_x_m)));
   t.push_back(number("fleet.spacing_y_m", "robot i's curve shifted by (i-1)*spacing in y [m]",
                      NADC_FIELD(fleet.spacing_y_m)));
+  // nadc-monitor health rules (HealthConfig, core/include/nadc/health_rules.hpp).
+  t.push_back(number("health.nis_bound", "NIS above this is an exceedance (chi2(2) 99 % = 9.21)",
+                     NADC_FIELD(health.nis_bound)));
+  t.push_back(number("health.nis_rate_window_s", "time constant of the NIS exceedance rate [s]",
+                     NADC_FIELD(health.nis_rate_window_s)));
+  t.push_back(number("health.nis_rate_degraded", "exceedance rate that degrades (consistent: 0.01)",
+                     NADC_FIELD(health.nis_rate_degraded)));
+  t.push_back(number("health.nis_rate_clear", "exceedance rate below which nis_rate_high clears",
+                     NADC_FIELD(health.nis_rate_clear)));
+  t.push_back(number("health.innovation_window_s", "time constant of the filtered innovation norm [s]",
+                     NADC_FIELD(health.innovation_window_s)));
+  t.push_back(number("health.innovation_degraded_Nm", "filtered innovation norm that degrades [N m]",
+                     NADC_FIELD(health.innovation_degraded_Nm)));
+  t.push_back(number("health.innovation_clear_Nm", "filtered innovation norm that clears [N m]",
+                     NADC_FIELD(health.innovation_clear_Nm)));
+  t.push_back(number("health.tracking_error_degraded_m", "tracking error norm that degrades",
+                     NADC_FIELD(health.tracking_error_degraded_m)));
+  t.push_back(number("health.tracking_error_fault_m", "tracking error norm that is a fault",
+                     NADC_FIELD(health.tracking_error_fault_m)));
+  t.push_back(number("health.saturation_window_s", "time constant of the saturation ratio [s]",
+                     NADC_FIELD(health.saturation_window_s)));
+  t.push_back(number("health.saturation_degraded", "filtered saturated fraction that degrades",
+                     NADC_FIELD(health.saturation_degraded)));
+  t.push_back(number("health.clear_ratio", "tracking error, saturation clear below ratio x threshold",
+                     NADC_FIELD(health.clear_ratio)));
+  t.push_back(number("health.clear_hold_s", "a value must stay below its clear level this long [s]",
+                     NADC_FIELD(health.clear_hold_s)));
+  t.push_back(number("health.event_hold_s", "a counter reason stays up this long [s]",
+                     NADC_FIELD(health.event_hold_s)));
+  t.push_back(number("health.silence_fault_s", "realtime: a service silent this long is a fault [s]",
+                     NADC_FIELD(health.silence_fault_s)));
   t.push_back(integer("seed", "random seed (noise, initial weights)", NADC_FIELD(seed), 0,
                       std::numeric_limits<std::uint64_t>::max()));
   t.push_back(boolean("deterministic", "no noise, zero network weights, G_0 = I",

@@ -2,106 +2,296 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <cmath>
+
+#include "http_endpoint.hpp"
 #include "nadc/dds/conversions.hpp"
 
 namespace nadc::monitor {
 
 namespace {
-constexpr double kNisDegraded = 50.0;  ///< NIS far above its mean of 2 (χ², 2 dof)
-constexpr auto kStateSilence = std::chrono::seconds(2);
-}  // namespace
 
-MonitorApp::MonitorApp(const dds::ServiceOptions& options) : scenario_(options.loadScenario()) {
-  state_listener_ = std::make_unique<dds::TakeListener<msg::RobotState>>(
-      [this](const msg::RobotState& s, const dds::fdds::SampleInfo&) {
-        if (!dds::isValid(s)) return;
-        std::lock_guard lock(mutex_);
-        Seen& seen = robots_[s.robot_id()];
-        seen.state = s;
-        seen.state_received = std::chrono::steady_clock::now();
-        ++seen.samples;
-      });
-  diag_listener_ = std::make_unique<dds::TakeListener<msg::EstimatorDiagnostics>>(
-      [this](const msg::EstimatorDiagnostics& d, const dds::fdds::SampleInfo&) {
-        if (!dds::isValid(d)) return;
-        std::lock_guard lock(mutex_);
-        robots_[d.robot_id()].diagnostics = d;
-      });
-  const bool realtime = scenario_.timing.mode == TimingMode::kRealtime;
-  const dds::QosProfiles qos = dds::qosProfiles(realtime);
-  participant_ = std::make_unique<dds::Participant>(dds::resolveProfileFile(options.profile),
-                                                    options.domain, "monitor");
-  auto* state_topic = dds::topicOf<msg::RobotState>(*participant_, dds::topic::kRobotState);
-  auto* diag_topic =
-      dds::topicOf<msg::EstimatorDiagnostics>(*participant_, dds::topic::kDiagnostics);
-  auto* health_topic = dds::topicOf<msg::HealthStatus>(*participant_, dds::topic::kHealth);
-  health_writer_ = participant_->writer(health_topic, "realtime_writer");
-  participant_->reader(state_topic, qos.control_reader, state_listener_.get());
-  participant_->reader(diag_topic, qos.stream_reader, diag_listener_.get());
-  spdlog::info("monitor ready (domain {})", options.domain);
+msg::HealthLevel toMsg(HealthLevel level) {
+  switch (level) {
+    case HealthLevel::kOk:
+      return msg::HEALTH_OK;
+    case HealthLevel::kDegraded:
+      return msg::HEALTH_DEGRADED;
+    case HealthLevel::kFault:
+      return msg::HEALTH_FAULT;
+  }
+  return msg::HEALTH_FAULT;
 }
 
-MonitorApp::~MonitorApp() { participant_.reset(); }
+std::uint64_t deadlineOf(const WriterStatus& s, std::uint32_t id) {
+  const auto it = s.deadline_missed.find(id);
+  return it == s.deadline_missed.end() ? 0 : it->second;
+}
+
+ServiceObservation observe(const WriterStatus& s, std::uint32_t id, double last_sample_s,
+                           double now_s, bool realtime) {
+  ServiceObservation o;
+  o.matched_writers = s.matched;
+  o.alive_writers = s.alive;
+  o.ever_matched = s.ever_matched;
+  o.deadline_missed = deadlineOf(s, id);
+  o.liveliness_lost = s.liveliness_lost;
+  o.since_last_sample_s = last_sample_s < 0 ? 0.0 : now_s - last_sample_s;
+  o.realtime = realtime;
+  return o;
+}
+
+/// The robot's own reasons followed by its services' (code prefixed with the service).
+HealthReport combined(const RobotSnapshot& r) {
+  HealthReport all = r.report;
+  for (const ServiceSnapshot& svc : r.services) {
+    for (HealthReason reason : svc.report.reasons) {
+      reason.code = svc.name + "." + reason.code;
+      all.reasons.push_back(reason);
+    }
+    all.level = worse(all.level, svc.report.level);
+  }
+  return all;
+}
+
+std::string changeKey(const HealthReport& r) {
+  std::string key = healthLevelName(r.level);
+  for (const HealthReason& reason : r.reasons) key += " " + reason.code;
+  return key;
+}
+
+std::string reasonList(const HealthReport& r) {
+  std::string text;
+  for (const HealthReason& reason : r.reasons)
+    text += (text.empty() ? "" : "; ") + describe(reason);
+  return text.empty() ? "no reason" : text;
+}
+
+}  // namespace
+
+MonitorApp::MonitorApp(const MonitorOptions& options)
+    : options_(options),
+      scenario_(options.service.loadScenario()),
+      start_(std::chrono::steady_clock::now()) {
+  realtime_ = scenario_.timing.mode == TimingMode::kRealtime;
+  const auto box = [this](auto sample) {
+    if (!dds::isValid(sample)) {
+      refused_.fetch_add(1, std::memory_order_relaxed);
+      return;
+    }
+    inbox_.push(Arrival{sample, nowS()});
+  };
+  state_listener_ = std::make_unique<WatchListener<msg::RobotState>>(box);
+  reference_listener_ = std::make_unique<WatchListener<msg::Reference>>(box);
+  torque_listener_ = std::make_unique<WatchListener<msg::WheelTorque>>(box);
+  diag_listener_ = std::make_unique<WatchListener<msg::EstimatorDiagnostics>>(box);
+
+  if (options.http != "off") {
+    std::string host;
+    int port = 0;
+    parseHostPort(options.http, host, port);
+    http_ = std::make_unique<HttpEndpoint>(host, port, [this] { return snapshot(); });
+    spdlog::info("HTTP on {}:{} (/healthz, /metrics)", host, http_->port());
+  }
+
+  const dds::QosProfiles qos = dds::qosProfiles(realtime_);
+  participant_ = std::make_unique<dds::Participant>(
+      dds::resolveProfileFile(options.service.profile), options.service.domain, "monitor");
+  auto& p = *participant_;
+  auto* health_topic = dds::topicOf<msg::HealthStatus>(p, dds::topic::kHealth);
+  // Durable (TRANSIENT_LOCAL, keep last per robot and service): a late `nadc health` or
+  // dashboard gets the current state at once.
+  health_writer_ = p.writer(health_topic, qos.command_writer);
+  p.reader(dds::topicOf<msg::RobotState>(p, dds::topic::kRobotState), qos.control_reader,
+           state_listener_.get());
+  p.reader(dds::topicOf<msg::Reference>(p, dds::topic::kReference), qos.stream_reader,
+           reference_listener_.get());
+  p.reader(dds::topicOf<msg::WheelTorque>(p, dds::topic::kWheelTorque), qos.control_reader,
+           torque_listener_.get());
+  p.reader(dds::topicOf<msg::EstimatorDiagnostics>(p, dds::topic::kDiagnostics), qos.stream_reader,
+           diag_listener_.get());
+  spdlog::info("monitor ready (domain {}, {} mode, NIS bound {}, rate window {} s)",
+               options.service.domain, realtime_ ? "realtime" : "lockstep",
+               scenario_.health.nis_bound, scenario_.health.nis_rate_window_s);
+}
+
+MonitorApp::~MonitorApp() {
+  http_.reset();
+  participant_.reset();
+}
 
 void MonitorApp::stop() {
   stopping_.store(true);
-  wake_.notify_all();
+  inbox_.interrupt();
 }
 
-msg::HealthStatus MonitorApp::assess(std::uint32_t id, const Seen& seen) const {
+double MonitorApp::nowS() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+void MonitorApp::handle(const Arrival& a) {
+  const auto robot = [this](std::uint32_t id) -> Robot& {
+    auto it = robots_.find(id);
+    if (it == robots_.end()) it = robots_.emplace(id, Robot(scenario_.health)).first;
+    return it->second;
+  };
+  const double T = scenario_.timing.T_s;
+  if (const auto* s = std::get_if<msg::RobotState>(&a.sample)) {
+    Robot& r = robot(s->robot_id());
+    r.rules.addPlantSample({s->t_s(), s->stale_intervals()});
+    r.arrivals.add(a.received_s);
+    r.last_state_s = a.received_s;
+    r.stale_intervals = s->stale_intervals();
+    ++r.state_samples;
+    r.t_s = std::max(r.t_s, s->t_s());
+  } else if (const auto* ref = std::get_if<msg::Reference>(&a.sample)) {
+    robot(ref->robot_id()).last_reference_s = a.received_s;
+  } else if (const auto* w = std::get_if<msg::WheelTorque>(&a.sample)) {
+    robot(w->robot_id()).last_control_s = a.received_s;
+  } else if (const auto* d = std::get_if<msg::EstimatorDiagnostics>(&a.sample)) {
+    Robot& r = robot(d->robot_id());
+    EstimatorSample e;
+    e.k = static_cast<long>(d->k());
+    e.t_s = static_cast<double>(d->k()) * T;
+    e.innovation_norm_Nm = std::hypot(d->innovation_Nm()[0], d->innovation_Nm()[1]);
+    e.nis = d->nis();
+    e.p_trace = d->p_trace();
+    e.p_diag_mean = d->p_diag_mean();
+    const auto& te = d->tracking_error();
+    e.tracking_error_norm = std::sqrt(te[0] * te[0] + te[1] * te[1] + te[2] * te[2]);
+    e.saturated = d->saturated();
+    e.rejected_inputs = d->rejected_inputs();
+    e.missing_reference = d->missing_reference();
+    e.kalman_result = d->kalman_result();
+    r.rules.addEstimatorSample(e);
+    r.last_control_s = a.received_s;
+    r.k = std::max(r.k, e.k);
+    r.t_s = std::max(r.t_s, e.t_s);
+  }
+}
+
+RobotSnapshot MonitorApp::snapshotOf(std::uint32_t id, const Robot& r) const {
+  RobotSnapshot s;
+  s.robot_id = id;
+  s.report = r.rules.report(r.t_s);
+  s.figures = r.rules.figures();
+  s.state_samples = r.state_samples;
+  s.stale_intervals = r.stale_intervals;
+  s.sample_rate_hz = r.arrivals.rateHz();
+  s.period_jitter_s = r.arrivals.jitterS();
+  s.t_s = r.t_s;
+  const double now = nowS();
+  const auto service = [&](const char* name, const ServiceHealth& h) {
+    ServiceSnapshot svc;
+    svc.name = name;
+    svc.report = h.report(now);
+    svc.observation = h.observation();
+    svc.deadline_missed = h.observation().deadline_missed;
+    return svc;
+  };
+  s.services = {service("plant", r.plant), service("controller", r.controller),
+                service("planner", r.planner)};
+  s.level = combined(s).level;
+  return s;
+}
+
+MonitorSnapshot MonitorApp::snapshot() const {
+  MonitorSnapshot s;
+  {
+    std::lock_guard lock(mutex_);
+    for (const auto& [id, r] : robots_) s.robots.push_back(snapshotOf(id, r));
+  }
+  s.dropped_samples = refused_.load() + dds::malformedSampleCount().load();
+  s.uptime_s = nowS();
+  return s;
+}
+
+void MonitorApp::publish(std::uint32_t id, const Robot& r, const std::string& service,
+                         const HealthReport& report) {
   msg::HealthStatus h;
   h.robot_id(id);
-  h.service("system");
-  h.level(msg::HEALTH_OK);
-  h.samples_seen(seen.samples);
-  h.deadline_missed(state_listener_->deadlineMissed());
-  h.liveliness_lost(state_listener_->livelinessLost());
+  h.service(service);
+  h.k(r.k);
+  h.level(toMsg(report.level));
   std::vector<msg::HealthReason> reasons;
-  const auto reason = [&](const char* code, const std::string& detail, msg::HealthLevel level) {
-    msg::HealthReason r;
-    r.code(code);
-    r.detail(detail.substr(0, 255));
-    reasons.push_back(r);
-    if (level > h.level()) h.level(level);
-  };
-  if (seen.state) {
-    h.k(seen.state->k());
-    h.stale_intervals(seen.state->stale_intervals());
-    if (seen.state->stale_intervals() > 0) {
-      reason("stale_commands",
-             std::to_string(seen.state->stale_intervals()) + " intervals without a fresh command",
-             msg::HEALTH_DEGRADED);
-    }
-    if (std::chrono::steady_clock::now() - seen.state_received > kStateSilence &&
-        seen.state->realtime()) {
-      reason("state_silent", "no RobotState for 2 s", msg::HEALTH_FAULT);
-    }
+  for (const HealthReason& reason : report.reasons) {
+    if (reasons.size() == 16) break;  // the IDL bound
+    msg::HealthReason m;
+    m.code(reason.code.substr(0, 64));
+    m.detail(describe(reason).substr(0, 256));
+    reasons.push_back(std::move(m));
   }
-  if (seen.diagnostics) {
-    h.dropped_samples(seen.diagnostics->dropped_samples());
-    if (seen.diagnostics->nis() > kNisDegraded) {
-      reason("nis_high", "NIS " + std::to_string(seen.diagnostics->nis()), msg::HEALTH_DEGRADED);
-    }
-  }
-  if (h.deadline_missed() > 0) {
-    reason("deadline_missed", std::to_string(h.deadline_missed()), msg::HEALTH_DEGRADED);
-  }
-  if (h.liveliness_lost() > 0) {
-    reason("liveliness_lost", std::to_string(h.liveliness_lost()), msg::HEALTH_DEGRADED);
-  }
-  if (reasons.size() > 16) reasons.resize(16);
   h.reasons(std::move(reasons));
-  return h;
+  h.samples_seen(service == "controller" ? r.rules.figures().samples : r.state_samples);
+  const ServiceHealth& svc = service == "plant"        ? r.plant
+                             : service == "controller" ? r.controller
+                                                       : r.planner;
+  h.deadline_missed(service == "system" ? r.plant.observation().deadline_missed +
+                                              r.controller.observation().deadline_missed +
+                                              r.planner.observation().deadline_missed
+                                        : svc.observation().deadline_missed);
+  h.liveliness_lost(service == "system" ? r.plant.observation().liveliness_lost +
+                                              r.controller.observation().liveliness_lost +
+                                              r.planner.observation().liveliness_lost
+                                        : svc.observation().liveliness_lost);
+  h.stale_intervals(r.stale_intervals);
+  h.dropped_samples(refused_.load() + dds::malformedSampleCount().load());
+  health_writer_->write(&h);
+}
+
+void MonitorApp::evaluate(double now_s, bool publish_all) {
+  std::lock_guard lock(mutex_);
+  const WriterStatus plant = state_listener_->status();
+  const WriterStatus planner = reference_listener_->status();
+  const WriterStatus controller = torque_listener_->status();
+  for (auto& [id, r] : robots_) {
+    r.plant.update(observe(plant, id, r.last_state_s, now_s, realtime_), now_s);
+    r.planner.update(observe(planner, id, r.last_reference_s, now_s, realtime_), now_s);
+    r.controller.update(observe(controller, id, r.last_control_s, now_s, realtime_), now_s);
+    const RobotSnapshot snap = snapshotOf(id, r);
+    const HealthReport all = combined(snap);
+    const std::string key = changeKey(all);
+    const bool changed = key != r.published_key;
+    if (changed) {
+      const char* from = r.announced ? healthLevelName(r.published_level) : "(new)";
+      if (all.level > r.published_level || (!r.announced && all.level != HealthLevel::kOk)) {
+        spdlog::warn("robot {}: {} -> {} at t = {:.2f} s: {}", id, from, healthLevelName(all.level),
+                     r.t_s, reasonList(all));
+      } else {
+        spdlog::info("robot {}: {} -> {} at t = {:.2f} s: {}", id, from, healthLevelName(all.level),
+                     r.t_s, reasonList(all));
+      }
+      r.published_key = key;
+      r.published_level = all.level;
+      r.announced = true;
+    }
+    if (changed || publish_all) {
+      publish(id, r, "system", all);
+      for (const ServiceSnapshot& svc : snap.services) publish(id, r, svc.name, svc.report);
+    }
+  }
 }
 
 void MonitorApp::run() {
-  std::unique_lock lock(mutex_);
+  std::vector<Arrival> batch;
+  double next_publish_s = 0;
   while (!stopping_.load()) {
-    wake_.wait_for(lock, std::chrono::seconds(1), [this] { return stopping_.load(); });
-    for (const auto& [id, seen] : robots_) {
-      msg::HealthStatus h = assess(id, seen);
-      health_writer_->write(&h);
+    inbox_.drain(batch, std::chrono::steady_clock::now() + std::chrono::milliseconds(100));
+    {
+      std::lock_guard lock(mutex_);
+      for (const Arrival& a : batch) handle(a);
     }
+    const double now = nowS();
+    const bool periodic = now >= next_publish_s;
+    if (periodic) next_publish_s = now + options_.publish_period_s;
+    evaluate(now, periodic);
+  }
+  std::lock_guard lock(mutex_);
+  for (const auto& [id, r] : robots_) {
+    spdlog::info("robot {}: {} RobotState, {} diagnostics, final state {}, NIS mean {:.3g}", id,
+                 r.state_samples, r.rules.figures().samples, healthLevelName(r.published_level),
+                 r.rules.figures().nis_mean);
   }
 }
 

@@ -1,48 +1,91 @@
 #pragma once
-// A minimal health monitor: subscribes to RobotState and EstimatorDiagnostics, keeps the
-// newest of each per robot, and once a second publishes one HealthStatus per robot
-// (service "system"): FAULT when a robot's state stopped arriving, DEGRADED on stale
-// intervals, deadline misses, lost liveliness or a high NIS, OK otherwise.
+// nadc-monitor: subscribes to RobotState, Reference, WheelTorque and EstimatorDiagnostics of
+// every robot, runs the health rules of core (nadc/health_rules.hpp) per robot and per service,
+// publishes HealthStatus (durable, on every change and once per period), logs each change
+// once, and serves /healthz and /metrics over HTTP.
 #include <atomic>
-#include <condition_variable>
+#include <chrono>
 #include <map>
 #include <memory>
 #include <mutex>
-#include <optional>
+#include <string>
+#include <variant>
 
+#include "monitor_view.hpp"
+#include "nadc/dds/mailbox.hpp"
 #include "nadc/dds/participant.hpp"
 #include "nadc/dds/service.hpp"
 #include "nadc/dds/types.hpp"
+#include "nadc/health_rules.hpp"
+#include "nadc/period_stats.hpp"
 #include "nadc/scenario.hpp"
+#include "watch_listener.hpp"
 
 namespace nadc::monitor {
 
+class HttpEndpoint;
+
+struct MonitorOptions {
+  dds::ServiceOptions service;
+  std::string http{"127.0.0.1:9464"};  ///< HOST:PORT, or "off"
+  double publish_period_s{1.0};
+};
+
 class MonitorApp : public dds::Service {
  public:
-  explicit MonitorApp(const dds::ServiceOptions& options);
+  explicit MonitorApp(const MonitorOptions& options);
   ~MonitorApp() override;
   void run() override;
   void stop() override;
 
+  MonitorSnapshot snapshot() const;
+
  private:
-  struct Seen {
-    std::optional<msg::RobotState> state;
-    std::optional<msg::EstimatorDiagnostics> diagnostics;
-    std::chrono::steady_clock::time_point state_received{};
-    std::uint64_t samples{0};
+  struct Arrival {
+    std::variant<msg::RobotState, msg::Reference, msg::WheelTorque, msg::EstimatorDiagnostics>
+        sample;
+    double received_s;  ///< monitor clock
   };
-  msg::HealthStatus assess(std::uint32_t id, const Seen& seen) const;
+  struct Robot {
+    explicit Robot(const HealthConfig& c) : rules(c), plant(c), controller(c), planner(c) {}
+    RobotHealth rules;
+    ServiceHealth plant, controller, planner;
+    PeriodFilter arrivals;
+    double last_state_s{-1}, last_reference_s{-1}, last_control_s{-1};  ///< monitor clock
+    double t_s{0};
+    long k{-1};
+    std::uint64_t state_samples{0};
+    std::uint64_t stale_intervals{0};
+    HealthLevel published_level{HealthLevel::kOk};
+    std::string published_key;  ///< level and reason codes last logged
+    bool announced{false};
+  };
 
+  double nowS() const;
+  void handle(const Arrival& a);
+  void evaluate(double now_s, bool publish_all);
+  void publish(std::uint32_t id, const Robot& r, const std::string& service,
+               const HealthReport& report);
+  RobotSnapshot snapshotOf(std::uint32_t id, const Robot& r) const;
+
+  MonitorOptions options_;
   Scenario scenario_;
+  bool realtime_{false};
+  std::chrono::steady_clock::time_point start_;
   std::atomic<bool> stopping_{false};
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  std::map<std::uint32_t, Seen> robots_;
+  dds::Mailbox<Arrival> inbox_{1 << 16};
+  std::atomic<std::uint64_t> refused_{0};
 
-  std::unique_ptr<dds::TakeListener<msg::RobotState>> state_listener_;
-  std::unique_ptr<dds::TakeListener<msg::EstimatorDiagnostics>> diag_listener_;
+  mutable std::mutex mutex_;  ///< guards robots_ (the loop writes, HTTP reads)
+  std::map<std::uint32_t, Robot> robots_;
+
+  std::unique_ptr<WatchListener<msg::RobotState>> state_listener_;
+  std::unique_ptr<WatchListener<msg::Reference>> reference_listener_;
+  std::unique_ptr<WatchListener<msg::WheelTorque>> torque_listener_;
+  std::unique_ptr<WatchListener<msg::EstimatorDiagnostics>> diag_listener_;
   std::unique_ptr<dds::Participant> participant_;
   dds::fdds::DataWriter* health_writer_{nullptr};
+  std::unique_ptr<HttpEndpoint> http_;
 };
 
 }  // namespace nadc::monitor

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "nadc/dynamic_controller.hpp"
+#include "nadc/health_rules.hpp"
 #include "nadc/robot_simulator.hpp"
 #include "nadc/trajectory.hpp"
 
@@ -49,6 +50,7 @@ struct Scenario {
   FleetConfig fleet{};
   std::uint64_t seed{1};
   bool deterministic{false};  ///< MODEL.md "Deterministic mode"
+  HealthConfig health{};      ///< nadc-monitor rules (keys health.*)
 
   /// Every violated range, one message each naming the key and the value; empty if valid.
   std::vector<std::string> validate() const;

@@ -1,0 +1,57 @@
+#include "http_endpoint.hpp"
+
+#include <httplib.h>
+
+#include <charconv>
+#include <stdexcept>
+
+namespace nadc::monitor {
+
+void parseHostPort(const std::string& text, std::string& host, int& port) {
+  const auto colon = text.rfind(':');
+  if (colon == std::string::npos || colon == 0 || colon + 1 == text.size()) {
+    throw std::invalid_argument("--http: '" + text + "' is not HOST:PORT (e.g. 127.0.0.1:9464)");
+  }
+  host = text.substr(0, colon);
+  const std::string p = text.substr(colon + 1);
+  int value = -1;
+  const auto [ptr, ec] = std::from_chars(p.data(), p.data() + p.size(), value);
+  if (ec != std::errc() || ptr != p.data() + p.size() || value < 0 || value > 65535) {
+    throw std::invalid_argument("--http: port '" + p + "' is not a number in [0, 65535]");
+  }
+  port = value;
+}
+
+HttpEndpoint::HttpEndpoint(const std::string& host, int port,
+                           std::function<MonitorSnapshot()> snapshot)
+    : server_(std::make_unique<httplib::Server>()) {
+  server_->Get("/healthz", [snapshot](const httplib::Request&, httplib::Response& res) {
+    const MonitorSnapshot s = snapshot();
+    res.status = allOk(s) ? 200 : 503;
+    res.set_content(healthJson(s), "application/json");
+  });
+  server_->Get("/metrics", [snapshot](const httplib::Request&, httplib::Response& res) {
+    res.set_content(prometheusText(snapshot()), "text/plain; version=0.0.4; charset=utf-8");
+  });
+  server_->Get("/", [](const httplib::Request&, httplib::Response& res) {
+    res.set_content("nadc-monitor: GET /healthz, GET /metrics\n", "text/plain");
+  });
+  if (port == 0) {
+    port_ = server_->bind_to_any_port(host);
+    if (port_ <= 0) throw std::runtime_error("cannot bind HTTP to " + host + " (any port)");
+  } else {
+    if (!server_->bind_to_port(host, port)) {
+      throw std::runtime_error("cannot bind HTTP to " + host + ":" + std::to_string(port) +
+                               " (in use, or not an address of this host?)");
+    }
+    port_ = port;
+  }
+  thread_ = std::thread([this] { server_->listen_after_bind(); });
+}
+
+HttpEndpoint::~HttpEndpoint() {
+  server_->stop();
+  if (thread_.joinable()) thread_.join();
+}
+
+}  // namespace nadc::monitor

@@ -1,0 +1,55 @@
+#pragma once
+// What nadc-monitor shows: a plain snapshot of every robot's and service's health, and its two
+// renderings, the Prometheus text exposition (/metrics) and the JSON of /healthz. No DDS and
+// no HTTP here, so both are unit-tested.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "nadc/health_rules.hpp"
+
+namespace nadc::monitor {
+
+struct ServiceSnapshot {
+  std::string name;  ///< "plant", "controller", "planner"
+  HealthReport report;
+  ServiceObservation observation;
+  std::uint64_t deadline_missed{0};  ///< of this robot's instance
+};
+
+struct RobotSnapshot {
+  std::uint32_t robot_id{0};
+  HealthLevel level{HealthLevel::kOk};  ///< worst of the robot's rules and its services
+  HealthReport report;                  ///< the robot's own rules
+  RobotFigures figures;
+  std::vector<ServiceSnapshot> services;
+  std::uint64_t state_samples{0};
+  std::uint64_t stale_intervals{0};
+  double sample_rate_hz{0};   ///< RobotState arrivals (wall clock)
+  double period_jitter_s{0};  ///< filtered std dev of their period
+  double t_s{0};              ///< newest sample time
+};
+
+struct MonitorSnapshot {
+  std::vector<RobotSnapshot> robots;
+  std::uint64_t dropped_samples{0};  ///< malformed or invalid samples refused
+  double uptime_s{0};
+};
+
+/// "OK", "DEGRADED", "FAULT" → 0, 1, 2 (the value of nadc_health_state).
+inline int levelValue(HealthLevel level) { return static_cast<int>(level); }
+
+/// A human sentence for a reason, e.g. "nis_rate_high: 0.41 > 0.25".
+std::string describe(const HealthReason& reason);
+
+/// Prometheus text exposition format 0.0.4: every family with HELP and TYPE, per-robot series
+/// labelled robot="N", per-service series labelled robot="N",service="S".
+std::string prometheusText(const MonitorSnapshot& snapshot);
+
+/// True when there is at least one robot and every robot is OK (/healthz 200).
+bool allOk(const MonitorSnapshot& snapshot);
+
+/// The /healthz body: {"status": …, "robots": [{"robot", "state", "k", "reasons", …}]}.
+std::string healthJson(const MonitorSnapshot& snapshot);
+
+}  // namespace nadc::monitor

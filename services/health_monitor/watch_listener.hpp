@@ -1,0 +1,80 @@
+#pragma once
+// A reader listener for the monitor: hands every valid sample to a callback (which only boxes
+// it) and keeps what DDS says about the topic's writers: matched and alive writers, liveliness
+// losses, and DEADLINE misses per robot (the instance's key).
+#include <algorithm>
+#include <atomic>
+#include <cstdint>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <utility>
+
+namespace nadc::monitor {
+
+namespace fdds = eprosima::fastdds::dds;
+
+struct WriterStatus {
+  int matched{0};
+  int alive{0};
+  bool ever_matched{false};
+  std::uint64_t liveliness_lost{0};
+  std::map<std::uint32_t, std::uint64_t> deadline_missed;  ///< robot id → misses
+};
+
+template <class Msg>
+class WatchListener : public fdds::DataReaderListener {
+ public:
+  explicit WatchListener(std::function<void(const Msg&)> on_sample)
+      : on_sample_(std::move(on_sample)) {}
+
+  void on_data_available(fdds::DataReader* reader) override {
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) on_sample_(sample_);
+    }
+  }
+  void on_requested_deadline_missed(fdds::DataReader* reader,
+                                    const fdds::RequestedDeadlineMissedStatus& s) override {
+    Msg key;
+    std::uint32_t robot = 0;
+    if (reader->get_key_value(&key, s.last_instance_handle) == ReturnCode_t::RETCODE_OK) {
+      robot = key.robot_id();
+    }
+    std::lock_guard lock(mutex_);
+    status_.deadline_missed[robot] += std::max<std::uint64_t>(1, s.total_count_change);
+  }
+  void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& s) override {
+    std::lock_guard lock(mutex_);
+    status_.alive = s.alive_count;
+    if (s.not_alive_count_change > 0) {
+      status_.liveliness_lost += static_cast<std::uint64_t>(s.not_alive_count_change);
+    }
+  }
+  void on_subscription_matched(fdds::DataReader*,
+                               const fdds::SubscriptionMatchedStatus& s) override {
+    std::lock_guard lock(mutex_);
+    status_.matched = s.current_count;
+    if (s.current_count > 0) status_.ever_matched = true;
+    // A writer without a liveliness lease never reports on_liveliness_changed before it is
+    // matched; count matched writers as alive until DDS says otherwise.
+    if (s.current_count_change > 0) status_.alive += s.current_count_change;
+    if (status_.alive > status_.matched) status_.alive = status_.matched;
+  }
+
+  WriterStatus status() const {
+    std::lock_guard lock(mutex_);
+    return status_;
+  }
+
+ private:
+  std::function<void(const Msg&)> on_sample_;
+  Msg sample_;
+  mutable std::mutex mutex_;
+  WriterStatus status_;
+};
+
+}  // namespace nadc::monitor

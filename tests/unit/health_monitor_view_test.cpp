@@ -1,0 +1,106 @@
+// The monitor's renderings: /metrics is valid Prometheus text with every series per robot,
+// /healthz JSON carries the state and the reasons.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "health_prometheus_text.hpp"
+#include "monitor_view.hpp"
+
+namespace nadc::monitor {
+namespace {
+
+MonitorSnapshot twoRobots() {
+  MonitorSnapshot s;
+  for (std::uint32_t id : {1u, 2u}) {
+    RobotSnapshot r;
+    r.robot_id = id;
+    r.figures.k = 100 * id;
+    r.figures.innovation_norm_Nm = 0.5 * id;
+    r.figures.nis = 1.5;
+    r.figures.p_trace = 8000;
+    r.figures.p_diag_mean = 80;
+    r.figures.tracking_error_norm = 0.01;
+    r.figures.samples = 101;
+    for (const char* name : {"plant", "controller", "planner"}) {
+      ServiceSnapshot svc;
+      svc.name = name;
+      svc.observation.alive_writers = 1;
+      svc.deadline_missed = id;  // 1 per service for robot 1, 2 for robot 2
+      r.services.push_back(svc);
+    }
+    s.robots.push_back(r);
+  }
+  s.robots[1].level = HealthLevel::kDegraded;
+  s.robots[1].report.level = HealthLevel::kDegraded;
+  s.robots[1].report.reasons.push_back({"innovation_high", HealthLevel::kDegraded, 7.25, 5.0});
+  s.robots[1].figures.nis = std::nan("");
+  return s;
+}
+
+TEST(MonitorView, metrics_are_valid_exposition_with_every_series_per_robot) {
+  const auto families = test::parsePrometheusText(prometheusText(twoRobots()));
+  const std::vector<std::string> required{
+      "nadc_innovation_norm",       "nadc_nis",
+      "nadc_covariance_trace",      "nadc_covariance_diag_mean",
+      "nadc_tracking_error_norm",   "nadc_torque_saturation_ratio",
+      "nadc_deadline_missed_total", "nadc_health_state"};
+  for (const std::string& name : required) {
+    ASSERT_TRUE(families.count(name)) << name;
+    const test::PromFamily& f = families.at(name);
+    EXPECT_FALSE(f.help.empty()) << name;
+    EXPECT_EQ(f.type, name.ends_with("_total") ? "counter" : "gauge") << name;
+    std::set<std::string> robots;
+    for (const auto& sample : f.samples) robots.insert(sample.labels.at("robot"));
+    EXPECT_EQ(robots, (std::set<std::string>{"1", "2"})) << name;
+  }
+  const auto value = [&](const std::string& name, const std::string& robot) {
+    for (const auto& s : families.at(name).samples)
+      if (s.labels.at("robot") == robot) return s.value;
+    return -1.0;
+  };
+  EXPECT_EQ(value("nadc_health_state", "1"), 0);
+  EXPECT_EQ(value("nadc_health_state", "2"), 1);
+  EXPECT_EQ(value("nadc_innovation_norm", "2"), 1.0);
+  EXPECT_TRUE(std::isnan(value("nadc_nis", "2")));
+  EXPECT_EQ(value("nadc_deadline_missed_total", "2"), 6);  // 3 services × 2
+  // per-service series carry both labels
+  for (const auto& s : families.at("nadc_service_health_state").samples) {
+    EXPECT_TRUE(s.labels.count("service"));
+  }
+  EXPECT_EQ(families.at("nadc_service_health_state").samples.size(), 6u);
+}
+
+TEST(MonitorView, healthz_is_ok_only_when_every_robot_is_ok) {
+  MonitorSnapshot s = twoRobots();
+  EXPECT_FALSE(allOk(s));
+  const auto body = nlohmann::json::parse(healthJson(s));
+  EXPECT_EQ(body["status"], "DEGRADED");
+  ASSERT_EQ(body["robots"].size(), 2u);
+  EXPECT_EQ(body["robots"][0]["state"], "OK");
+  EXPECT_EQ(body["robots"][1]["state"], "DEGRADED");
+  const auto& reason = body["robots"][1]["reasons"][0];
+  EXPECT_EQ(reason["code"], "innovation_high");
+  EXPECT_EQ(reason["threshold"], 5.0);
+  EXPECT_EQ(reason["detail"], "innovation_high: 7.25 > 5");
+
+  s.robots[1].level = HealthLevel::kOk;
+  EXPECT_TRUE(allOk(s));
+  EXPECT_EQ(nlohmann::json::parse(healthJson(s))["status"], "OK");
+
+  const MonitorSnapshot empty;
+  EXPECT_FALSE(allOk(empty));  // nothing seen yet is not healthy
+  EXPECT_EQ(nlohmann::json::parse(healthJson(empty))["reason"], "no robot seen yet");
+}
+
+TEST(MonitorView, the_exposition_reader_rejects_a_sample_without_help_and_type) {
+  EXPECT_THROW(test::parsePrometheusText("nadc_x{robot=\"1\"} 1\n"), std::runtime_error);
+  EXPECT_THROW(test::parsePrometheusText("# HELP a b\n# TYPE a gauge\na{robot=\"1\"} x\n"),
+               std::runtime_error);
+  EXPECT_NO_THROW(test::parsePrometheusText("# HELP a b\n# TYPE a gauge\na{robot=\"1\"} 2.5\n"));
+}
+
+}  // namespace
+}  // namespace nadc::monitor
