@@ -1,0 +1,246 @@
+#!/usr/bin/env python3
+"""Reads the log of `fault_probe watch` (tests/fault/fault_probe.cpp) and measures what a fault
+test asserts. Every time is on the steady clock shared by the plant's sent_ns and the probe.
+Prints the figures; exits 1 when an assertion fails (the message says which), 2 on bad input.
+
+  safe_stop LOG --deadline-s D --period-s T    time from the signal to zero torque, and after
+  health LOG --since-signal                    what HealthStatus said about the controller
+  resume LOG --deadline-s D                    after SIGCONT: old commands applied or not
+  period LOG --from-s A --to-s B               loop period and jitter in a window
+  progress LOG --after-s A --min-steps N       RobotState k keeps increasing after A
+  finite LOG                                   every applied torque is finite
+"""
+import argparse
+import math
+import sys
+
+
+def load(path):
+    states, torques, diags, health, signals = [], [], [], [], []
+    with open(path) as f:
+        for line in f:
+            p = line.split()
+            if not p:
+                continue
+            if p[0] == "S":
+                states.append(dict(recv=int(p[1]), k=int(p[2]), t=float(p[3]),
+                                   tau=(float(p[4]), float(p[5])), stale=int(p[6]),
+                                   late=int(p[7]), sent=int(p[8])))
+            elif p[0] == "T":
+                torques.append(dict(recv=int(p[1]), k=int(p[2]), tau=(float(p[3]), float(p[4])),
+                                    state_sent=int(p[5]), sent=int(p[6])))
+            elif p[0] == "D":
+                diags.append(dict(recv=int(p[1]), k=int(p[2]), dropped=int(p[3]),
+                                  rejected=int(p[4])))
+            elif p[0] == "H":
+                health.append(dict(recv=int(p[1]), service=p[2], level=p[3],
+                                   deadline=int(p[4]), liveliness=int(p[5]), stale=int(p[6]),
+                                   dropped=int(p[7]), codes=p[8]))
+            elif p[0] == "K":
+                signals.append(dict(t=int(p[1]), sig=int(p[2]), pid=int(p[3])))
+    if not states:
+        print("no RobotState in", path)
+        sys.exit(2)
+    return states, torques, diags, health, signals
+
+
+def ms(ns):
+    return ns / 1e6
+
+
+failed = []
+
+
+def expect(ok, what):
+    print(("PASS  " if ok else "FAIL  ") + what)
+    if not ok:
+        failed.append(what)
+
+
+def zero(tau):
+    return tau[0] == 0.0 and tau[1] == 0.0
+
+
+def cmd_safe_stop(a):
+    states, torques, _, _, signals = load(a.log)
+    if not signals:
+        print("no signal sent")
+        return 2
+    kill = signals[0]["t"]
+    cont = signals[1]["t"] if len(signals) > 1 else None
+    T, D, budget = a.period_s * 1e9, a.deadline_s * 1e9, min(a.period_s / 2, a.deadline_s) * 1e9
+    before = [s for s in states if s["sent"] < kill]
+    moving = [s for s in before if not zero(s["tau"])]
+    expect(len(moving) >= 20, f"positive control: {len(moving)} RobotState with a non-zero "
+           "applied torque before the signal")
+    last_cmd = [w for w in torques if w["recv"] <= kill]
+    t_last = last_cmd[-1]["recv"] if last_cmd else kill
+    after = [s for s in states if s["sent"] > kill and (cont is None or s["sent"] < cont)]
+    first_zero = next((i for i, s in enumerate(after) if zero(s["tau"])), None)
+    if first_zero is None:
+        expect(False, "zero torque applied after the signal")
+        return 1
+    z = after[first_zero]
+    # RobotState k carries the torque of [t_{k-1}, t_k), chosen at tick_{k-1} + answer budget:
+    # zero torque is applied from there (tick_{k-1} = sent_ns of RobotState k-1).
+    prev = [s for s in states if s["k"] == z["k"] - 1]
+    zero_from = (prev[0]["sent"] if prev else z["sent"] - T) + budget
+    print(f"signal at 0; last command received {ms(t_last - kill):+.1f} ms; zero torque "
+          f"applied from {ms(zero_from - kill):+.1f} ms (step {z['k']}), first zero-torque "
+          f"RobotState published {ms(z['sent'] - kill):+.1f} ms")
+    print(f"time_to_safe_stop_ms={ms(zero_from - kill):.1f} "
+          f"command_age_at_stop_ms={ms(zero_from - t_last):.1f}")
+    expect(zero_from - kill <= D + T + 5e6,
+           f"zero torque within one deadline of the last command ({ms(D):.0f} ms + one period "
+           f"{ms(T):.0f} ms of sampling): {ms(zero_from - kill):.1f} ms")
+    expect(zero_from - t_last > D - 5e6,
+           f"the last command was applied while it was fresh (age at stop "
+           f"{ms(zero_from - t_last):.1f} ms >= deadline)")
+    rest = after[first_zero:]
+    nonzero = [s["k"] for s in rest if not zero(s["tau"])]
+    expect(not nonzero and len(rest) >= 10,
+           f"zero torque in all {len(rest)} intervals until the end / SIGCONT "
+           f"(non-zero at steps {nonzero[:5]})")
+    stale = rest[-1]["stale"] - before[-1]["stale"]
+    expect(stale >= len(rest) - 1, f"stale_intervals counted every stopped interval: "
+           f"+{stale} for {len(rest)} zero-torque samples")
+    ks = [s["k"] for s in after]
+    expect(all(b == a_ + 1 for a_, b in zip(ks, ks[1:])),
+           f"the plant kept sampling every period while stopped (k {ks[0]}..{ks[-1]})")
+    return 1 if failed else 0
+
+
+def cmd_health(a):
+    _, _, _, health, signals = load(a.log)
+    kill = signals[0]["t"]
+    ctl = [h for h in health if h["service"] == "controller"]
+    before = [h for h in ctl if h["recv"] < kill]
+    after = [h for h in ctl if h["recv"] >= kill]
+    expect(bool(before) and before[-1]["level"] == "OK",
+           f"positive control: controller health OK before the signal "
+           f"({before[-1]['level'] + ' ' + before[-1]['codes'] if before else 'no report'})")
+    if not after or not before:
+        expect(False, "HealthStatus of the controller after the signal")
+        return 1
+    b = before[-1]
+
+    def first(pred):
+        return next((h for h in after if pred(h)), None)
+
+    dl = first(lambda h: h["deadline"] > b["deadline"])
+    lv = first(lambda h: h["liveliness"] > b["liveliness"])
+    fault = first(lambda h: h["level"] == "FAULT")
+    deg = first(lambda h: h["level"] != "OK")
+    for name, h in (("deadline_missed counted", dl), ("liveliness_lost counted", lv),
+                    ("not OK", deg), ("FAULT", fault)):
+        print(f"controller {name}: " +
+              (f"{ms(h['recv'] - kill):+.0f} ms ({h['level']} {h['codes']})" if h else "never"))
+    expect(fault is not None, "the monitor reports the controller FAULT after the signal")
+    expect(dl is not None, "the monitor counts missed deadlines of the torque writer")
+    expect(lv is not None, "the monitor counts the liveliness loss of the torque writer")
+    if dl and lv:
+        expect(dl["recv"] < lv["recv"],
+               f"deadline miss ({ms(dl['recv'] - kill):.0f} ms) is seen before the liveliness "
+               f"loss ({ms(lv['recv'] - kill):.0f} ms): the two are distinguished")
+    return 1 if failed else 0
+
+
+def cmd_resume(a):
+    states, torques, _, _, signals = load(a.log)
+    if len(signals) < 2:
+        print("no SIGCONT")
+        return 2
+    cont = signals[1]["t"]
+    D = a.deadline_s * 1e9
+    late = [w for w in torques if w["recv"] > cont]
+    old = [w for w in late if w["recv"] - w["state_sent"] > D]
+    ages = sorted(ms(w["recv"] - w["state_sent"]) for w in late[:50])
+    print(f"after SIGCONT: {len(late)} WheelTorque, {len(old)} answering a RobotState older "
+          f"than the deadline (first ages ms: {[round(x) for x in ages[-5:]]})")
+    after = [s for s in states if s["sent"] > cont]
+    resumed = next((s for s in after if not zero(s["tau"])), None)
+    expect(resumed is not None, "the loop resumed with non-zero torque after SIGCONT" +
+           (f" ({ms(resumed['sent'] - cont):.0f} ms)" if resumed else ""))
+    applied_old = []
+    for w in old:
+        for s in after:
+            if s["tau"] == w["tau"]:
+                applied_old.append((w["k"], s["k"], round(ms(w["recv"] - w["state_sent"]))))
+    expect(not applied_old,
+           "no command older than the deadline is applied after SIGCONT "
+           f"(old command k -> applied at step, age ms: {applied_old[:5]})")
+    return 1 if failed else 0
+
+
+def window(states, a):
+    t0 = states[0]["sent"]
+    return [s for s in states if a.from_s * 1e9 <= s["sent"] - t0 <= a.to_s * 1e9]
+
+
+def cmd_period(a):
+    states = load(a.log)[0]
+    w = window(states, a)
+    if len(w) < 10:
+        print(f"only {len(w)} samples in the window")
+        return 2
+    T = a.period_s * 1e9
+    d = [b["sent"] - x["sent"] for x, b in zip(w, w[1:]) if b["k"] == x["k"] + 1]
+    gaps = [b["k"] - x["k"] for x, b in zip(w, w[1:]) if b["k"] != x["k"] + 1]
+    dev = sorted(abs(x - T) for x in d)
+    mean = sum(d) / len(d)
+    std = math.sqrt(sum((x - mean) ** 2 for x in d) / len(d))
+    p99 = dev[min(len(dev) - 1, int(0.99 * len(dev)))]
+    recv = [b["recv"] - x["recv"] for x, b in zip(w, w[1:]) if b["k"] == x["k"] + 1]
+    rdev = sorted(abs(x - T) for x in recv)
+    print(f"window {a.from_s}..{a.to_s} s: {len(w)} samples, steps {w[0]['k']}..{w[-1]['k']}, "
+          f"missing {sum(g - 1 for g in gaps if g > 1)}; plant period mean {ms(mean):.2f} ms "
+          f"std {ms(std):.2f} ms p99|dev| {ms(p99):.2f} ms max|dev| {ms(dev[-1]):.2f} ms; "
+          f"received max|dev| {ms(rdev[-1]):.2f} ms; stale +{w[-1]['stale'] - w[0]['stale']} "
+          f"late +{w[-1]['late'] - w[0]['late']}")
+    print(f"jitter_p99_ms={ms(p99):.2f} jitter_max_ms={ms(dev[-1]):.2f} "
+          f"stale={w[-1]['stale'] - w[0]['stale']} late={w[-1]['late'] - w[0]['late']} "
+          f"received_max_dev_ms={ms(rdev[-1]):.2f}")
+    return 0
+
+
+def cmd_progress(a):
+    states = load(a.log)[0]
+    t0 = states[0]["sent"]
+    w = [s for s in states if s["sent"] - t0 >= a.after_s * 1e9]
+    n = (w[-1]["k"] - w[0]["k"]) if w else 0
+    expect(n >= a.min_steps, f"RobotState k kept increasing after {a.after_s} s: "
+           f"{w[0]['k'] if w else '-'} -> {w[-1]['k'] if w else '-'} (+{n} >= {a.min_steps})")
+    if a.max_stale is not None and w:
+        stale = w[-1]["stale"] - w[0]["stale"]
+        expect(stale <= a.max_stale, f"stale intervals in that span: +{stale} <= {a.max_stale}")
+    return 1 if failed else 0
+
+
+def cmd_finite(a):
+    states = load(a.log)[0]
+    bad = [s["k"] for s in states if not all(math.isfinite(x) for x in s["tau"])]
+    moving = sum(1 for s in states if not zero(s["tau"]))
+    expect(not bad and moving > 20, f"all {len(states)} applied torques finite ({moving} "
+           f"non-zero; non-finite at steps {bad[:5]})")
+    return 1 if failed else 0
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    for name in ("safe_stop", "health", "resume", "period", "progress", "finite"):
+        p = sub.add_parser(name)
+        p.add_argument("log")
+        p.add_argument("--deadline-s", type=float, default=0.1)
+        p.add_argument("--period-s", type=float, default=0.05)
+        p.add_argument("--from-s", type=float, default=0)
+        p.add_argument("--to-s", type=float, default=1e9)
+        p.add_argument("--after-s", type=float, default=0)
+        p.add_argument("--min-steps", type=int, default=1)
+        p.add_argument("--max-stale", type=int, default=None)
+    a = ap.parse_args()
+    return globals()["cmd_" + a.cmd](a)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
