@@ -8,6 +8,7 @@ Prints the figures; exits 1 when an assertion fails (the message says which), 2 
   resume LOG --deadline-s D                    after SIGCONT: old commands applied or not
   period LOG --from-s A --to-s B               loop period and jitter in a window
   progress LOG --after-s A --min-steps N       RobotState k keeps increasing after A
+  counters LOG --marks PROBE-LOG ...           drop counters across an injection
   finite LOG                                   every applied torque is finite
 """
 import argparse
@@ -31,7 +32,7 @@ def load(path):
                                     state_sent=int(p[5]), sent=int(p[6])))
             elif p[0] == "D":
                 diags.append(dict(recv=int(p[1]), k=int(p[2]), dropped=int(p[3]),
-                                  rejected=int(p[4])))
+                                  rejected=int(p[4]), missing=int(p[5]), error=float(p[6])))
             elif p[0] == "H":
                 health.append(dict(recv=int(p[1]), service=p[2], level=p[3],
                                    deadline=int(p[4]), liveliness=int(p[5]), stale=int(p[6]),
@@ -225,10 +226,80 @@ def cmd_finite(a):
     return 1 if failed else 0
 
 
+def marks(path):
+    m = {}
+    with open(path) as f:
+        for line in f:
+            p = line.split()
+            if len(p) == 3 and p[0] == "mark":
+                m[p[1]] = int(p[2])
+    if "start" not in m or "end" not in m:
+        print("no start/end mark in", path)
+        sys.exit(2)
+    return m["start"], m["end"]
+
+
+def cmd_counters(a):
+    """Drop counters of the controller (EstimatorDiagnostics) and the monitor (HealthStatus)
+    across an injection [start, end] (marks of the injecting probe's log)."""
+    states, _, diags, health, _ = load(a.log)
+    start, end = marks(a.marks)
+    settle = end + int(1.5e9)
+    pre_d = [d for d in diags if d["recv"] < start]
+    post_d = [d for d in diags if d["recv"] > settle]
+    sys_h = [h for h in health if h["service"] == "system"]
+    pre_h = [h for h in sys_h if h["recv"] < start]
+    post_h = [h for h in sys_h if h["recv"] > settle]
+    if not (pre_d and post_d and pre_h and post_h):
+        expect(False, f"diagnostics and health before and after the injection "
+               f"({len(pre_d)}, {len(post_d)}, {len(pre_h)}, {len(post_h)})")
+        return 1
+    cd = post_d[-1]["dropped"] - pre_d[-1]["dropped"]
+    md = post_h[-1]["dropped"] - pre_h[-1]["dropped"]
+    rj = post_d[-1]["rejected"] - pre_d[-1]["rejected"]
+    during = [s for s in states if start <= s["sent"] <= settle]
+    stale = during[-1]["stale"] - during[0]["stale"] if during else -1
+    print(f"injection {ms(end - start):.0f} ms; controller dropped_samples "
+          f"{pre_d[-1]['dropped']} -> {post_d[-1]['dropped']} (+{cd}); monitor dropped_samples "
+          f"{pre_h[-1]['dropped']} -> {post_h[-1]['dropped']} (+{md}); controller "
+          f"rejected_inputs (core) +{rj}; stale intervals during +{stale} over {len(during)} steps")
+    print(f"controller_dropped={cd} monitor_dropped={md} core_rejected={rj} stale={stale}")
+    expect(pre_d[-1]["dropped"] == 0 and pre_h[-1]["dropped"] == 0,
+           "positive control: no drop counted before the injection")
+    expect(cd >= a.min_controller, f"the controller counted >= {a.min_controller} drops: +{cd}")
+    expect(md >= a.min_monitor, f"the monitor counted >= {a.min_monitor} drops: +{md}")
+    expect(rj == 0, f"nothing refused reached the controller's core (rejected_inputs +{rj})")
+    expect(0 <= stale <= a.max_stale,
+           f"the loop kept its commands during the injection (stale +{stale} <= {a.max_stale})")
+    return 1 if failed else 0
+
+
+def cmd_diag(a):
+    """EstimatorDiagnostics and HealthStatus in [from_ns, to_ns]: reference misses, tracking error,
+    health per service."""
+    _, _, diags, health, _ = load(a.log)
+    w = [d for d in diags if a.from_ns <= d["recv"] <= a.to_ns]
+    if len(w) < 2:
+        print(f"only {len(w)} diagnostics in the window")
+        return 1
+    miss = w[-1]["missing"] - w[0]["missing"]
+    err = [d["error"] for d in w]
+    h = [x for x in health if a.from_ns <= x["recv"] <= a.to_ns]
+    levels = {}
+    for x in h:
+        levels.setdefault(x["service"], set()).add(x["level"])
+    print(f"window {ms(a.to_ns - a.from_ns):.0f} ms: {len(w)} diagnostics, steps {w[0]['k']}.."
+          f"{w[-1]['k']}, missing_reference +{miss}, |e| mean {sum(err) / len(err):.4f} max "
+          f"{max(err):.4f}; health {dict((k, sorted(v)) for k, v in sorted(levels.items()))}")
+    print(f"missing={miss} error_mean={sum(err) / len(err):.5f} error_max={max(err):.5f} "
+          f"health_samples={len(h)}")
+    return 0
+
+
 def main():
     ap = argparse.ArgumentParser()
     sub = ap.add_subparsers(dest="cmd", required=True)
-    for name in ("safe_stop", "health", "resume", "period", "progress", "finite"):
+    for name in ("safe_stop", "health", "resume", "period", "progress", "finite", "counters", "diag"):
         p = sub.add_parser(name)
         p.add_argument("log")
         p.add_argument("--deadline-s", type=float, default=0.1)
@@ -238,6 +309,11 @@ def main():
         p.add_argument("--after-s", type=float, default=0)
         p.add_argument("--min-steps", type=int, default=1)
         p.add_argument("--max-stale", type=int, default=None)
+        p.add_argument("--marks", default="")
+        p.add_argument("--from-ns", type=int, default=0)
+        p.add_argument("--to-ns", type=int, default=2**63)
+        p.add_argument("--min-controller", type=int, default=1)
+        p.add_argument("--min-monitor", type=int, default=1)
     a = ap.parse_args()
     return globals()["cmd_" + a.cmd](a)
 

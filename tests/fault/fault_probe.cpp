@@ -8,7 +8,7 @@
 //          kill instant and the samples share one clock:
 //            S recv_ns k t_s tau_r tau_l stale_intervals late_commands sent_ns
 //            T recv_ns k tau_r tau_l state_sent_ns sent_ns          (WheelTorque of robot 1)
-//            D recv_ns k dropped_samples rejected_inputs             (EstimatorDiagnostics)
+//            D recv_ns k dropped_samples rejected_inputs missing_reference |e_k|
 //            H recv_ns service level deadline_missed liveliness_lost stale dropped codes
 //            K ns signal pid                                         (a signal sent)
 //   raw    registers a raw-bytes type under each real type name and publishes malformed
@@ -133,6 +133,7 @@ int watch(const Common& c, double duration_s, double startup_s,
     std::fflush(stdout);
   };
   PrintListener<msg::RobotState> states([&](const msg::RobotState& s) {
+    if (s.robot_id() != 1) return;
     const std::int64_t t = nowNs();
     std::int64_t zero = 0;
     first_state_ns.compare_exchange_strong(zero, t);
@@ -157,10 +158,13 @@ int watch(const Common& c, double duration_s, double startup_s,
   PrintListener<msg::EstimatorDiagnostics> diags([&](const msg::EstimatorDiagnostics& d) {
     if (d.robot_id() != 1) return;
     char buf[256];
-    std::snprintf(buf, sizeof buf, "D %lld %lld %llu %llu\n", static_cast<long long>(nowNs()),
-                  static_cast<long long>(d.k()),
+    const auto& e = d.tracking_error();
+    std::snprintf(buf, sizeof buf, "D %lld %lld %llu %llu %llu %.6g\n",
+                  static_cast<long long>(nowNs()), static_cast<long long>(d.k()),
                   static_cast<unsigned long long>(d.dropped_samples()),
-                  static_cast<unsigned long long>(d.rejected_inputs()));
+                  static_cast<unsigned long long>(d.rejected_inputs()),
+                  static_cast<unsigned long long>(d.missing_reference()),
+                  std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]));
     line(buf);
   });
   PrintListener<msg::HealthStatus> health([&](const msg::HealthStatus& h) {
@@ -415,6 +419,7 @@ int raw(const Common& c, const std::vector<std::string>& topics,
   std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the other readers
   const auto period = seconds(1.0 / rate_hz);
   long total = 0;
+  std::printf("mark start %lld\n", static_cast<long long>(nowNs()));
   for (const std::string& mode : modes) {
     for (Target& t : targets) {
       RawSample s;
@@ -437,6 +442,7 @@ int raw(const Common& c, const std::vector<std::string>& topics,
   }
   // Reliable delivery of the last samples before the writers go.
   for (Target& t : targets) t.writer->wait_for_acknowledgments(fdds::Duration_t(2, 0));
+  std::printf("mark end %lld\n", static_cast<long long>(nowNs()));
   std::printf("raw: total_written=%ld\n", total);
   return total > 0 ? kDone : kNothing;
 }
@@ -460,6 +466,7 @@ int rogue(const Common& c, const std::vector<std::string>& cases, int count, dou
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
   const auto period = seconds(1.0 / rate_hz);
+  std::printf("mark start %lld\n", static_cast<long long>(nowNs()));
   for (const std::string& what : cases) {
     int written = 0;
     auto next = Clock::now();
@@ -507,6 +514,7 @@ int rogue(const Common& c, const std::vector<std::string>& cases, int count, dou
     std::fflush(stdout);
   }
   for (auto* w : {torque, state, reference}) w->wait_for_acknowledgments(fdds::Duration_t(2, 0));
+  std::printf("mark end %lld\n", static_cast<long long>(nowNs()));
   return kDone;
 }
 
@@ -526,6 +534,7 @@ int flood(const Common& c, std::uint32_t robot_id, double rate_hz, double durati
   const auto end = start + seconds(duration_s + 2.0);  // bounded time
   long written = 0;
   auto next = start;
+  std::printf("mark start %lld\n", static_cast<long long>(nowNs()));
   for (long k = 0; k < n && !g_stop.load() && Clock::now() < end; ++k) {
     msg::RobotState s;
     s.robot_id(robot_id);
@@ -550,6 +559,7 @@ int flood(const Common& c, std::uint32_t robot_id, double rate_hz, double durati
     next += period;
     std::this_thread::sleep_until(next);
   }
+  std::printf("mark end %lld\n", static_cast<long long>(nowNs()));
   std::printf("flood: robot=%u samples_per_topic=%ld written=%ld seconds=%.2f\n", robot_id, n,
               written, std::chrono::duration<double>(Clock::now() - start).count());
   return written > 0 ? kDone : kNothing;

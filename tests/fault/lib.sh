@@ -167,3 +167,9 @@ finish() {
   echo "$checks checks, $failures failed"
   [ "$failures" -eq 0 ]
 }
+
+# mono_ns: now on the steady clock of the probes and of the plant's sent_ns.
+mono_ns() { python3 -c 'import time; print(time.monotonic_ns())'; }
+
+# field NAME TEXT: the value of NAME=VALUE in TEXT.
+field() { sed -n "s/.*\\b$1=\\([-0-9.e]*\\).*/\\1/p" <<<"$2"; }

@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# fault/dds test: restart and late join while the realtime loop runs.
+#   planner: SIGKILL, a new planner 3 s later. While it is gone the controller runs on the
+#     newest reference (EstimatorDiagnostics.missing_reference grows: the positive control);
+#     after the new one matched, every step has its reference again (missing_reference flat)
+#     and the tracking error stays what it was.
+#   monitor: SIGTERM, a new monitor 2 s later (late join): it sees the robot and publishes
+#     HealthStatus for every service, OK.
+# RobotState k keeps increasing throughout, with no stale interval.
+source "$(dirname "$0")/lib.sh"
+enter_private_netns "$@"
+setup_work
+
+start_services
+start_watch 34
+start_plant
+wait_states 120 60
+t_kill=$(mono_ns)
+kill -KILL "${pid[planner]}"
+wait "${wrapper[planner]}" 2>/dev/null || true
+sleep 3
+t_restart=$(mono_ns)
+start_service planner2 nadc-planner --robot-id 1 --wait-readers 2
+sleep 5
+t_monitor_stop=$(mono_ns)
+r=$(stop_service monitor)
+check "the first monitor stops cleanly: $r" grep -q 'exit=0' <<<"$r"
+sleep 2
+t_monitor_start=$(mono_ns)
+start_service monitor2 nadc-monitor --http off --publish-period 0.2
+sleep 6
+t_end=$(mono_ns)
+
+before=$(python3 "$analyse" diag "$work/logs/watch.log" --from-ns $((t_kill - 3000000000)) --to-ns "$t_kill")
+gap=$(python3 "$analyse" diag "$work/logs/watch.log" --from-ns $((t_kill + 500000000)) --to-ns "$t_restart")
+after=$(python3 "$analyse" diag "$work/logs/watch.log" --from-ns $((t_restart + 2000000000)) --to-ns "$t_monitor_stop")
+late=$(python3 "$analyse" diag "$work/logs/watch.log" --from-ns $((t_monitor_start + 2000000000)) --to-ns "$t_end")
+echo "before the planner kill: $before"
+echo "planner gone:            $gap"
+echo "new planner:             $after"
+echo "new monitor:             $late"
+check "positive control: without a planner the controller ran on its newest reference" \
+  test "$(field missing "$gap")" -ge 20
+check "the new planner re-matched: every step has its reference again (missing +$(field missing "$after"))" \
+  test "$(field missing "$after")" -eq 0
+check "tracking error after the planner restart no worse than before ($(field error_max "$after") vs $(field error_max "$before") m)" \
+  awk -v a="$(field error_max "$after")" -v b="$(field error_max "$before")" 'BEGIN { exit !(a <= 2 * b + 0.02) }'
+check "the late-joining monitor reports every service OK" \
+  awk -v t="$((t_monitor_start + 2000000000))" '$1 == "H" && $2 > t { n[$3]++; if ($4 != "OK") bad[$3]++ }
+    END { for (s in n) printf "%s: %d reports, %d not OK\n", s, n[s], bad[s];
+          exit !(n["plant"] > 3 && n["controller"] > 3 && n["planner"] > 3 && !bad["plant"] && !bad["controller"] && !bad["planner"]) }' \
+  "$work/logs/watch.log"
+check "RobotState k kept increasing through both restarts, without a stale interval" \
+  python3 "$analyse" progress "$work/logs/watch.log" --after-s 0 --min-steps 380 --max-stale 0
+for s in plant controller planner2 monitor2; do
+  r=$(stop_service "$s")
+  check "$s stops on SIGTERM: $r" grep -q 'exit=0' <<<"$r"
+done
+finish
