@@ -1,6 +1,46 @@
+# Unit tests of nadc_core and the configuration/output libraries (ctest label "unit").
+#   cmake --build build && (cd build && ctest -L unit --output-on-failure)
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+# The golden trace of golden_trace_test and of golden/update.sh: one definition for both.
+add_library(nadc_golden_trace STATIC support/golden_trace.cpp)
+target_include_directories(nadc_golden_trace PUBLIC support)
+target_link_libraries(nadc_golden_trace PUBLIC nadc_core nadc_outputs PRIVATE nadc_warnings)
+
+# Rewrites tests/golden/*.csv (run by tests/golden/update.sh, never by ctest).
+add_executable(nadc_write_golden_trace support/write_golden_trace.cpp)
+target_link_libraries(nadc_write_golden_trace PRIVATE nadc_golden_trace nadc_warnings)
+
+# nadc_unit_test(NAME SOURCES src... [LIBS lib...]): one GoogleTest executable, each of its
+# tests a ctest test labelled "unit".
+function(nadc_unit_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_include_directories(${name} PRIVATE support)
+  target_link_libraries(${name} PRIVATE nadc_core ${ARG_LIBS} GTest::gtest_main nadc_warnings)
+  target_compile_definitions(${name} PRIVATE
+                             NADC_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit TIMEOUT 120)
+endfunction()
+
+nadc_unit_test(robot_model_test SOURCES unit/robot_model_test.cpp)
+nadc_unit_test(plant_test SOURCES unit/plant_test.cpp)
+nadc_unit_test(disturbance_test SOURCES unit/disturbance_test.cpp)
+nadc_unit_test(rbf_network_test SOURCES unit/rbf_network_test.cpp)
+nadc_unit_test(kalman_tuner_test SOURCES unit/kalman_tuner_test.cpp)
+nadc_unit_test(kinematic_controller_test SOURCES unit/kinematic_controller_test.cpp)
+nadc_unit_test(dynamic_controller_test SOURCES unit/dynamic_controller_test.cpp)
+nadc_unit_test(trajectory_test SOURCES unit/trajectory_test.cpp)
+nadc_unit_test(scenario_test SOURCES unit/scenario_test.cpp LIBS nadc_config)
+nadc_unit_test(closed_loop_test SOURCES unit/closed_loop_test.cpp)
+# The counting operator new/delete (and, on glibc, malloc) replace the global ones of this
+# executable only.
+nadc_unit_test(allocation_test SOURCES unit/allocation_test.cpp support/allocation_counter.cpp)
+nadc_unit_test(golden_trace_test SOURCES unit/golden_trace_test.cpp LIBS nadc_golden_trace
+               nadc_outputs)
+add_subdirectory(unit/health)
+add_subdirectory(fault)
 if(NADC_WITH_DDS)
   add_subdirectory(integration)
 endif()
-add_subdirectory(unit/health)
-add_subdirectory(fault)

@@ -1,0 +1,332 @@
+// The scenario schema: validation, `KEY=VALUE` setting, YAML files and their round trip.
+#include "nadc/scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "nadc/common/scenario_file.hpp"
+#include "nadc/scenario_keys.hpp"
+
+namespace nadc {
+namespace {
+
+bool anyMessageStartsWith(const std::vector<std::string>& messages, const std::string& key) {
+  for (const auto& m : messages)
+    if (m.rfind(key + " = ", 0) == 0) return true;
+  return false;
+}
+
+std::string joined(const std::vector<std::string>& messages) {
+  std::string all;
+  for (const auto& m : messages) all += "\n  " + m;
+  return all;
+}
+
+/// The message of the ConfigError thrown by applying `yaml`, or "" if none is thrown.
+std::string yamlError(const std::string& yaml) {
+  Scenario scenario = paperScenario();
+  try {
+    applyScenarioYaml(scenario, yaml, "test.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Scenario, paper_defaults_are_valid_and_are_the_model_numbers) {
+  // GIVEN the paper scenario
+  const Scenario s = paperScenario();
+  // WHEN it is validated
+  const std::vector<std::string> violations = s.validate();
+  // THEN nothing is reported, and the values are MODEL.md's default scenario
+  EXPECT_TRUE(violations.empty()) << joined(violations);
+  EXPECT_EQ(s.steps(), 3600);
+  EXPECT_EQ(s.timing.T_s, 0.05);
+  EXPECT_EQ(s.timing.substep_s, 0.001);
+  EXPECT_EQ(s.kinematic.k1_per_s, 6.0);
+  EXPECT_EQ(s.kinematic.k2_per_m2, 10.0);
+  EXPECT_EQ(s.kinematic.k3_per_m, 5.0);
+  EXPECT_EQ(s.kd, 0.5);
+  EXPECT_EQ(s.torque_limit_Nm, 50.0);
+  EXPECT_EQ(s.kalman.p0, 100.0);
+  EXPECT_EQ(s.kalman.r_Nm2, 0.1);
+  EXPECT_EQ(s.init.w0_sigma, 0.01);
+  EXPECT_EQ(s.rbf.variance, 100.0);
+  EXPECT_EQ(s.rbf.nu_r_min_radps, -4.0);
+  EXPECT_EQ(s.rbf.nu_l_max_radps, 10.0);
+  EXPECT_EQ(s.disturbances.payload_time_s, 10.0);
+  EXPECT_EQ(s.disturbances.fault.factor, 10.0);
+  EXPECT_EQ(s.noise.sigma_xy_m, 0.001);
+  EXPECT_EQ(s.noise.sigma_phi_rad, 0.001);
+  EXPECT_EQ(s.noise.sigma_nu_radps, 0.01);
+  EXPECT_EQ(s.start.dx_m, -0.2);
+  EXPECT_EQ(s.start.dy_m, 0.2);
+  EXPECT_EQ(s.start.dphi_rad, -0.1);
+  EXPECT_EQ(s.trajectory.speed_mps, 1.2);
+}
+
+TEST(Scenario, each_bad_value_is_reported_naming_its_key) {
+  // GIVEN one out-of-range value at a time
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"controller.kd", "1"},
+      {"controller.kd", "-1"},
+      {"controller.kd", "nan"},
+      {"timing.T_s", "0"},
+      {"timing.substep_s", "0.1"},
+      {"timing.duration_s", "-5"},
+      {"timing.deadline_s", "0"},
+      {"controller.k1_per_s", "-6"},
+      {"controller.k2_per_m2", "0"},
+      {"controller.k3_per_m", "-0.1"},
+      {"controller.torque_limit_Nm", "0"},
+      {"robot.b_m", "0"},
+      {"robot.r_m", "-0.15"},
+      {"robot.m_c_kg", "inf"},
+      {"robot.friction_r", "-0.5"},
+      {"estimator.p0", "0"},
+      {"estimator.r_Nm2", "-0.1"},
+      {"estimator.rbf_variance", "0"},
+      {"estimator.nu_r_max_radps", "-5"},
+      {"estimator.variance_ceiling", "-1"},
+      {"noise.sigma_xy_m", "-0.001"},
+      {"trajectory.speed_mps", "0"},
+      {"disturbance.payload_mass_kg", "-15"},
+  };
+  for (const auto& [key, value] : cases) {
+    Scenario s = paperScenario();
+    ASSERT_EQ(setScenarioValue(s, key, value), std::nullopt) << key << "=" << value;
+    // WHEN the scenario is validated
+    const std::vector<std::string> violations = s.validate();
+    // THEN a violation names that key (as "key = value: rule")
+    EXPECT_TRUE(anyMessageStartsWith(violations, key))
+        << key << "=" << value << " gave:" << joined(violations);
+  }
+}
+
+TEST(Scenario, non_finite_rbf_grid_bounds_are_reported_naming_their_key) {
+  // GIVEN an RBF grid bound that is ±inf or NaN (accepted by setScenarioValue, which leaves
+  // ranges to validate()); an infinite bound gives infinite or NaN centres, so every
+  // activation is NaN and the adaptive law never learns
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"estimator.nu_r_min_radps", "-inf"}, {"estimator.nu_r_max_radps", "inf"},
+      {"estimator.nu_l_min_radps", "-inf"}, {"estimator.nu_l_max_radps", "inf"},
+      {"estimator.nu_r_min_radps", "nan"},  {"estimator.nu_l_min_radps", "nan"},
+  };
+  for (const auto& [key, value] : cases) {
+    Scenario s = paperScenario();
+    ASSERT_EQ(setScenarioValue(s, key, value), std::nullopt) << key << "=" << value;
+    // WHEN the scenario is validated
+    const std::vector<std::string> violations = s.validate();
+    // THEN a violation starts with that key and its value, as for every other range
+    EXPECT_TRUE(anyMessageStartsWith(violations, key))
+        << key << "=" << value
+        << " gave:" << (violations.empty() ? " nothing" : joined(violations));
+  }
+}
+
+TEST(Scenario, validation_lists_every_violation_at_once) {
+  // GIVEN three independent bad values
+  Scenario s = paperScenario();
+  s.kd = 2.0;
+  s.robot.b_m = -1.0;
+  s.kalman.p0 = 0.0;
+  // WHEN validated
+  const std::vector<std::string> violations = s.validate();
+  // THEN all three are reported, each naming its key and value
+  EXPECT_EQ(violations.size(), 3u) << joined(violations);
+  EXPECT_TRUE(anyMessageStartsWith(violations, "controller.kd"));
+  EXPECT_TRUE(anyMessageStartsWith(violations, "robot.b_m"));
+  EXPECT_TRUE(anyMessageStartsWith(violations, "estimator.p0"));
+  EXPECT_NE(joined(violations).find("controller.kd = 2"), std::string::npos);
+  // AND requireValid throws with all of them
+  try {
+    requireValid(s);
+    FAIL() << "requireValid accepted an invalid scenario";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("controller.kd"), std::string::npos) << what;
+    EXPECT_NE(what.find("robot.b_m"), std::string::npos) << what;
+    EXPECT_NE(what.find("estimator.p0"), std::string::npos) << what;
+  }
+}
+
+TEST(ScenarioKeys, unknown_keys_are_rejected_naming_the_key) {
+  // GIVEN the paper scenario
+  Scenario s = paperScenario();
+  // WHEN unknown keys are set
+  const auto typo = setScenarioValue(s, "controller.kdd", "0.5");
+  const auto section = setScenarioValue(s, "robot", "1");
+  // THEN each is refused with its name, and nothing changes
+  ASSERT_TRUE(typo.has_value());
+  EXPECT_NE(typo->find("controller.kdd"), std::string::npos) << *typo;
+  ASSERT_TRUE(section.has_value());
+  EXPECT_NE(section->find("robot"), std::string::npos) << *section;
+  EXPECT_EQ(getScenarioValue(s, "controller.kd"), "0.5");
+  EXPECT_EQ(getScenarioValue(s, "controller.kdd"), std::nullopt);
+}
+
+TEST(ScenarioKeys, values_of_the_wrong_type_are_rejected_naming_key_and_value) {
+  // GIVEN values that do not parse as the key's type
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"robot.b_m", "abc"},
+      {"robot.b_m", "0.5m"},
+      {"robot.b_m", ""},
+      {"controller.kd", "1,5"},
+      {"noise.enabled", "maybe"},
+      {"trajectory.kind", "square"},
+      {"seed", "-1"},
+      {"seed", "1.5"},
+      {"estimator.reset_after_rejections", "x"},
+      {"estimator.reset_after_rejections", "2000000"},
+  };
+  for (const auto& [key, value] : cases) {
+    Scenario s = paperScenario();
+    const std::string before = *getScenarioValue(s, key);
+    // WHEN each is set
+    const auto error = setScenarioValue(s, key, value);
+    // THEN it is refused with a message naming the key and quoting the value, unchanged
+    ASSERT_TRUE(error.has_value()) << key << "=" << value;
+    EXPECT_NE(error->find(key), std::string::npos) << *error;
+    EXPECT_NE(error->find("'" + value + "'"), std::string::npos) << *error;
+    EXPECT_EQ(*getScenarioValue(s, key), before);
+  }
+  // AND a choice lists its options
+  Scenario s = paperScenario();
+  const auto error = setScenarioValue(s, "trajectory.kind", "square");
+  EXPECT_NE(error->find("figure8|circle|line"), std::string::npos) << *error;
+}
+
+TEST(ScenarioKeys, numbers_are_read_and_written_round_trip_exact) {
+  // GIVEN a scenario
+  Scenario s = paperScenario();
+  // WHEN numbers that need all 17 digits are set and read back
+  ASSERT_EQ(setScenarioValue(s, "robot.d_m", "0.30000000000000004"), std::nullopt);
+  ASSERT_EQ(setScenarioValue(s, "seed", "18446744073709551615"), std::nullopt);
+  // THEN the field holds exactly that double, and the text is the shortest exact one
+  EXPECT_EQ(s.robot.d_m, 0.1 + 0.2);
+  EXPECT_EQ(*getScenarioValue(s, "robot.d_m"), "0.30000000000000004");
+  EXPECT_EQ(s.seed, 18446744073709551615ull);
+  EXPECT_EQ(*getScenarioValue(s, "seed"), "18446744073709551615");
+  EXPECT_EQ(*getScenarioValue(s, "robot.b_m"), "0.5");
+}
+
+TEST(ScenarioYaml, nested_maps_set_dotted_keys) {
+  // GIVEN a YAML document with sections
+  Scenario s = paperScenario();
+  // WHEN it is applied
+  applyScenarioYaml(s,
+                    "controller:\n"
+                    "  kd: 0.25\n"
+                    "  k1_per_s: 3\n"
+                    "trajectory:\n"
+                    "  kind: circle\n"
+                    "seed: 77\n",
+                    "test.yaml");
+  // THEN each leaf sets its dotted key and nothing else changes
+  EXPECT_EQ(s.kd, 0.25);
+  EXPECT_EQ(s.kinematic.k1_per_s, 3.0);
+  EXPECT_EQ(s.trajectory.kind, TrajectoryKind::kCircle);
+  EXPECT_EQ(s.seed, 77u);
+  EXPECT_EQ(s.kinematic.k2_per_m2, 10.0);
+  // AND an empty document changes nothing
+  Scenario t = paperScenario();
+  applyScenarioYaml(t, "", "empty.yaml");
+  EXPECT_EQ(scenarioToYaml(t), scenarioToYaml(paperScenario()));
+}
+
+TEST(ScenarioYaml, errors_name_the_source_line_and_key) {
+  // GIVEN YAML documents with a bad value, an unknown key and a list leaf on line 3
+  const std::string bad_value = yamlError("robot:\n  b_m: 0.5\n  r_m: big\n");
+  const std::string unknown = yamlError("robot:\n  b_m: 0.5\n  wheels: 4\n");
+  const std::string list = yamlError("controller:\n  kd: 0.5\n  k1_per_s: [1, 2]\n");
+  const std::string top_level = yamlError("timing:\n  T_s: 0.05\nspeed: 3\n");
+  // WHEN they are applied (above)
+  // THEN each ConfigError names "source:line" and the dotted key
+  EXPECT_NE(bad_value.find("test.yaml:3"), std::string::npos) << bad_value;
+  EXPECT_NE(bad_value.find("robot.r_m"), std::string::npos) << bad_value;
+  EXPECT_NE(bad_value.find("'big'"), std::string::npos) << bad_value;
+  EXPECT_NE(unknown.find("test.yaml:3"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("robot.wheels"), std::string::npos) << unknown;
+  EXPECT_NE(list.find("test.yaml:3"), std::string::npos) << list;
+  EXPECT_NE(list.find("controller.k1_per_s"), std::string::npos) << list;
+  EXPECT_NE(top_level.find("test.yaml:3"), std::string::npos) << top_level;
+  EXPECT_NE(top_level.find("speed"), std::string::npos) << top_level;
+  // AND malformed YAML and a non-map document are refused naming the source
+  EXPECT_NE(yamlError("robot: [unclosed\n").find("test.yaml"), std::string::npos);
+  EXPECT_NE(yamlError("- 1\n- 2\n").find("test.yaml"), std::string::npos);
+}
+
+TEST(ScenarioYaml, written_scenario_reads_back_to_identical_values) {
+  // GIVEN a scenario in which every key has a non-default value
+  Scenario s = paperScenario();
+  int index = 0;
+  for (const ScenarioKey& key : scenarioKeys()) {
+    ++index;
+    const std::string current = *getScenarioValue(s, key.name);
+    std::string value;
+    if (key.type == "number") {
+      // A value with all 17 significant digits, different for every key.
+      char text[32];
+      std::snprintf(text, sizeof text, "%.17g", 0.1 * index + 1.0 / 3.0);
+      value = text;
+    } else if (key.type == "integer") {
+      value = key.name == "seed" ? "18446744073709551557" : std::to_string(1000 + index);
+    } else if (key.type == "bool") {
+      value = current == "true" ? "false" : "true";
+    } else {
+      ASSERT_EQ(key.type.rfind("one of ", 0), 0u) << key.name << ": " << key.type;
+      // The first option that is not the current one.
+      std::string options = key.type.substr(7) + "|";
+      for (std::size_t start = 0, bar; (bar = options.find('|', start)) != std::string::npos;
+           start = bar + 1) {
+        const std::string option = options.substr(start, bar - start);
+        if (option != current) {
+          value = option;
+          break;
+        }
+      }
+    }
+    ASSERT_EQ(setScenarioValue(s, key.name, value), std::nullopt) << key.name << "=" << value;
+    ASSERT_NE(*getScenarioValue(s, key.name), current) << key.name;
+  }
+  // WHEN it is written as YAML and read onto a fresh paper scenario
+  const std::string yaml = scenarioToYaml(s);
+  Scenario back = paperScenario();
+  applyScenarioYaml(back, yaml, "round_trip.yaml");
+  // THEN every key has the identical value (numbers round-trip exact)
+  for (const ScenarioKey& key : scenarioKeys())
+    EXPECT_EQ(*getScenarioValue(back, key.name), *getScenarioValue(s, key.name)) << key.name;
+  EXPECT_EQ(back.robot.d_m, s.robot.d_m);
+  EXPECT_EQ(back.seed, s.seed);
+  // AND writing it again gives the same text
+  EXPECT_EQ(scenarioToYaml(back), yaml);
+}
+
+TEST(ScenarioYaml, overrides_apply_after_the_file_and_the_result_is_validated) {
+  // GIVEN overrides, one of which is invalid
+  // WHEN the scenario is loaded
+  // THEN a good override is applied, a malformed one names the assignment, a bad value is
+  // reported by validation naming the key
+  const Scenario s = loadScenario("", {"controller.kd=0.25", "seed=9"});
+  EXPECT_EQ(s.kd, 0.25);
+  EXPECT_EQ(s.seed, 9u);
+  try {
+    loadScenario("", {"controller.kd0.25"});
+    FAIL() << "a malformed override was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("controller.kd0.25"), std::string::npos) << e.what();
+  }
+  try {
+    loadScenario("", {"controller.kd=1"});
+    FAIL() << "kd = 1 was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("controller.kd"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(loadScenario("/nonexistent/scenario.yaml", {}), ConfigError);
+}
+
+}  // namespace
+}  // namespace nadc
