@@ -93,16 +93,19 @@ RunResult runSystem(const UpOptions& o, const Scenario& scenario, ControllerKind
   };
   const int n_robots = o.robots;
   ChildProcesses children;
-  // RobotState readers: controller, one planner per robot, monitor, recorder.
+  // Readers each writer waits for before step 0 (lockstep QoS is transient-local, so these
+  // waits only make the start clean, nothing depends on them): RobotState: controller, a
+  // planner per robot, monitor, recorder; Reference: controller, monitor, recorder;
+  // WheelTorque besides the plants: monitor, recorder; diagnostics: monitor, recorder.
   const std::string state_readers = std::to_string(n_robots + 3);
   children.start(spec("nadc-monitor", "nadc-monitor", {}));
   children.start(spec(
       "nadc-controller", "nadc-controller",
-      {"--controller", controllerName(kind), "--wait-readers", "2", "--torque-observers", "1"}));
+      {"--controller", controllerName(kind), "--wait-readers", "2", "--torque-observers", "2"}));
   for (std::uint32_t id : ids) {
     const std::string sid = std::to_string(id);
     children.start(
-        spec("nadc-planner-" + sid, "nadc-planner", {"--robot-id", sid, "--wait-readers", "2"}));
+        spec("nadc-planner-" + sid, "nadc-planner", {"--robot-id", sid, "--wait-readers", "3"}));
     children.start(spec("nadc-plant-" + sid, "nadc-plant",
                         {"--robot-id", sid, "--wait-readers", state_readers}));
   }

@@ -4,8 +4,9 @@
   - builtin transports off; user transports: shared memory + UDPv4 whitelisted to 127.0.0.1
   - no multicast at all: discovery is unicast to initial peers on 127.0.0.1, metatraffic
     unicast locators on 127.0.0.1 (an empty multicast list stops Fast DDS adding 239.255.0.1)
-  - QoS of the topics: lockstep (reliable, keep all, volatile; the plant waits for every
-    reader) and realtime (reliable keep-last with DEADLINE and LIVELINESS on control topics).
+  - QoS of the topics: lockstep (reliable, transient-local with a history deeper than any
+    run, so a reader that matched late still gets every sample: nothing is lost whatever the
+    discovery order; the services also wait for their readers before step 0) and realtime (reliable keep-last with DEADLINE and LIVELINESS on control topics).
   Every nadc participant is created from "nadc_participant" (create_participant_with_profile).
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
@@ -56,10 +57,18 @@
     <data_writer profile_name="lockstep_writer">
       <qos>
         <reliability><kind>RELIABLE</kind><max_blocking_time><sec>5</sec></max_blocking_time></reliability>
-        <durability><kind>VOLATILE</kind></durability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
       </qos>
-      <topic><historyQos><kind>KEEP_ALL</kind></historyQos></topic>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1000000</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>64000000</max_samples>
+          <max_instances>64</max_instances>
+          <max_samples_per_instance>1000000</max_samples_per_instance>
+          <allocated_samples>4096</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
       <times>
         <heartbeatPeriod><nanosec>20000000</nanosec></heartbeatPeriod>
         <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
@@ -68,9 +77,17 @@
     <data_reader profile_name="lockstep_reader">
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
       </qos>
-      <topic><historyQos><kind>KEEP_ALL</kind></historyQos></topic>
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>64000000</max_samples>
+          <max_instances>64</max_instances>
+          <max_samples_per_instance>1000000</max_samples_per_instance>
+          <allocated_samples>4096</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
       <times>
         <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
       </times>

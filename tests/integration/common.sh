@@ -7,7 +7,7 @@ BIN=${1:-${BIN:-}}
 DOMAIN=$(( $$ % 200 + 20 ))
 WORK=$(mktemp -d /tmp/nadc_dds_test.XXXXXX)
 cleanup() { rm -rf "$WORK"; }
-trap cleanup EXIT
+[ "${KEEP:-0}" = 1 ] || trap cleanup EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
 ok() { echo "ok: $*"; }
 # Only loopback may exist here: refuse to start DDS anywhere else.

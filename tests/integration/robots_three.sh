@@ -24,7 +24,7 @@ r = {i: load(i) for i in (1, 2, 3)}
 for i in (2, 3):
     dx = float(r[i][0]["x"]) - float(r[1][0]["x"])
     assert abs(dx - 10.0 * (i - 1)) < 1e-9, f"robot {i} start offset {dx}"
-    worst = max(abs((float(a["x"]) - float(b["x"])) - dx) + abs(float(a["y"]) - float(b["y"]))
+    worst = max(abs((float(b["x"]) - float(a["x"])) - dx) + abs(float(a["y"]) - float(b["y"]))
                 for a, b in zip(r[1], r[i]))
     errs = max(abs(float(a["err_norm"]) - float(b["err_norm"])) for a, b in zip(r[1], r[i]))
     assert worst < 1e-6 and errs < 1e-6, f"robot {i}: motion differs by {worst}, error by {errs}"
