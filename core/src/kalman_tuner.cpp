@@ -83,8 +83,17 @@ void symmetrise(WeightCovariance& P) {
 
 void clampVariances(const KalmanTunerConfig& c, WeightCovariance& P) {
   for (int i = 0; i < kNumWeights; ++i) {
+    // Floor: adding a non-negative diagonal keeps P positive semi-definite.
     if (c.variance_floor > 0.0 && P(i, i) < c.variance_floor) P(i, i) = c.variance_floor;
-    if (c.variance_ceiling > 0.0 && P(i, i) > c.variance_ceiling) P(i, i) = c.variance_ceiling;
+    // Ceiling: lowering P_ii alone could make P indefinite (P has near-zero eigenvalues along
+    // measured directions); scaling row and column i by √(ceiling / P_ii) is a congruence
+    // D P D, which keeps P positive semi-definite and symmetric.
+    if (c.variance_ceiling > 0.0 && P(i, i) > c.variance_ceiling) {
+      const double scale = std::sqrt(c.variance_ceiling / P(i, i));
+      P.row(i) *= scale;
+      P.col(i) *= scale;
+      P(i, i) = c.variance_ceiling;
+    }
   }
 }
 

@@ -80,6 +80,10 @@ std::vector<std::string> Scenario::validate() const {
   v.positive("controller.k3_per_m", kinematic.k3_per_m);
   v.openRange("controller.kd", kd, -1.0, 1.0);
   v.positive("controller.torque_limit_Nm", torque_limit_Nm);
+  v.finite("estimator.nu_r_min_radps", rbf.nu_r_min_radps);
+  v.finite("estimator.nu_r_max_radps", rbf.nu_r_max_radps);
+  v.finite("estimator.nu_l_min_radps", rbf.nu_l_min_radps);
+  v.finite("estimator.nu_l_max_radps", rbf.nu_l_max_radps);
   v.check(rbf.nu_r_max_radps > rbf.nu_r_min_radps, "estimator.nu_r_max_radps", rbf.nu_r_max_radps,
           "must be > estimator.nu_r_min_radps");
   v.check(rbf.nu_l_max_radps > rbf.nu_l_min_radps, "estimator.nu_l_max_radps", rbf.nu_l_max_radps,
