@@ -111,9 +111,34 @@ def cmd_safe_stop(a):
     return 1 if failed else 0
 
 
+def dds_events(path):
+    q, l_ = [], []
+    with open(path) as f:
+        for line in f:
+            p = line.split()
+            if p and p[0] == "Q":
+                q.append(dict(t=int(p[1]), topic=p[2], total=int(p[3]), rc=int(p[4]),
+                              robot=int(p[5])))
+            elif p and p[0] == "L":
+                l_.append(dict(t=int(p[1]), topic=p[2], alive=int(p[3]), not_alive=int(p[4]),
+                               change=int(p[5])))
+    return q, l_
+
+
 def cmd_health(a):
     _, _, _, health, signals = load(a.log)
     kill = signals[0]["t"]
+    # What DDS itself reports to an independent reader with the services' QoS (the probe).
+    q, lv_ = dds_events(a.log)
+    qd = next((e for e in q if e["t"] > kill), None)
+    ql = next((e for e in lv_ if e["t"] > kill and e["change"] > 0), None)
+    print("probe reader (same QoS): first requested-deadline-missed " +
+          (f"{ms(qd['t'] - kill):+.0f} ms (get_key_value rc {qd['rc']}, robot {qd['robot']})"
+           if qd else "never") + "; first liveliness lost " +
+          (f"{ms(ql['t'] - kill):+.0f} ms" if ql else "never"))
+    if qd and ql:
+        print(f"dds_deadline_missed_ms={ms(qd['t'] - kill):.0f} "
+              f"dds_liveliness_lost_ms={ms(ql['t'] - kill):.0f}")
     ctl = [h for h in health if h["service"] == "controller"]
     before = [h for h in ctl if h["recv"] < kill]
     after = [h for h in ctl if h["recv"] >= kill]
@@ -137,8 +162,18 @@ def cmd_health(a):
         print(f"controller {name}: " +
               (f"{ms(h['recv'] - kill):+.0f} ms ({h['level']} {h['codes']})" if h else "never"))
     expect(fault is not None, "the monitor reports the controller FAULT after the signal")
-    expect(dl is not None, "the monitor counts missed deadlines of the torque writer")
-    expect(lv is not None, "the monitor counts the liveliness loss of the torque writer")
+    # DDS itself (a probe reader with the same QoS) is the positive control of each counter.
+    if qd:
+        expect(dl is not None, "DDS reported missed deadlines of the torque writer "
+               f"({ms(qd['t'] - kill):+.0f} ms): the monitor counts them for robot 1")
+    else:
+        print("NOT VERIFIED  deadline misses: DDS reported none to the probe")
+    if ql:
+        expect(lv is not None, "DDS reported the torque writer's liveliness lost "
+               f"({ms(ql['t'] - kill):+.0f} ms): the monitor counts it")
+    else:
+        print("NOT VERIFIED  liveliness loss: DDS reported none to a reader with the services' "
+              "QoS (lease 1 s) while the watch ran")
     if dl and lv:
         expect(dl["recv"] < lv["recv"],
                f"deadline miss ({ms(dl['recv'] - kill):.0f} ms) is seen before the liveliness "
@@ -153,23 +188,33 @@ def cmd_resume(a):
         return 2
     cont = signals[1]["t"]
     D = a.deadline_s * 1e9
+    budget = min(a.period_s / 2, a.deadline_s) * 1e9
     late = [w for w in torques if w["recv"] > cont]
     old = [w for w in late if w["recv"] - w["state_sent"] > D]
-    ages = sorted(ms(w["recv"] - w["state_sent"]) for w in late[:50])
     print(f"after SIGCONT: {len(late)} WheelTorque, {len(old)} answering a RobotState older "
-          f"than the deadline (first ages ms: {[round(x) for x in ages[-5:]]})")
+          f"than the deadline (ages ms: {sorted(round(ms(w['recv'] - w['state_sent'])) for w in old)[:8]})")
     after = [s for s in states if s["sent"] > cont]
     resumed = next((s for s in after if not zero(s["tau"])), None)
     expect(resumed is not None, "the loop resumed with non-zero torque after SIGCONT" +
            (f" ({ms(resumed['sent'] - cont):.0f} ms)" if resumed else ""))
+    # Step k: the plant samples, publishes RobotState k, waits for WheelTorque k until
+    # sent_k + budget, else takes the newest command it has (late_commands + 1 in RobotState
+    # k+1). A non-zero torque in RobotState k+1 after such a late step was the newest command
+    # received by then: if every command received by then answers a state older than the
+    # deadline, an old command was applied.
     applied_old = []
-    for w in old:
-        for s in after:
-            if s["tau"] == w["tau"]:
-                applied_old.append((w["k"], s["k"], round(ms(w["recv"] - w["state_sent"]))))
+    by_k = {s["k"]: s for s in states}
+    for s in after:
+        nxt = by_k.get(s["k"] + 1)
+        if nxt is None or nxt["late"] <= s["late"] or zero(nxt["tau"]):
+            continue
+        decision = s["sent"] + budget
+        had = [w for w in torques if w["recv"] <= decision]
+        if had and decision - had[-1]["state_sent"] > D:
+            applied_old.append((s["k"], had[-1]["k"], round(ms(decision - had[-1]["state_sent"]))))
     expect(not applied_old,
-           "no command older than the deadline is applied after SIGCONT "
-           f"(old command k -> applied at step, age ms: {applied_old[:5]})")
+           "no command older than the deadline is applied after SIGCONT (step, newest command k "
+           f"the plant had, its age ms: {applied_old[:5]})")
     return 1 if failed else 0
 
 

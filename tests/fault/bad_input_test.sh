@@ -54,7 +54,7 @@ check "the drops are counted and the loop kept its commands" \
 check "every torque the plant applied was finite" python3 "$analyse" finite "$work/logs/watch.log"
 
 for s in plant planner controller monitor; do
-  r=$(stop_service "$s")
+  stop_service "$s"; r=$stopped
   check "$s stops on SIGTERM after the $kind samples: $r" grep -q 'exit=0' <<<"$r"
 done
 echo "what each service logged about the drops:"

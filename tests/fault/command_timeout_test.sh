@@ -37,7 +37,7 @@ check "every torque the plant applied was finite" python3 "$analyse" finite "$wo
 
 # The survivors stop cleanly.
 for s in plant planner monitor $([ "$kind" = stop ] && echo controller); do
-  r=$(stop_service "$s")
+  stop_service "$s"; r=$stopped
   check "$s stops on SIGTERM: $r" grep -q 'exit=0' <<<"$r"
 done
 [ "$kind" = kill ] && { wait "${wrapper[controller]}" 2>/dev/null || true; }

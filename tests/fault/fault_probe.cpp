@@ -27,14 +27,14 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <functional>
 #include <csignal>
+#include <cstdio>
 #include <cstring>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/topic/TopicDataType.hpp>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -97,6 +97,34 @@ class PrintListener : public fdds::DataReaderListener {
   Msg sample_;
 };
 
+/// A PrintListener that also prints what DDS reports about the topic's writers, as an
+/// independent reader with the services' QoS sees it:
+///   Q recv_ns topic deadline_total get_key_value_rc robot     (requested deadline missed)
+///   L recv_ns topic alive not_alive not_alive_change            (liveliness changed)
+template <class Msg>
+class QosPrintListener : public PrintListener<Msg> {
+ public:
+  QosPrintListener(std::string name, std::function<void(const Msg&)> print,
+                   std::function<void(const std::string&)> line)
+      : PrintListener<Msg>(std::move(print)), name_(std::move(name)), line_(std::move(line)) {}
+  void on_requested_deadline_missed(fdds::DataReader* reader,
+                                    const fdds::RequestedDeadlineMissedStatus& s) override {
+    Msg key;
+    const ReturnCode_t rc = reader->get_key_value(&key, s.last_instance_handle);
+    line_("Q " + std::to_string(nowNs()) + " " + name_ + " " + std::to_string(s.total_count) + " " +
+          std::to_string(rc()) + " " + std::to_string(key.robot_id()) + "\n");
+  }
+  void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& s) override {
+    line_("L " + std::to_string(nowNs()) + " " + name_ + " " + std::to_string(s.alive_count) + " " +
+          std::to_string(s.not_alive_count) + " " + std::to_string(s.not_alive_count_change) +
+          "\n");
+  }
+
+ private:
+  std::string name_;
+  std::function<void(const std::string&)> line_;
+};
+
 // ---------------------------------------------------------------------------------- watch
 struct SignalPlan {
   double at_s;
@@ -122,8 +150,8 @@ int watch(const Common& c, double duration_s, double startup_s,
     if (a == std::string::npos || b == a) return kUsage;
     const int sig = signalNumber(spec.substr(a + 1, b - a - 1));
     if (sig < 0) return kUsage;
-    plan.push_back({std::stod(spec.substr(0, a)), sig,
-                    static_cast<pid_t>(std::stol(spec.substr(b + 1)))});
+    plan.push_back(
+        {std::stod(spec.substr(0, a)), sig, static_cast<pid_t>(std::stol(spec.substr(b + 1)))});
   }
   std::mutex out;
   std::atomic<std::int64_t> first_state_ns{0};
@@ -138,23 +166,25 @@ int watch(const Common& c, double duration_s, double startup_s,
     std::int64_t zero = 0;
     first_state_ns.compare_exchange_strong(zero, t);
     char buf[256];
-    std::snprintf(buf, sizeof buf, "S %lld %lld %.3f %.17g %.17g %llu %llu %lld\n",
-                  static_cast<long long>(t), static_cast<long long>(s.k()), s.t_s(),
-                  s.tau_applied_Nm()[0], s.tau_applied_Nm()[1],
-                  static_cast<unsigned long long>(s.stale_intervals()),
-                  static_cast<unsigned long long>(s.late_commands()),
-                  static_cast<long long>(s.sent_ns()));
+    std::snprintf(
+        buf, sizeof buf, "S %lld %lld %.3f %.17g %.17g %llu %llu %lld\n", static_cast<long long>(t),
+        static_cast<long long>(s.k()), s.t_s(), s.tau_applied_Nm()[0], s.tau_applied_Nm()[1],
+        static_cast<unsigned long long>(s.stale_intervals()),
+        static_cast<unsigned long long>(s.late_commands()), static_cast<long long>(s.sent_ns()));
     line(buf);
   });
-  PrintListener<msg::WheelTorque> torques([&](const msg::WheelTorque& w) {
-    if (w.robot_id() != 1) return;
-    char buf[256];
-    std::snprintf(buf, sizeof buf, "T %lld %lld %.17g %.17g %lld %lld\n",
-                  static_cast<long long>(nowNs()), static_cast<long long>(w.k()), w.tau_Nm()[0],
-                  w.tau_Nm()[1], static_cast<long long>(w.state_sent_ns()),
-                  static_cast<long long>(w.sent_ns()));
-    line(buf);
-  });
+  QosPrintListener<msg::WheelTorque> torques(
+      "WheelTorque",
+      [&](const msg::WheelTorque& w) {
+        if (w.robot_id() != 1) return;
+        char buf[256];
+        std::snprintf(buf, sizeof buf, "T %lld %lld %.17g %.17g %lld %lld\n",
+                      static_cast<long long>(nowNs()), static_cast<long long>(w.k()), w.tau_Nm()[0],
+                      w.tau_Nm()[1], static_cast<long long>(w.state_sent_ns()),
+                      static_cast<long long>(w.sent_ns()));
+        line(buf);
+      },
+      line);
   PrintListener<msg::EstimatorDiagnostics> diags([&](const msg::EstimatorDiagnostics& d) {
     if (d.robot_id() != 1) return;
     char buf[256];
@@ -170,30 +200,29 @@ int watch(const Common& c, double duration_s, double startup_s,
   PrintListener<msg::HealthStatus> health([&](const msg::HealthStatus& h) {
     if (h.robot_id() != 1) return;
     std::string codes;
-    for (const msg::HealthReason& r : h.reasons()) codes += (codes.empty() ? "" : ",") + r.code();
+    for (const msg::HealthReason& r : h.reasons()) {
+      codes += (codes.empty() ? "" : ",") + r.code().to_string();
+    }
     static const char* const levels[] = {"OK", "DEGRADED", "FAULT"};
     char buf[512];
-    std::snprintf(buf, sizeof buf, "H %lld %s %s %llu %llu %llu %llu %s\n",
-                  static_cast<long long>(nowNs()), h.service().c_str(),
-                  levels[std::min<int>(static_cast<int>(h.level()), 2)],
-                  static_cast<unsigned long long>(h.deadline_missed()),
-                  static_cast<unsigned long long>(h.liveliness_lost()),
-                  static_cast<unsigned long long>(h.stale_intervals()),
-                  static_cast<unsigned long long>(h.dropped_samples()),
-                  codes.empty() ? "-" : codes.c_str());
+    std::snprintf(
+        buf, sizeof buf, "H %lld %s %s %llu %llu %llu %llu %s\n", static_cast<long long>(nowNs()),
+        h.service().c_str(), levels[std::min<int>(static_cast<int>(h.level()), 2)],
+        static_cast<unsigned long long>(h.deadline_missed()),
+        static_cast<unsigned long long>(h.liveliness_lost()),
+        static_cast<unsigned long long>(h.stale_intervals()),
+        static_cast<unsigned long long>(h.dropped_samples()), codes.empty() ? "-" : codes.c_str());
     line(buf);
   });
 
   nadc::dds::Participant p(c.profile, c.domain, "fault_watch");
   const auto qos = nadc::dds::qosProfiles(/*realtime=*/true);
-  p.reader(nadc::dds::topicOf<msg::RobotState>(p, topic::kRobotState), qos.control_reader,
-           &states);
+  p.reader(nadc::dds::topicOf<msg::RobotState>(p, topic::kRobotState), qos.control_reader, &states);
   p.reader(nadc::dds::topicOf<msg::WheelTorque>(p, topic::kWheelTorque), qos.control_reader,
            &torques);
-  p.reader(nadc::dds::topicOf<msg::EstimatorDiagnostics>(p, topic::kDiagnostics),
-           qos.stream_reader, &diags);
-  p.reader(nadc::dds::topicOf<msg::HealthStatus>(p, topic::kHealth), qos.command_reader,
-           &health);
+  p.reader(nadc::dds::topicOf<msg::EstimatorDiagnostics>(p, topic::kDiagnostics), qos.stream_reader,
+           &diags);
+  p.reader(nadc::dds::topicOf<msg::HealthStatus>(p, topic::kHealth), qos.command_reader, &health);
 
   const auto startup_end = Clock::now() + seconds(startup_s);
   while (first_state_ns.load() == 0) {
@@ -211,8 +240,8 @@ int watch(const Common& c, double duration_s, double startup_s,
       const std::int64_t t = nowNs();
       ::kill(s.pid, s.signal);
       s.sent = true;
-      line("K " + std::to_string(t) + " " + std::to_string(s.signal) + " " +
-           std::to_string(s.pid) + "\n");
+      line("K " + std::to_string(t) + " " + std::to_string(s.signal) + " " + std::to_string(s.pid) +
+           "\n");
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
@@ -257,7 +286,7 @@ class RawType : public fdds::TopicDataType {
   bool getKey(void* data, rtps::InstanceHandle_t* handle, bool) override {
     // The key hash the generated types compute for a robot_id key: big-endian, zero padded.
     const auto* s = static_cast<RawSample*>(data);
-    for (auto& b : handle->value) b = 0;
+    std::memset(handle->value, 0, sizeof handle->value);
     handle->value[0] = static_cast<rtps::octet>(s->robot_id >> 24);
     handle->value[1] = static_cast<rtps::octet>(s->robot_id >> 16);
     handle->value[2] = static_cast<rtps::octet>(s->robot_id >> 8);
@@ -275,7 +304,8 @@ std::vector<unsigned char> serialized(Msg sample) {
   return {payload.data, payload.data + payload.length};
 }
 
-constexpr double kMarker = 1234567.890625;  ///< a double that is exactly representable
+constexpr double kMarker = 1234567.890625;       ///< a double that is exactly representable
+constexpr std::uint32_t kHugeLength = 1u << 20;  ///< a sequence length beyond any payload
 
 /// Offset in `bytes` of the uint32 length of the sequence whose first element is kMarker.
 std::size_t sequenceLengthOffset(const std::vector<unsigned char>& bytes, std::uint32_t length) {
@@ -366,12 +396,14 @@ std::vector<unsigned char> malformed(const RawTopic& t, const std::string& mode)
   } else if (mode == "header_only") {
     b.resize(4);
   } else if (mode == "huge_sequence") {
+    // Far beyond the payload and the IDL bound (fastcdr 1.0.26 compares the element count
+    // with the bytes left before it resizes, so this must throw, not allocate).
     if (t.sequence_length_at < 0) return {};
-    const std::uint32_t n = 0x7ffffff0u;  // far beyond the payload and the IDL bound
-    std::memcpy(&b[static_cast<std::size_t>(t.sequence_length_at)], &n, 4);
+    std::memcpy(&b[static_cast<std::size_t>(t.sequence_length_at)], &kHugeLength, 4);
   } else if (mode == "over_bound") {
-    // A sequence one element per slot past its IDL bound, every element present.
-    if (t.sequence_length_at < 0) return {};
+    // A sequence one element past its IDL bound, every element present. Not on PlanRequest:
+    // there the elements (kMarker m) would make a real, absurd plan if it were accepted.
+    if (t.sequence_length_at < 0 || t.topic == topic::kPlanRequest) return {};
     const std::size_t at = static_cast<std::size_t>(t.sequence_length_at);
     const std::uint32_t old_n = 3;
     const std::size_t element = t.topic == topic::kPlanRequest ? 16 : 8;
@@ -389,6 +421,10 @@ std::vector<unsigned char> malformed(const RawTopic& t, const std::string& mode)
     b = out;
   } else if (mode == "garbage") {
     for (std::size_t i = 4; i < b.size(); ++i) b[i] = 0xff;
+    // The sequence length too: beyond the payload (see huge_sequence).
+    if (t.sequence_length_at >= 0) {
+      std::memcpy(&b[static_cast<std::size_t>(t.sequence_length_at)], &kHugeLength, 4);
+    }
   } else {
     throw std::runtime_error("unknown mode " + mode);
   }
@@ -413,8 +449,8 @@ int raw(const Common& c, const std::vector<std::string>& topics,
   // Every service reading the topic must have matched before the first sample.
   const auto keep = [] { return !g_stop.load(); };
   for (Target& t : targets) {
-    nadc::dds::waitForReaders(t.writer, 1, std::chrono::milliseconds(static_cast<int>(match_s * 1e3)),
-                              keep);
+    nadc::dds::waitForReaders(t.writer, 1,
+                              std::chrono::milliseconds(static_cast<int>(match_s * 1e3)), keep);
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the other readers
   const auto period = seconds(1.0 / rate_hz);
@@ -435,13 +471,14 @@ int raw(const Common& c, const std::vector<std::string>& topics,
         std::this_thread::sleep_until(next);
       }
       total += written;
-      std::printf("raw: topic=%s mode=%s bytes=%zu written=%d matched=%d\n",
-                  t.topic.topic.c_str(), mode.c_str(), s.bytes.size(), written, m.current_count);
+      std::printf("raw: topic=%s mode=%s bytes=%zu written=%d matched=%d\n", t.topic.topic.c_str(),
+                  mode.c_str(), s.bytes.size(), written, m.current_count);
       std::fflush(stdout);
     }
   }
   // Reliable delivery of the last samples before the writers go.
-  for (Target& t : targets) t.writer->wait_for_acknowledgments(fdds::Duration_t(2, 0));
+  for (Target& t : targets)
+    t.writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
   std::printf("mark end %lld\n", static_cast<long long>(nowNs()));
   std::printf("raw: total_written=%ld\n", total);
   return total > 0 ? kDone : kNothing;
@@ -513,7 +550,8 @@ int rogue(const Common& c, const std::vector<std::string>& cases, int count, dou
     std::printf("rogue: case=%s written=%d\n", what.c_str(), written);
     std::fflush(stdout);
   }
-  for (auto* w : {torque, state, reference}) w->wait_for_acknowledgments(fdds::Duration_t(2, 0));
+  for (auto* w : {torque, state, reference})
+    w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(2, 0));
   std::printf("mark end %lld\n", static_cast<long long>(nowNs()));
   return kDone;
 }
@@ -589,8 +627,7 @@ int main(int argc, char** argv) {
   double rate_hz = 100, match_s = 10;
   auto* r = cli.add_subcommand("raw", "malformed payloads under the real type names");
   r->add_option("--topic", topics, "topics")->required();
-  r->add_option("--mode", modes,
-                "bad_encap truncated header_only huge_sequence over_bound garbage")
+  r->add_option("--mode", modes, "bad_encap truncated header_only huge_sequence over_bound garbage")
       ->required();
   r->add_option("--count", count, "samples per topic and mode")->check(CLI::Range(1, 10000));
   r->add_option("--rate-hz", rate_hz, "samples per second")->check(CLI::Range(1.0, 2000.0));

@@ -18,6 +18,7 @@ child_timeout_s=${NADC_FAULT_CHILD_TIMEOUT_S:-150}
 failures=0
 checks=0
 children=()
+declare -A pid=() wrapper=()
 work=""
 
 enter_private_netns() {
@@ -38,10 +39,10 @@ enter_private_netns() {
 }
 
 cleanup() {
-  local pid
-  for pid in "${children[@]}"; do kill -CONT "$pid" 2>/dev/null || true; done
-  for pid in "${children[@]}"; do kill "$pid" 2>/dev/null || true; done
-  for pid in "${children[@]}"; do wait "$pid" 2>/dev/null || true; done
+  local p
+  for p in "${pid[@]}"; do kill -CONT "$p" 2>/dev/null || true; done  # a stopped service
+  for p in "${children[@]}"; do kill "$p" 2>/dev/null || true; done
+  for p in "${children[@]}"; do wait "$p" 2>/dev/null || true; done
   if [ -n "$work" ]; then
     if [ "$failures" -ne 0 ] || [ -n "${NADC_FAULT_KEEP:-}" ]; then
       echo "logs kept in $work/logs"
@@ -69,7 +70,6 @@ service_args() {
 
 # start_service NAME EXECUTABLE ARGS...: in the background under `timeout`; logs in
 # $work/logs/NAME.log; pid[NAME] is the service's own PID (the child of `timeout`).
-declare -A pid wrapper
 start_service() {
   local name=$1 exe=$2
   shift 2
@@ -150,14 +150,16 @@ check() {
   [ -z "$out" ] || echo "$out" | sed 's/^/      /'
 }
 
-# stop_service NAME: SIGTERM; prints "NAME exit=CODE seconds=S".
+# stop_service NAME: SIGTERM, wait; sets stopped="NAME exit=CODE seconds=S" (not in a
+# subshell: only this shell can wait for its children).
+stopped=""
 stop_service() {
   local name=$1 code=0 t0 t1
   t0=$(date +%s%N)
   kill -TERM "${pid[$name]}" 2>/dev/null || true
   wait "${wrapper[$name]}" || code=$?
   t1=$(date +%s%N)
-  echo "$name exit=$code seconds=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", (b - a) / 1e9 }')"
+  stopped="$name exit=$code seconds=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", (b - a) / 1e9 }')"
 }
 
 # log_has NAME PATTERN: the line of the service log proving an observation.

@@ -57,7 +57,7 @@ check "tracking error bounded under loss (max $(field error_max "$dl") m <= 0.5,
   awk -v e="$(field error_max "$dl")" 'BEGIN { exit !(e != "" && e <= 0.5) }'
 check "every torque the plant applied was finite" python3 "$analyse" finite "$work/logs/watch.log"
 for s in plant controller planner monitor; do
-  r=$(stop_service "$s")
+  stop_service "$s"; r=$stopped
   check "$s stops on SIGTERM: $r" grep -q 'exit=0' <<<"$r"
 done
 finish

@@ -23,7 +23,7 @@ t_restart=$(mono_ns)
 start_service planner2 nadc-planner --robot-id 1 --wait-readers 2
 sleep 5
 t_monitor_stop=$(mono_ns)
-r=$(stop_service monitor)
+stop_service monitor; r=$stopped
 check "the first monitor stops cleanly: $r" grep -q 'exit=0' <<<"$r"
 sleep 2
 t_monitor_start=$(mono_ns)
@@ -53,7 +53,7 @@ check "the late-joining monitor reports every service OK" \
 check "RobotState k kept increasing through both restarts, without a stale interval" \
   python3 "$analyse" progress "$work/logs/watch.log" --after-s 0 --min-steps 380 --max-stale 0
 for s in plant controller planner2 monitor2; do
-  r=$(stop_service "$s")
+  stop_service "$s"; r=$stopped
   check "$s stops on SIGTERM: $r" grep -q 'exit=0' <<<"$r"
 done
 finish

@@ -18,7 +18,7 @@ check "positive control: $shm_running Fast DDS shm files while the services run"
 
 k_stop=$(last_k)
 for s in controller planner monitor plant; do
-  r=$(stop_service "$s")
+  stop_service "$s"; r=$stopped
   secs=$(sed -n 's/.*seconds=//p' <<<"$r")
   check "$s stops on SIGTERM within 2 s with exit 0: $r" \
     awk -v r="$r" -v s="$secs" 'BEGIN { exit !(r ~ /exit=0/ && s <= 2.0) }'
