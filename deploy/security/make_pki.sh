@@ -95,7 +95,7 @@ render_profile() {
     -e "s|@PERMISSIONS_CA@|$(sed_escape "$prefix/permissions_ca.pem")|" \
     -e "s|@GOVERNANCE@|$(sed_escape "$prefix/governance.p7s")|" \
     -e "s|@PERMISSIONS@|$(sed_escape "$prefix/$name/permissions.p7s")|" \
-    "$here/participant_security.xml.in")
+    "$here/participant_security.xml.in" | sed 's/^/        /')
   FRAGMENT=$fragment awk '
     /profile_name="nadc_participant"/ { in_participant = 1 }
     in_participant && !done && /<rtps>/ {

@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# An authorised system runs: plant, controller, planner and monitor, each with its own secure
+# profile (own certificate and permissions), run a short lockstep scenario to the end, while a
+# client-identity probe reads every RobotState. Lockstep means the plant integrates step k only
+# after WheelTorque k arrived, so "the run finished at step N" proves N authenticated, access-
+# controlled and encrypted state -> reference -> torque round trips.
+source "$(dirname "$0")/lib.sh"
+enter_private_netns "$@"
+setup_work
+
+duration_s=5 # 100 steps of T = 0.05 s
+steps=100
+scenario=(--set "timing.duration_s=$duration_s" --mode lockstep --log-level info)
+
+# RobotState readers the plant waits for: controller, planner, monitor, the observer probe.
+start_probe observer --profile "$(profile_of client)" --mode lockstep --subscribe \
+  --topic nadc/RobotState --min-received $((steps + 1)) --duration-s 120
+start_service monitor nadc-monitor "$(profile_of monitor)" "${scenario[@]}"
+start_service controller nadc-controller "$(profile_of controller)" "${scenario[@]}" \
+  --wait-readers 1
+start_service planner nadc-planner "$(profile_of planner)" "${scenario[@]}" --robot-id 1 \
+  --wait-readers 1
+start_service plant nadc-plant "$(profile_of plant)" "${scenario[@]}" --robot-id 1 \
+  --wait-readers 4
+
+if ! wait_for_log plant "run finished at step" 150; then
+  echo "the run did not finish within 150 s"
+fi
+check_log plant "every peer matched, starting" \
+  "the plant matched the secure controller and every secure state reader"
+check_log plant "run finished at step $steps " "the plant ran all $steps lockstep steps"
+finish_probe observer 0 "a client-identity probe received every RobotState (k = 0..$steps)"
+check_log observer "received=$((steps + 1)) " "the observer counted exactly $((steps + 1)) states"
+for s in plant planner controller monitor; do stop_service "$s"; done
+check_log controller "robot 1: $((steps + 1)) steps, 0 rejected inputs, 0 without their reference" \
+  "the controller answered every state (k = 0..$steps), none without its reference"
+check_log planner "published references 0\.\.10[0-9], refused samples 0" \
+  "the planner published every reference (one step ahead)"
+finish

@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# What the secure mode puts on the wire is encrypted. Both phases run a WheelTorque writer and
+# reader over UDP on loopback only (shared memory removed from the profiles so that tcpdump
+# sees every byte), the writer stamping a marker robot_id 0x5EC0DE42 into every sample:
+#   plain   localhost.xml: the capture shows the marker and the topic name in the clear (the
+#           method works)
+#   secure  the secure profiles: samples still arrive, but neither the marker nor the type
+#           name appears anywhere in the capture, and the topic name only inside the signed
+#           permissions documents that the authentication handshake carries in the clear
+#           (DDS-Security sends permissions signed, not encrypted); discovery data is encrypted
+source "$(dirname "$0")/lib.sh"
+enter_private_netns "$@"
+setup_work
+command -v tcpdump >/dev/null || { echo "FATAL: tcpdump is not installed"; exit 1; }
+
+marker_id=1589698114     # 0x5EC0DE42
+marker_bytes=" 42 de c0 5e" # little-endian CDR, as od prints it
+udp_only() { # SRC DEST: the profile without the shared-memory transport
+  awk '/<userTransports>/ {u = 1} u && /nadc_shm/ {next} /<\/userTransports>/ {u = 0} {print}' \
+    "$1" >"$2"
+  ! grep -A3 '<userTransports>' "$2" | grep -q nadc_shm
+}
+udp_only "$localhost_profile" "$work/plain-udp.xml"
+udp_only "$(profile_of controller)" "$work/controller-udp.xml"
+udp_only "$(profile_of plant)" "$work/plant-udp.xml"
+
+# capture PHASE WRITER-PROFILE READER-PROFILE: a writer/reader pair under tcpdump.
+capture() {
+  local pcap="$work/$1.pcap"
+  tcpdump -i lo -U -n -w "$pcap" udp >"$work/logs/tcpdump_$1.log" 2>&1 &
+  local dump=$!
+  children+=($dump)
+  wait_for_log "tcpdump_$1" "listening on" 10 || { echo "FATAL: tcpdump did not start"; exit 1; }
+  start_probe "$1_writer" --profile "$2" --publish --topic nadc/WheelTorque \
+    --robot-id "$marker_id" --duration-s 4
+  run_probe "$1_reader" 0 "$1: the reader received 20 torques over UDP" --profile "$3" \
+    --subscribe --topic nadc/WheelTorque --min-received 20 --duration-s 10
+  finish_probe "$1_writer" 0 "$1: the writer matched the reader"
+  sleep 0.5
+  kill -INT "$dump"
+  wait "$dump" || true
+  echo "      $1 capture: $(stat -c %s "$pcap") bytes"
+}
+hex_of() { od -An -v -tx1 "$1" | tr -d '\n'; }
+seen() { # DESCRIPTION EXPECTED(yes|no) COMMAND...
+  local what=$1 expected=$2 got=no
+  shift 2
+  "$@" && got=yes
+  checks=$((checks + 1))
+  if [ "$got" = "$expected" ]; then
+    echo "PASS  $what"
+  else
+    echo "FAIL  $what"
+    failures=$((failures + 1))
+  fi
+}
+has_marker() { hex_of "$1" | grep -c -F "$marker_bytes" >/dev/null; } # -c: reads all (pipefail)
+has_text() { grep -q -a -F "$2" "$1"; }
+
+capture plain "$work/plain-udp.xml" "$work/plain-udp.xml"
+capture secure "$work/controller-udp.xml" "$work/plant-udp.xml"
+seen "plain: RTPS traffic captured" yes has_text "$work/plain.pcap" RTPS
+seen "plain: the sample marker is readable on the wire" yes has_marker "$work/plain.pcap"
+type_name=nadc::msg::WheelTorque
+# Occurrences of the topic name outside a <topic> element of a permissions document.
+bare_topic() { [ "$(grep -a -o -F nadc/WheelTorque "$1" | wc -l)" -gt \
+  "$(grep -a -o -F '<topic>nadc/WheelTorque</topic>' "$1" | wc -l)" ]; }
+seen "plain: the type name is readable on the wire (discovery)" yes has_text "$work/plain.pcap" "$type_name"
+seen "plain: the topic name is readable on the wire (discovery)" yes bare_topic "$work/plain.pcap"
+seen "secure: RTPS traffic captured" yes has_text "$work/secure.pcap" RTPS
+seen "secure: the handshake carried the signed permissions" yes has_text "$work/secure.pcap" \
+  "<topic>nadc/WheelTorque</topic>"
+seen "secure: the sample marker is not on the wire" no has_marker "$work/secure.pcap"
+seen "secure: the type name is not on the wire (discovery encrypted)" no has_text \
+  "$work/secure.pcap" "$type_name"
+seen "secure: the topic name is on the wire only inside permissions documents" no bare_topic \
+  "$work/secure.pcap"
+finish
