@@ -81,6 +81,14 @@ bool RunRecorder::complete(long last_k) const {
   return true;
 }
 
+bool RunRecorder::plantsDone(long last_k) const {
+  std::lock_guard lock(mutex_);
+  for (const auto& [id, r] : robots_) {
+    if (!r.states.count(last_k)) return false;
+  }
+  return true;
+}
+
 std::map<std::uint32_t, RobotProgress> RunRecorder::progress() const {
   std::lock_guard lock(mutex_);
   std::map<std::uint32_t, RobotProgress> out;

@@ -39,6 +39,8 @@ class RunRecorder {
 
   /// True once every robot has state, reference and diagnostics for k = 0 … last_k.
   bool complete(long last_k) const;
+  /// True once every robot's RobotState last_k arrived (realtime: the plants are done).
+  bool plantsDone(long last_k) const;
   std::map<std::uint32_t, RobotProgress> progress() const;
   /// Robot `id`'s trace rows (k = 0 … last_k that are complete; `missing` counts the others).
   std::vector<TraceRow> trace(std::uint32_t id, const Scenario& scenario, long last_k,

@@ -8,6 +8,7 @@
 #include <csignal>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <thread>
 
 #include "child_processes.hpp"
@@ -116,7 +117,15 @@ RunResult runSystem(const UpOptions& o, const Scenario& scenario, ControllerKind
   const double limit_s =
       (realtime ? scenario.timing.duration_s : 0.0) + 60.0 + 0.01 * static_cast<double>(n);
   auto last_print = start;
+  // Realtime: once every plant is done, what has not arrived 1 s later is reported missing.
+  std::optional<std::chrono::steady_clock::time_point> plants_done;
   while (!recorder.complete(n)) {
+    if (realtime && !plants_done && recorder.plantsDone(n)) {
+      plants_done = std::chrono::steady_clock::now();
+    }
+    if (plants_done && std::chrono::steady_clock::now() - *plants_done > std::chrono::seconds(1)) {
+      break;
+    }
     if (g_interrupted) throw std::runtime_error("interrupted; services stopped");
     if (auto ended = children.reapEnded()) {
       const auto others = children.stopAll();

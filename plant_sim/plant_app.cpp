@@ -121,7 +121,8 @@ void PlantApp::run() {
   const auto deadline = seconds(scenario_.timing.deadline_s);
   // Realtime: how long after sampling the plant waits for the answer to this very sample
   // before it integrates with the newest command it has.
-  const auto answer_budget = std::min(period / 2, deadline);
+  // The integration itself is instantaneous, so up to 80 % of the period can be spent waiting.
+  const auto answer_budget = std::min(period * 4 / 5, deadline);
   spdlog::info("robot {}: every peer matched, starting", id);
 
   const auto t0 = Clock::now();
