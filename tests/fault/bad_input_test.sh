@@ -67,7 +67,9 @@ if [ "$kind" = malformed ]; then
   check "the plant counted its malformed samples (>= $((2 * 3 * n)))" bash -c \
     "grep -E -o 'malformed samples [0-9]+' '$work/logs/plant.log' | awk '{ exit !(\$3 >= $((2 * 3 * n))) }'"
 else
-  check "the plant refused the NaN/Inf/1e12 torques (>= $((3 * n)))" bash -c \
-    "grep -E -o 'refused samples [0-9]+' '$work/logs/plant.log' | awk '{ exit !(\$3 >= $((3 * n))) }'"
+  # The rogue torques share robot 1's instance with the controller's in a KEEP_LAST 8 reader:
+  # some are replaced before the listener takes them (never applied either way).
+  check "the plant refused the NaN/Inf/1e12 torques it took (>= $n of $((3 * n)) sent)" bash -c \
+    "grep -E -o 'refused samples [0-9]+' '$work/logs/plant.log' | awk '{ exit !(\$3 >= $n) }'"
 fi
 finish

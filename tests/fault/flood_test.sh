@@ -26,7 +26,7 @@ done
 
 t0=$(awk '$1 == "S" { print $9; exit }' "$work/logs/watch.log")
 read -r fs fe < <(awk -v t0="$t0" '$1 == "mark" { printf "%.2f ", ($3 - t0) / 1e9 }' \
-  "$work/logs/flood.log")
+  "$work/logs/flood.log") || true
 base=$(python3 "$analyse" period "$work/logs/watch.log" --from-s 1 --to-s 5.5)
 flood=$(python3 "$analyse" period "$work/logs/watch.log" --from-s "$fs" --to-s "$fe")
 echo "baseline: $base"

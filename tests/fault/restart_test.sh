@@ -3,7 +3,7 @@
 #   planner: SIGKILL, a new planner 3 s later. While it is gone the controller runs on the
 #     newest reference (EstimatorDiagnostics.missing_reference grows: the positive control);
 #     after the new one matched, every step has its reference again (missing_reference flat)
-#     and the tracking error stays what it was.
+#     and the tracking error converges back to what it was before the kill.
 #   monitor: SIGTERM, a new monitor 2 s later (late join): it sees the robot and publishes
 #     HealthStatus for every service, OK.
 # RobotState k keeps increasing throughout, with no stale interval.
@@ -43,8 +43,11 @@ check "positive control: without a planner the controller ran on its newest refe
   test "$(field missing "$gap")" -ge 20
 check "the new planner re-matched: every step has its reference again (missing +$(field missing "$after"))" \
   test "$(field missing "$after")" -eq 0
-check "tracking error after the planner restart no worse than before ($(field error_max "$after") vs $(field error_max "$before") m)" \
-  awk -v a="$(field error_max "$after")" -v b="$(field error_max "$before")" 'BEGIN { exit !(a <= 2 * b + 0.02) }'
+# While the planner is gone the reference is frozen and the trajectory runs away (the error
+# right after the restart is the catch-up transient); the loop must converge back.
+echo "catch-up transient after the new planner: max |e| $(field error_max "$after") m"
+check "tracking error converges back after the planner restart ($(field error_max "$late") m 9-15 s after, $(field error_max "$before") m before the kill)" \
+  awk -v a="$(field error_max "$late")" -v b="$(field error_max "$before")" 'BEGIN { exit !(a <= 2 * b + 0.02) }'
 check "the late-joining monitor reports every service OK" \
   awk -v t="$((t_monitor_start + 2000000000))" '$1 == "H" && $2 > t { n[$3]++; if ($4 != "OK") bad[$3]++ }
     END { for (s in n) printf "%s: %d reports, %d not OK\n", s, n[s], bad[s];
