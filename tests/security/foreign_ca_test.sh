@@ -55,6 +55,10 @@ finish_probe full_reads_state 5 "client from another CA: no RobotState, no match
 finish_probe hybrid_publishes_torque 5 \
   "foreign controller identity with our signed permissions: WheelTorque matched no reader"
 finish_probe hybrid_reads_state 5 "foreign client identity with our signed permissions: no RobotState"
+for p in full_publishes_torque full_reads_state hybrid_publishes_torque hybrid_reads_state; do
+  check "$p: its handshakes with the genuine participants failed (unauthorized=$(probe_field "$p" unauthorized))" \
+    test "$(probe_field "$p" unauthorized)" -ge 1
+done
 finish_probe control_publishes_torque 0 "control: the genuine controller's WheelTorque writer matched"
 finish_probe control_reads_state 0 "control: the genuine client read RobotState"
 finish_probe peer_torque_reader 0 "the plant's WheelTorque reader matched only the genuine controller"

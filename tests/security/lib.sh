@@ -117,6 +117,9 @@ finish_probe() { # NAME EXPECTED DESCRIPTION
   verdict "$2" "$code" "$3" "$work/logs/$1.log"
 }
 
+# probe_field NAME FIELD: a count from the report line of probe NAME (e.g. unauthorized).
+probe_field() { sed -n "s/^security_probe:.* $2=\([0-9]*\) .*/\1/p" "$work/logs/$1.log" | tail -1; }
+
 # check DESCRIPTION COMMAND...: one check that COMMAND succeeds (its output shown on failure).
 check() {
   local what=$1
