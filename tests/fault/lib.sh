@@ -3,7 +3,8 @@
 # namespace, only loopback) and in a private mount namespace with its own tmpfs on /dev/shm,
 # so every Fast DDS shared-memory file of the test is the test's own (counted for leftovers,
 # gone with the namespace) and no other test's file is touched.
-# Environment (set by tests/fault/CMakeLists.txt): NADC_BIN_DIR, NADC_SOURCE_DIR.
+# Environment (set by tests/fault/CMakeLists.txt): NADC_BIN_DIR, NADC_SOURCE_DIR. A failing
+# test (or NADC_FAULT_KEEP=1) keeps its logs in /tmp/nadc_fault_logs.SCRIPT.PID.
 set -euo pipefail
 
 : "${NADC_BIN_DIR:?NADC_BIN_DIR must name the bin directory of the build}"
