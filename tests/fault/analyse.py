@@ -58,6 +58,14 @@ def expect(ok, what):
         failed.append(what)
 
 
+def answer_budget(a):
+    """How long after sampling the plant waits for the answer of its sample [s]
+    (plant_sim/plant_app.cpp: min(0.8 T, deadline) unless --answer-budget-s says otherwise)."""
+    if a.answer_budget_s is not None:
+        return a.answer_budget_s
+    return min(0.8 * a.period_s, a.deadline_s)
+
+
 def zero(tau):
     return tau[0] == 0.0 and tau[1] == 0.0
 
@@ -69,7 +77,7 @@ def cmd_safe_stop(a):
         return 2
     kill = signals[0]["t"]
     cont = signals[1]["t"] if len(signals) > 1 else None
-    T, D, budget = a.period_s * 1e9, a.deadline_s * 1e9, min(a.period_s / 2, a.deadline_s) * 1e9
+    T, D, budget = a.period_s * 1e9, a.deadline_s * 1e9, answer_budget(a) * 1e9
     before = [s for s in states if s["sent"] < kill]
     moving = [s for s in before if not zero(s["tau"])]
     expect(len(moving) >= 20, f"positive control: {len(moving)} RobotState with a non-zero "
@@ -188,7 +196,7 @@ def cmd_resume(a):
         return 2
     cont = signals[1]["t"]
     D = a.deadline_s * 1e9
-    budget = min(a.period_s / 2, a.deadline_s) * 1e9
+    budget = answer_budget(a) * 1e9
     late = [w for w in torques if w["recv"] > cont]
     old = [w for w in late if w["recv"] - w["state_sent"] > D]
     print(f"after SIGCONT: {len(late)} WheelTorque, {len(old)} answering a RobotState older "
@@ -349,6 +357,7 @@ def main():
         p.add_argument("log")
         p.add_argument("--deadline-s", type=float, default=0.1)
         p.add_argument("--period-s", type=float, default=0.05)
+        p.add_argument("--answer-budget-s", type=float, default=None)
         p.add_argument("--from-s", type=float, default=0)
         p.add_argument("--to-s", type=float, default=1e9)
         p.add_argument("--after-s", type=float, default=0)
