@@ -125,7 +125,7 @@ void PlantApp::run() {
   const auto answer_budget = std::min(period * 4 / 5, deadline);
   spdlog::info("robot {}: every peer matched, starting", id);
 
-  const auto t0 = Clock::now();
+  auto t0 = Clock::now();
   for (long k = 0; k <= n && !stopping_.load(); ++k) {
     const auto tick = t0 + k * period;
     if (realtime_) std::this_thread::sleep_until(tick);
@@ -133,13 +133,16 @@ void PlantApp::run() {
     const Measurement m = robot.sample();
     publishState(robot, m);
     const auto is_answer = [k](const msg::WheelTorque& w) { return w.k() == k; };
-    if (!realtime_) {
+    // Lockstep, and the first sample of a realtime run: wait for the answer (realtime: the
+    // wall clock starts once the loop is closed, so start-up is never counted as stale).
+    if (!realtime_ || k == 0) {
       std::optional<dds::LatestValue<msg::WheelTorque>::Stamped> answer;
       while (!answer && !stopping_.load()) {
         answer = torque_.waitFor(is_answer, Clock::now() + std::chrono::milliseconds(500));
       }
       if (!answer) break;
       if (k < n) robot.advance(Vec2{answer->value.tau_Nm()[0], answer->value.tau_Nm()[1]});
+      if (realtime_) t0 = Clock::now();
       continue;
     }
     // Realtime: the newest command, unless it is older than the deadline (safe stop).

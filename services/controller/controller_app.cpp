@@ -81,7 +81,7 @@ void ControllerApp::accept(const Event& event) {
   if (const auto* s = std::get_if<msg::RobotState>(&event)) {
     Robot& r = robot(s->robot_id());
     if (s->k() <= r.last_k) return;  // a duplicate or an old sample
-    r.pending = *s;
+    r.pending[static_cast<long>(s->k())] = *s;
     return;
   }
   const auto& ref = std::get<msg::Reference>(event);
@@ -91,9 +91,13 @@ void ControllerApp::accept(const Event& event) {
   if (!r.latest_reference || ref.k() >= r.latest_reference->k()) r.latest_reference = ref;
 }
 
-void ControllerApp::stepIfReady(std::uint32_t id, Robot& r) {
-  if (!r.pending) return;
-  const msg::RobotState& s = *r.pending;
+void ControllerApp::stepWhileReady(std::uint32_t id, Robot& r) {
+  while (!r.pending.empty() && stepOnce(id, r)) {
+  }
+}
+
+bool ControllerApp::stepOnce(std::uint32_t id, Robot& r) {
+  const msg::RobotState& s = r.pending.begin()->second;
   const long k = static_cast<long>(s.k());
   const msg::Reference* ref = nullptr;
   if (auto it = r.references.find(k); it != r.references.end()) {
@@ -103,7 +107,7 @@ void ControllerApp::stepIfReady(std::uint32_t id, Robot& r) {
     ref = &*r.latest_reference;
     ++r.missing_reference;
   } else {
-    return;  // lockstep: wait for Reference k
+    return false;  // lockstep: wait for Reference k
   }
   const ControllerOutput out = controller_.step(*r.state, dds::makeControllerInput(s, *ref));
   msg::WheelTorque torque = dds::makeWheelTorque(id, k, out);
@@ -115,8 +119,9 @@ void ControllerApp::stepIfReady(std::uint32_t id, Robot& r) {
   diag.missing_reference(r.missing_reference);
   diagnostics_writer_->write(&diag);
   r.last_k = k;
-  r.pending.reset();
   r.references.erase(r.references.begin(), r.references.upper_bound(k));
+  r.pending.erase(r.pending.begin());
+  return true;
 }
 
 void ControllerApp::run() {
@@ -124,7 +129,7 @@ void ControllerApp::run() {
   while (!stopping_.load()) {
     inbox_.drain(events, std::chrono::steady_clock::now() + std::chrono::milliseconds(200));
     for (const Event& e : events) accept(e);
-    for (auto& [id, r] : robots_) stepIfReady(id, r);
+    for (auto& [id, r] : robots_) stepWhileReady(id, r);
   }
   for (const auto& [id, r] : robots_) {
     spdlog::info("robot {}: {} steps, {} rejected inputs, {} without their reference", id,

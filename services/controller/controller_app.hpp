@@ -29,7 +29,9 @@ class ControllerApp : public dds::Service {
     std::unique_ptr<ControllerState> state;     ///< ~80 kB: on the heap
     std::map<long, msg::Reference> references;  ///< by k, received ahead of the state
     std::optional<msg::Reference> latest_reference;
-    std::optional<msg::RobotState> pending;  ///< the newest state not yet answered
+    /// States not yet answered, by k. Every one is stepped, in order, even when late: each
+    /// Kalman update needs the sample right before it (ν_{k−1}, τ_{k−1} of (25)).
+    std::map<long, msg::RobotState> pending;
     long last_k{-1};
     std::uint64_t missing_reference{0};
   };
@@ -37,7 +39,8 @@ class ControllerApp : public dds::Service {
 
   Robot& robot(std::uint32_t id);
   void accept(const Event& event);
-  void stepIfReady(std::uint32_t id, Robot& r);
+  void stepWhileReady(std::uint32_t id, Robot& r);
+  bool stepOnce(std::uint32_t id, Robot& r);
 
   Scenario scenario_;
   dds::ServiceOptions options_;

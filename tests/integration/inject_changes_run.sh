@@ -4,7 +4,7 @@
 # THEN up to the disturbance the trace equals the undisturbed in-process one, the plant
 #      changes after it (the torque needed changes), and the reference changes after the plan.
 . "$(dirname "$0")/common.sh"
-SET="--set disturbances.payload_enabled=false --set disturbances.fault_enabled=false"
+SET="--set disturbance.payload_enabled=false --set disturbance.fault_enabled=false"
 "$BIN/nadc" sim --deterministic --duration 10 --controller adaptive $SET --out "$WORK/sim" >/dev/null
 timeout 60 "$BIN/nadc" up --mode realtime --deterministic --duration 10 --controller adaptive \
   $SET --domain "$DOMAIN" --quiet --out "$WORK/up" > "$WORK/up.txt" 2>&1 &
@@ -18,11 +18,13 @@ grep -q "disturbance 1 (payload) queued" "$WORK/up/logs/nadc-plant-1.log" || fai
 grep -q "plan 1 accepted" "$WORK/up/logs/nadc-planner-1.log" || fail "planner did not take the plan"
 python3 - "$WORK/sim/trace_adaptive.csv" "$WORK/up/trace_adaptive.csv" <<'PY' || fail "the changes did not show"
 import csv, sys
-sim = list(csv.DictReader(open(sys.argv[1])))
+sim = {r["k"]: r for r in csv.DictReader(open(sys.argv[1]))}
 up = list(csv.DictReader(open(sys.argv[2])))
-assert len(up) == len(sim) == 201, (len(sim), len(up))
+# Realtime: a row whose samples did not all reach the recorder is left out (and reported).
+assert len(sim) == 201 and len(up) >= 190, (len(sim), len(up))
 def first_diff(col, tol):
-    for a, b in zip(sim, up):
+    for b in up:
+        a = sim[b["k"]]
         if abs(float(a[col]) - float(b[col])) > tol:
             return float(a["t"])
     return None

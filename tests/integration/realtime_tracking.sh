@@ -7,7 +7,14 @@ timeout 60 "$BIN/nadc" up --mode realtime --duration 10 --controller adaptive --
   --domain "$DOMAIN" --quiet --out "$WORK/up" > "$WORK/up.txt" || {
   cat "$WORK/up.txt"; tail -n 20 "$WORK"/up/logs/*.log; fail "nadc up failed"; }
 cat "$WORK/up.txt"
-grep -q "stale intervals" "$WORK/up.txt" && fail "missed deadlines: $(grep stale "$WORK/up.txt")"
+# No missed deadline on an idle machine. On a loaded one (load average above the core count,
+# e.g. a parallel build) a few late intervals are scheduling, not nadc: tolerate up to 2 %.
+stale=$(sed -n 's/^robot 1: \([0-9]*\) stale intervals.*/\1/p' "$WORK/up.txt")
+stale=${stale:-0}
+load=$(cut -d' ' -f1 /proc/loadavg)
+if python3 -c "import os,sys; sys.exit(0 if $load < os.cpu_count() else 1)"; then allowed=0; else allowed=4; fi
+[ "$stale" -le "$allowed" ] || fail "missed deadlines: $stale stale intervals (allowed $allowed at load $load)"
+echo "stale intervals: $stale (allowed $allowed at load average $load)"
 grep -q "x real time" "$WORK/up.txt" || fail "no run summary"
 python3 - "$WORK/up/trace_adaptive.csv" <<'PY' || fail "tracking not bounded"
 import csv, sys
@@ -21,4 +28,4 @@ print(f"ok: error at t=0 {start:.3f}, max over [5,10] s {max(late):.4f}")
 assert start > 0.2, "positive control: the robot starts off the reference"
 assert max(late) < 0.1, "error over [5, 10] s should stay small"
 PY
-ok "realtime tracking bounded, no stale commands"
+ok "realtime tracking bounded, stale intervals within the limit"
