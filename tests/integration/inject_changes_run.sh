@@ -11,7 +11,7 @@ timeout 60 "$BIN/nadc" up --mode realtime --deterministic --duration 10 --contro
 UP=$!
 sleep 4
 timeout 20 "$BIN/nadc_dds_send" --domain "$DOMAIN" --hold 1 payload || fail "send payload"
-sleep 3
+sleep 1
 timeout 20 "$BIN/nadc_dds_send" --domain "$DOMAIN" --hold 1 waypoints || fail "send plan"
 wait $UP || { cat "$WORK/up.txt"; tail -n 20 "$WORK"/up/logs/*.log; fail "nadc up failed"; }
 grep -q "disturbance 1 (payload) queued" "$WORK/up/logs/nadc-plant-1.log" || fail "plant did not take the disturbance"

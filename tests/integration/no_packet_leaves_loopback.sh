@@ -16,18 +16,38 @@ ip neigh add 10.251.0.2 lladdr 02:00:00:00:00:02 dev nadc_v0 nud permanent
 timeout 60 tcpdump -i nadc_v0 -n -U -w "$WORK/cap.pcap" udp 2> "$WORK/tcpdump.err" &
 TCPDUMP=$!
 sleep 1
-python3 -c "import socket; s=socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.sendto(b'positive-control', ('10.251.0.99', 7400))"
+python3 -c "import socket; s=socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.sendto(b'positive-control', ('192.0.2.1', 7400))"
 timeout 120 "$BIN/nadc" up --deterministic --duration 20 --controller adaptive \
   --domain "$DOMAIN" --quiet > "$WORK/up1.txt" || fail "nadc up (lockstep) failed"
 timeout 60 "$BIN/nadc" up --mode realtime --duration 3 --controller adaptive \
   --domain "$DOMAIN" --quiet > "$WORK/up2.txt" || fail "nadc up (realtime) failed"
-python3 -c "import socket; s=socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.sendto(b'positive-control', ('10.251.0.99', 7400))"
+python3 -c "import socket; s=socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.sendto(b'positive-control', ('192.0.2.1', 7400))"
 sleep 1
 kill -INT $TCPDUMP; wait $TCPDUMP || true
+# Positive control that the capture sees DDS: the same run with Fast DDS's default
+# participant (builtin transports, multicast discovery) must show up on the veth.
+python3 - "$(dirname "$0")/../../deploy/profiles/localhost.xml" "$WORK/leaky.xml" <<'PY'
+import re, sys
+s = open(sys.argv[1]).read()
+s = re.sub(r'<participant profile_name="nadc_participant">.*?</participant>',
+           '<participant profile_name="nadc_participant"><rtps><name>leaky</name></rtps></participant>',
+           s, flags=re.S)
+open(sys.argv[2], "w").write(s)
+PY
+timeout 30 tcpdump -i nadc_v0 -n -U -w "$WORK/leak.pcap" udp 2>/dev/null &
+TCPDUMP=$!
+sleep 1
+timeout 60 "$BIN/nadc" up --deterministic --duration 2 --controller adaptive --profile "$WORK/leaky.xml" \
+  --domain "$DOMAIN" --quiet > "$WORK/up3.txt" 2>&1 || true
+sleep 1
+kill -INT $TCPDUMP; wait $TCPDUMP || true
+leaked=$(tcpdump -n -r "$WORK/leak.pcap" 2>/dev/null | wc -l)
+[ "$leaked" -gt 0 ] || fail "positive control: the default Fast DDS participant showed no UDP on the veth"
+ok "positive control: a default Fast DDS participant sends $leaked UDP packets on the veth"
 tcpdump -n -r "$WORK/cap.pcap" 2>/dev/null > "$WORK/cap.txt" || true
 cat "$WORK/cap.txt"
 total=$(wc -l < "$WORK/cap.txt")
-control=$(grep -c "10.251.0.99.7400" "$WORK/cap.txt" || true)
+control=$(grep -c "192.0.2.1.7400" "$WORK/cap.txt" || true)
 [ "$control" -eq 2 ] || fail "positive control: expected the 2 test datagrams, captured $control"
 [ "$total" -eq "$control" ] || fail "$((total - control)) UDP packet(s) left loopback"
 grep -q "x real time" "$WORK/up1.txt" || fail "positive control: the lockstep run did not run"
