@@ -1,3 +1,13 @@
 find_package(benchmark REQUIRED)
 add_executable(nadc-bench-core core_bench.cpp)
 target_link_libraries(nadc-bench-core PRIVATE nadc_core benchmark::benchmark nadc_warnings)
+# DDS benchmark (issue 3): `cmake --build build --target dds_bench` runs it in a private netns.
+if(NADC_WITH_DDS)
+  add_executable(nadc_dds_pingpong dds_pingpong.cpp)
+  target_link_libraries(nadc_dds_pingpong PRIVATE nadc_dds nadc_warnings)
+  add_custom_target(dds_bench
+    COMMAND ${PROJECT_SOURCE_DIR}/tests/support/netns_run.sh sh
+            ${CMAKE_CURRENT_SOURCE_DIR}/dds_bench.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+    DEPENDS nadc nadc-plant nadc-controller nadc-planner nadc-monitor nadc_dds_pingpong
+    USES_TERMINAL)
+endif()

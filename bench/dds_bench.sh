@@ -1,0 +1,20 @@
+#!/bin/sh
+# The DDS benchmark (run inside tests/support/netns_run.sh; `cmake --build build --target
+# dds_bench` does): the 180 s paper scenario through lockstep DDS (wall time and state →
+# torque round trip as seen by the loop), then plain Fast DDS ping-pong with the same sizes.
+# Usage: dds_bench.sh BIN_DIR
+set -eu
+BIN=$1
+DOMAIN=$(( $$ % 200 + 20 ))
+WORK=$(mktemp -d /tmp/nadc_dds_bench.XXXXXX)
+trap 'rm -rf "$WORK"' EXIT
+echo "== in-process (nadc sim, paper scenario, adaptive)"
+"$BIN/nadc" sim --controller adaptive | grep "simulated"
+echo "== lockstep DDS (nadc up, paper scenario 180 s, adaptive; wall time includes start-up and discovery)"
+start=$(date +%s.%N)
+timeout 120 "$BIN/nadc" up --controller adaptive --domain "$DOMAIN" --quiet --out "$WORK/up" \
+  | grep -E "over DDS|round trip"
+end=$(date +%s.%N)
+python3 -c "print(f'nadc up total, process start to exit: {$end - $start:.2f} s')"
+echo "== plain Fast DDS ping-pong"
+timeout 120 "$BIN/nadc_dds_pingpong" "$((DOMAIN + 1))" 5000
