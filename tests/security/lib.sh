@@ -29,12 +29,19 @@ ensure_openssl() {
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends openssl
 }
 
-# enter_private_netns "$@": continue this script inside a private network namespace.
+# enter_private_netns "$@": continue this script inside a private network namespace, and a
+# private mount namespace with its own /dev/shm: Fast DDS's shared-memory transport is not
+# bound to a network namespace, and netns_run.sh removes every Fast DDS file newer than its
+# start, so tests running at the same time would otherwise delete each other's segments
+# (participants still match over UDP, but no sample arrives). The private tmpfs disappears
+# with the test.
 enter_private_netns() {
   if [ -z "${NADC_SECURITY_IN_NETNS:-}" ]; then
     ensure_openssl
     export NADC_SECURITY_IN_NETNS=1
-    exec "$netns_run" bash "$0" "$@"
+    exec unshare -m sh -c 'mount --make-rprivate / &&
+      mount -t tmpfs -o size=256m,mode=1777 nadc-security-shm /dev/shm && exec "$@"' \
+      enter_private_netns "$netns_run" bash "$0" "$@"
   fi
   # Refuse to start a participant if anything but loopback is up here.
   local others
