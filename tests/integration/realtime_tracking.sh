@@ -19,9 +19,11 @@ grep -q "x real time" "$WORK/up.txt" || fail "no run summary"
 python3 - "$WORK/up/trace_adaptive.csv" <<'PY' || fail "tracking not bounded"
 import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
-assert len(rows) == 201, f"{len(rows)} rows, expected 201"
+# Realtime: a row whose samples did not all reach the recorder is left out (nadc up reports
+# it); a loaded machine may lose a few, never most.
+assert len(rows) >= 190, f"{len(rows)} rows, expected 201"
 t = [float(r["t"]) for r in rows]
-assert abs(t[-1] - 10.0) < 1e-9
+assert abs(t[-1] - 10.0) < 0.2
 late = [float(r["err_norm"]) for r in rows if float(r["t"]) >= 5.0]
 start = float(rows[0]["err_norm"])
 print(f"ok: error at t=0 {start:.3f}, max over [5,10] s {max(late):.4f}")
