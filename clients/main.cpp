@@ -10,8 +10,16 @@ int main(int argc, char** argv) {
   nadc::cli::Action action;
   nadc::cli::addSimCommand(app, action);
   nadc::cli::addScenarioCommand(app, action);
+  nadc::cli::addPlotCommand(app, action);
 #ifdef NADC_WITH_DDS
   nadc::cli::addUpCommand(app, action);
+  nadc::cli::addTopicsCommand(app, action);
+  nadc::cli::addEchoCommand(app, action);
+  nadc::cli::addHzCommand(app, action);
+  nadc::cli::addRecordCommand(app, action);
+  nadc::cli::addHealthCommand(app, action);
+  nadc::cli::addInjectCommand(app, action);
+  nadc::cli::addPlanCommand(app, action);
 #endif
   try {
     app.parse(argc, argv);

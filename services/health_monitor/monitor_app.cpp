@@ -254,7 +254,10 @@ void MonitorApp::evaluate(double now_s, bool publish_all) {
     const std::string key = changeKey(all);
     const bool changed = key != r.published_key;
     if (changed) {
-      const char* from = r.announced ? healthLevelName(r.published_level) : "(new)";
+      const std::string from = !r.announced ? "(new)"
+                               : r.published_level == all.level
+                                   ? "reasons changed,"
+                                   : healthLevelName(r.published_level);
       if (all.level > r.published_level || (!r.announced && all.level != HealthLevel::kOk)) {
         spdlog::warn("robot {}: {} -> {} at t = {:.2f} s: {}", id, from, healthLevelName(all.level),
                      r.t_s, reasonList(all));

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <nlohmann/json.hpp>
 
@@ -56,10 +57,16 @@ using ServiceValue = std::function<std::string(const ServiceSnapshot&)>;
 }  // namespace
 
 std::string describe(const HealthReason& r) {
+  char buf[160];
   if (r.threshold == 0 && r.code != "estimator_non_finite") {
-    return r.code + " (total " + number(r.value) + ")";
+    std::snprintf(buf, sizeof buf, "%s (total %.0f)", r.code.c_str(), r.value);
+  } else if (r.value > r.threshold || !std::isfinite(r.value)) {
+    std::snprintf(buf, sizeof buf, "%s: %.4g > %.4g", r.code.c_str(), r.value, r.threshold);
+  } else {  // fired above the threshold, now below it but not yet cleared (hysteresis, hold)
+    std::snprintf(buf, sizeof buf, "%s: %.4g, was > %.4g, clearing", r.code.c_str(), r.value,
+                  r.threshold);
   }
-  return r.code + ": " + number(r.value) + " > " + number(r.threshold);
+  return buf;
 }
 
 std::string prometheusText(const MonitorSnapshot& s) {

@@ -22,3 +22,8 @@ target_link_libraries(nadc_dds_send PRIVATE nadc_dds nadc_warnings)
 
 nadc_dds_test(dds_inject_changes_run inject_changes_run.sh 120)
 nadc_dds_test(dds_no_packet_leaves_loopback no_packet_leaves_loopback.sh 240)
+
+# nadc-monitor (health rules, HealthStatus, /healthz, /metrics) and the client commands
+# (topics, echo, hz, record, plot, inject, plan, health). Need curl and health_metrics_check.
+nadc_dds_test(monitor_system_test monitor_system_test.sh 300)
+nadc_dds_test(clients_system_test clients_system_test.sh 300)

@@ -85,6 +85,10 @@ TEST(MonitorView, healthz_is_ok_only_when_every_robot_is_ok) {
   EXPECT_EQ(reason["code"], "innovation_high");
   EXPECT_EQ(reason["threshold"], 5.0);
   EXPECT_EQ(reason["detail"], "innovation_high: 7.25 > 5");
+  EXPECT_EQ(describe({"innovation_high", HealthLevel::kDegraded, 3.0, 5.0}),
+            "innovation_high: 3, was > 5, clearing");
+  EXPECT_EQ(describe({"stale_commands", HealthLevel::kDegraded, 12, 0}),
+            "stale_commands (total 12)");
 
   s.robots[1].level = HealthLevel::kOk;
   EXPECT_TRUE(allOk(s));

@@ -1,0 +1,92 @@
+// `nadc hz TOPIC`: arrival rate and period jitter of a topic, per robot, once per window.
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <mutex>
+
+#include "commands.hpp"
+#include "dds_client.hpp"
+#include "nadc/period_stats.hpp"
+#include "topic_catalog.hpp"
+
+namespace nadc::cli {
+
+namespace {
+
+struct HzOptions {
+  DdsClientOptions dds;
+  std::string topic;
+  std::int64_t robot{-1};
+  double window_s{1.0};
+  int windows{0};
+  double timeout_s{0};
+};
+
+int runHz(const HzOptions& o) {
+  const TopicInfo& topic = findTopic(o.topic);
+  installInterruptHandler();
+  std::mutex mutex;
+  std::map<std::uint32_t, PeriodWindow> robots;
+  const auto start = std::chrono::steady_clock::now();
+  const auto seconds = [&](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(t - start).count();
+  };
+  auto participant = o.dds.participant("hz");
+  TopicTap tap(*participant, topic, [&](const TopicInfo&, TapSample&& s) {
+    if (o.robot >= 0 && s.robot_id != static_cast<std::uint32_t>(o.robot)) return;
+    std::lock_guard lock(mutex);
+    robots[s.robot_id].add(seconds(s.received));
+  });
+  std::cerr << "rate of " << topic.name << " every " << o.window_s << " s; Ctrl-C to stop\n";
+  int printed = 0;
+  bool any = false;
+  while (sleepUnlessInterrupted(std::chrono::milliseconds(static_cast<long>(o.window_s * 1000)))) {
+    std::lock_guard lock(mutex);
+    if (robots.empty()) {
+      if (o.timeout_s > 0 && seconds(std::chrono::steady_clock::now()) > o.timeout_s) {
+        participant.reset();
+        std::cerr << "nadc hz: no sample on " << topic.name << " within " << o.timeout_s << " s\n";
+        return 1;
+      }
+      std::cout << topic.short_name << ": no sample yet\n" << std::flush;
+      continue;
+    }
+    for (auto& [id, w] : robots) {
+      char line[256];
+      std::snprintf(line, sizeof line,
+                    "%s robot %u: %8.2f Hz  period %7.3f ms  jitter (sd) %7.3f ms  min %7.3f  "
+                    "max %7.3f ms  (%llu samples)",
+                    topic.short_name.c_str(), id, w.rateHz(), w.meanS() * 1e3, w.stddevS() * 1e3,
+                    w.minS() * 1e3, w.maxS() * 1e3, static_cast<unsigned long long>(w.arrivals()));
+      std::cout << line << '\n';
+      any = any || w.arrivals() > 0;
+      w.reset();
+    }
+    std::cout << std::flush;
+    if (o.windows > 0 && ++printed >= o.windows) break;
+  }
+  participant.reset();
+  return any || o.windows == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+void addHzCommand(CLI::App& app, Action& action) {
+  auto o = std::make_shared<HzOptions>();
+  CLI::App* c = app.add_subcommand("hz", "Rate and period jitter of a topic");
+  c->add_option("topic", o->topic, "topic name or type, e.g. RobotState")->required();
+  c->add_option("--robot", o->robot, "only this robot id")->check(CLI::Range(0, 1000000));
+  c->add_option("--window", o->window_s, "seconds per report")
+      ->check(CLI::Range(0.1, 3600.0))
+      ->capture_default_str();
+  c->add_option("--windows", o->windows, "stop after N reports (0: until Ctrl-C)")
+      ->check(CLI::Range(0, 1000000));
+  c->add_option("--timeout", o->timeout_s, "fail if no sample arrives within S seconds")
+      ->check(CLI::Range(0.0, 1e6));
+  o->dds.addTo(*c);
+  c->footer("Example: nadc hz RobotState --window 2");
+  c->callback([o, &action] { action = [o] { return runHz(*o); }; });
+}
+
+}  // namespace nadc::cli

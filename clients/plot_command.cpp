@@ -1,0 +1,114 @@
+// `nadc plot DIR`: the Fig. 4 panels, and the estimator panels (innovations, NIS against the
+// χ²(2) 99 % bound, trace and mean of diag(P)) per run, as PNG from the traces in DIR.
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <stdexcept>
+
+#include "commands.hpp"
+#include "fig4_plot.hpp"
+#include "nadc/health_rules.hpp"
+
+namespace nadc::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string quoted(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += (c == '\'') ? std::string("''") : std::string(1, c);
+  return q + "'";
+}
+
+void runGnuplot(const fs::path& script, const std::string& text) {
+  {
+    std::ofstream out(script);
+    if (!out) throw std::runtime_error("cannot write " + script.string());
+    out << text;
+  }
+  const std::string command = "gnuplot " + quoted(script.string()) + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) throw std::runtime_error("cannot start gnuplot (install gnuplot-nox)");
+  std::string output;
+  char buf[512];
+  while (fgets(buf, sizeof buf, pipe)) output += buf;
+  const int status = pclose(pipe);
+  if (status != 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error("gnuplot failed on " + script.string() + ": " + output);
+}
+
+/// Innovations, NIS with the χ²(2) 99 % bound, trace(P) and mean diag(P) of one trace.
+void plotEstimator(const fs::path& csv, const fs::path& png, const std::string& title) {
+  const std::string f = quoted(csv.string());
+  std::string gp;
+  gp += "set terminal pngcairo size 1400,1000 font 'sans,10'\nset output " + quoted(png.string()) +
+        "\nset datafile separator ','\nset datafile columnheaders\nset grid\nset key top right\n"
+        "set multiplot layout 2,2 title " +
+        quoted(title) + "\nset xlabel 't [s]'\n";
+  gp += "set title 'innovations i_k'\nset ylabel 'N m'\nplot " + f +
+        " using 't':'innov_r' with lines title 'i_r', " + f +
+        " using 't':'innov_l' with lines title 'i_l'\n";
+  gp += "set title 'NIS and the chi2(2) 99 % bound'\nset ylabel 'NIS'\nset logscale y\nplot " + f +
+        " using 't':(column('nis') > 0 ? column('nis') : NaN) with dots title 'NIS', " +
+        std::to_string(kChiSquare2Dof99) + " with lines lw 2 dt 2 title '9.21'\nunset logscale y\n";
+  gp += "set title 'trace(P)'\nset ylabel 'trace(P)'\nplot " + f +
+        " using 't':'p_trace' with lines lw 1.5 title 'trace(P)'\n";
+  gp += "set title 'mean of diag(P)'\nset ylabel 'mean diag(P)'\nplot " + f +
+        " using 't':'p_diag_mean' with lines lw 1.5 title 'mean diag(P)'\n";
+  gp += "unset multiplot\n";
+  runGnuplot(fs::path(png).replace_extension(".gnuplot"), gp);
+}
+
+int runPlot(const std::string& dir) {
+  if (!fs::is_directory(dir)) throw std::invalid_argument("no such directory: " + dir);
+  const fs::path d(dir);
+  std::vector<fs::path> written;
+  const fs::path adaptive = d / "trace_adaptive.csv", nonadaptive = d / "trace_nonadaptive.csv";
+  const bool has_a = fs::is_regular_file(adaptive), has_n = fs::is_regular_file(nonadaptive);
+  if (has_a || has_n) {
+    std::cerr << "plotting Fig. 4 of " << dir << " …\n";
+    plotFig4(has_a ? adaptive.string() : "", has_n ? nonadaptive.string() : "",
+             (d / "fig4.png").string(), "nadc: " + d.filename().string());
+    written.push_back(d / "fig4.png");
+    if (has_a) {
+      plotEstimator(adaptive, d / "estimator_adaptive.png", "estimator (adaptive)");
+      written.push_back(d / "estimator_adaptive.png");
+    }
+  }
+  for (const auto& entry : fs::directory_iterator(d)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("trace_robot", 0) != 0 || entry.path().extension() != ".csv") continue;
+    const std::string robot = name.substr(11, name.size() - 11 - 4);  // "trace_robot<N>.csv"
+    std::cerr << "plotting robot " << robot << " …\n";
+    const fs::path fig = d / ("fig4_robot" + robot + ".png");
+    plotFig4(entry.path().string(), "", fig.string(), "nadc: robot " + robot);
+    const fs::path est = d / ("estimator_robot" + robot + ".png");
+    plotEstimator(entry.path(), est, "estimator, robot " + robot);
+    written.push_back(fig);
+    written.push_back(est);
+  }
+  if (written.empty()) {
+    throw std::invalid_argument("no trace in " + dir +
+                                " (expected trace_adaptive.csv, trace_nonadaptive.csv or "
+                                "trace_robot<N>.csv from `nadc sim`, `nadc up` or `nadc record`)");
+  }
+  for (const fs::path& p : written) std::cout << "wrote " << p.string() << '\n';
+  return 0;
+}
+
+}  // namespace
+
+void addPlotCommand(CLI::App& app, Action& action) {
+  auto dir = std::make_shared<std::string>();
+  CLI::App* c = app.add_subcommand(
+      "plot", "Fig. 4 and estimator panels (PNG) of a recorded or simulated run");
+  c->add_option("dir", *dir, "directory with trace_*.csv")->required();
+  c->footer("Example: nadc sim --out run1/ && nadc plot run1/");
+  c->callback([dir, &action] { action = [dir] { return runPlot(*dir); }; });
+}
+
+}  // namespace nadc::cli
