@@ -22,8 +22,9 @@ check_symbol 'security::Permissions::validate_local_permissions' \
   "access control plugin builtin.Access-Permissions is compiled in"
 check_symbol 'security::AESGCMGMAC::AESGCMGMAC\(\)' "crypto plugin builtin.AES-GCM-GMAC is compiled in"
 checks=$((checks + 1))
-if ldd "$lib" | grep -q 'libssl\.so' && ldd "$lib" | grep -q 'libcrypto\.so'; then
-  echo "PASS  $lib links OpenSSL: $(ldd "$lib" | awk '/libssl\.so/ {print $1}')"
+deps=$(ldd "$lib") # captured first: `ldd | grep -q` can fail by SIGPIPE under pipefail
+if grep -q 'libssl\.so' <<<"$deps" && grep -q 'libcrypto\.so' <<<"$deps"; then
+  echo "PASS  $lib links OpenSSL: $(awk '/libssl\.so/ {print $1}' <<<"$deps")"
 else
   echo "FAIL  $lib does not link OpenSSL"
   failures=$((failures + 1))

@@ -96,11 +96,11 @@ check "secure profiles define the same profile names as localhost.xml" \
 only_controller_publishes_torque() {
   local name
   for name in $names; do
-    if published_by "$name" | grep -q -x 'nadc/WheelTorque'; then
+    if grep -q -x 'nadc/WheelTorque' <<<"$(published_by "$name")"; then
       [ "$name" = controller ] || { echo "$name may publish nadc/WheelTorque"; return 1; }
     fi
   done
-  published_by controller | grep -q -x 'nadc/WheelTorque'
+  grep -q -x 'nadc/WheelTorque' <<<"$(published_by controller)"
 }
 check "only the controller's grant publishes nadc/WheelTorque" only_controller_publishes_torque
 check "the plant may publish only nadc/RobotState" test "$(published_by plant)" = "nadc/RobotState"

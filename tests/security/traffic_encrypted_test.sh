@@ -18,11 +18,11 @@ marker_bytes=" 42 de c0 5e" # little-endian CDR, as od prints it
 udp_only() { # SRC DEST: the profile without the shared-memory transport
   awk '/<userTransports>/ {u = 1} u && /nadc_shm/ {next} /<\/userTransports>/ {u = 0} {print}' \
     "$1" >"$2"
-  ! grep -A3 '<userTransports>' "$2" | grep -q nadc_shm
+  ! grep -q nadc_shm <<<"$(grep -A3 '<userTransports>' "$2")"
 }
-udp_only "$localhost_profile" "$work/plain-udp.xml"
-udp_only "$(profile_of controller)" "$work/controller-udp.xml"
-udp_only "$(profile_of plant)" "$work/plant-udp.xml"
+for p in "$localhost_profile:plain" "$(profile_of controller):controller" "$(profile_of plant):plant"; do
+  udp_only "${p%:*}" "$work/${p##*:}-udp.xml" || { echo "FATAL: shared memory still in ${p%:*}"; exit 1; }
+done
 
 # capture PHASE WRITER-PROFILE READER-PROFILE: a writer/reader pair under tcpdump.
 capture() {
