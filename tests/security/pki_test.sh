@@ -93,6 +93,11 @@ profile_names() { grep -o 'profile_name="[^"]*"' "$1" | sort; }
 check "localhost.xml defines profile names at all" differ "" "$(profile_names "$localhost_profile")"
 check "secure profiles define the same profile names as localhost.xml" \
   test "$(profile_names "$(profile_of plant)")" = "$(profile_names "$localhost_profile")"
+without_security() { # the profile minus the block make_pki.sh inserted
+  awk '/<!-- DDS-Security of this participant/ {skip = 1} !skip {print} /<\/propertiesPolicy>/ {skip = 0}' "$1"
+}
+check "a secure profile is localhost.xml plus the security block, nothing else changed" \
+  cmp <(without_security "$(profile_of plant)") "$localhost_profile"
 only_controller_publishes_torque() {
   local name
   for name in $names; do
