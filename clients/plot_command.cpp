@@ -2,6 +2,7 @@
 // χ²(2) 99 % bound, trace and mean of diag(P)) per run, as PNG from the traces in DIR.
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -52,9 +53,12 @@ void plotEstimator(const fs::path& csv, const fs::path& png, const std::string& 
   gp += "set title 'innovations i_k'\nset ylabel 'N m'\nplot " + f +
         " using 't':'innov_r' with lines title 'i_r', " + f +
         " using 't':'innov_l' with lines title 'i_l'\n";
-  gp += "set title 'NIS and the chi2(2) 99 % bound'\nset ylabel 'NIS'\nset logscale y\nplot " + f +
-        " using 't':(column('nis') > 0 ? column('nis') : NaN) with dots title 'NIS', " +
-        std::to_string(kChiSquare2Dof99) + " with lines lw 2 dt 2 title '9.21'\nunset logscale y\n";
+  gp +=
+      "set title 'NIS and the chi2(2) 99 % bound'\nset ylabel 'NIS'\nset logscale y\nset format y "
+      "'%g'\nplot " +
+      f + " using 't':(column('nis') > 0 ? column('nis') : NaN) with dots title 'NIS', " +
+      std::to_string(kChiSquare2Dof99) +
+      " with lines lw 2 dt 2 title '9.21'\nunset logscale y\nset format y '%g'\n";
   gp += "set title 'trace(P)'\nset ylabel 'trace(P)'\nplot " + f +
         " using 't':'p_trace' with lines lw 1.5 title 'trace(P)'\n";
   gp += "set title 'mean of diag(P)'\nset ylabel 'mean diag(P)'\nplot " + f +
@@ -63,9 +67,9 @@ void plotEstimator(const fs::path& csv, const fs::path& png, const std::string& 
   runGnuplot(fs::path(png).replace_extension(".gnuplot"), gp);
 }
 
-int runPlot(const std::string& dir) {
-  if (!fs::is_directory(dir)) throw std::invalid_argument("no such directory: " + dir);
-  const fs::path d(dir);
+/// The PNGs of the traces directly in `d` (none if it holds no trace).
+std::vector<fs::path> plotDirectory(const fs::path& d) {
+  const std::string dir = d.string();
   std::vector<fs::path> written;
   const fs::path adaptive = d / "trace_adaptive.csv", nonadaptive = d / "trace_nonadaptive.csv";
   const bool has_a = fs::is_regular_file(adaptive), has_n = fs::is_regular_file(nonadaptive);
@@ -90,6 +94,21 @@ int runPlot(const std::string& dir) {
     plotEstimator(entry.path(), est, "estimator, robot " + robot);
     written.push_back(fig);
     written.push_back(est);
+  }
+  return written;
+}
+
+int runPlot(const std::string& dir) {
+  if (!fs::is_directory(dir)) throw std::invalid_argument("no such directory: " + dir);
+  std::vector<fs::path> written = plotDirectory(dir);
+  if (written.empty()) {  // `nadc up --robots N` writes one directory per robot
+    std::vector<fs::path> subdirs;
+    for (const auto& entry : fs::directory_iterator(dir))
+      if (entry.is_directory()) subdirs.push_back(entry.path());
+    std::sort(subdirs.begin(), subdirs.end());
+    for (const fs::path& sub : subdirs) {
+      for (fs::path& p : plotDirectory(sub)) written.push_back(std::move(p));
+    }
   }
   if (written.empty()) {
     throw std::invalid_argument("no trace in " + dir +

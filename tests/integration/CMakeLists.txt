@@ -27,3 +27,4 @@ nadc_dds_test(dds_no_packet_leaves_loopback no_packet_leaves_loopback.sh 240)
 # (topics, echo, hz, record, plot, inject, plan, health). Need curl and health_metrics_check.
 nadc_dds_test(monitor_system_test monitor_system_test.sh 300)
 nadc_dds_test(clients_system_test clients_system_test.sh 300)
+nadc_dds_test(monitor_with_up_test monitor_with_up_test.sh 300)
