@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.05, 3600.0))
       ->capture_default_str();
   cli.footer(
-      "Thresholds are scenario keys health.* (see `nadc scenario keys`).\n"
+      "Thresholds are scenario keys health.* (see `nadc scenario --keys`).\n"
       "Example: nadc-monitor --domain 7 --http 127.0.0.1:9464 --set health.nis_rate_degraded=0.3\n"
       "         curl -s 127.0.0.1:9464/healthz");
   return nadc::dds::serviceMain(argc, argv, cli, options.service, "monitor", [&] {
