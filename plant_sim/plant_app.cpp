@@ -151,8 +151,14 @@ void PlantApp::run() {
       ++late_commands_;
       newest = torque_.peek();
     }
+    // A command is as old as the sample it answers: one answering state j was computed from
+    // what the plant saw at t0 + j·T, however recently it arrived. A command for a step not
+    // yet sampled is bogus.
     Vec2 tau{0, 0};
-    if (newest && Clock::now() - newest->received <= deadline) {
+    const auto answers_fresh_state = [&](const msg::WheelTorque& w) {
+      return w.k() >= 0 && w.k() <= k && Clock::now() - (t0 + w.k() * period) <= deadline;
+    };
+    if (newest && answers_fresh_state(newest->value)) {
       tau = Vec2{newest->value.tau_Nm()[0], newest->value.tau_Nm()[1]};
     } else {
       ++stale_intervals_;

@@ -1,8 +1,15 @@
 #!/usr/bin/env bash
-# The main job: installs what is missing, builds, and runs the paper's scenario.
-# Usage: scripts/run.sh [nadc sim options…]   (results in results/)
+# The main job: installs what is missing, builds, and runs the whole system (plant,
+# controller, planner, health monitor as separate processes over loopback Fast DDS) on the
+# paper's scenario, both controllers, with live progress; results in results/.
+# Usage: scripts/run.sh [nadc up options…]   e.g. scripts/run.sh --mode realtime --duration 30
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 cmake --build build -j"$(nproc)"
-exec build/bin/nadc sim --out results "$@"
+# The default profile is localhost-only; where we may, we also run inside a private network
+# namespace so that not a single packet can leave the machine.
+if unshare -n true 2>/dev/null; then
+  exec tests/support/netns_run.sh build/bin/nadc up --out results "$@"
+fi
+exec build/bin/nadc up --out results "$@"

@@ -116,6 +116,12 @@
           <allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
       </topic>
+      <!-- fast repair: with the 3 s default heartbeat one lost packet on a lossy link holds
+           back every later sample of a reliable writer for seconds -->
+      <times>
+        <heartbeatPeriod><nanosec>10000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+      </times>
     </data_writer>
     <data_reader profile_name="realtime_control_reader">
       <qos>
@@ -136,6 +142,9 @@
           <allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
       </topic>
+      <times>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
     </data_reader>
 
     <!-- realtime, everything else (references, diagnostics, health, commands) -->
@@ -154,6 +163,12 @@
           <allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
       </topic>
+      <!-- fast repair: with the 3 s default heartbeat one lost packet on a lossy link holds
+           back every later sample of a reliable writer for seconds -->
+      <times>
+        <heartbeatPeriod><nanosec>10000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+      </times>
     </data_writer>
     <data_reader profile_name="realtime_reader">
       <qos>
@@ -169,6 +184,9 @@
           <allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
       </topic>
+      <times>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
     </data_reader>
 
     <!-- commands (Disturbance, PlanRequest): reliable, late readers get the last ones -->

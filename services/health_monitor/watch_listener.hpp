@@ -34,17 +34,28 @@ class WatchListener : public fdds::DataReaderListener {
   void on_data_available(fdds::DataReader* reader) override {
     fdds::SampleInfo info;
     while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) on_sample_(sample_);
+      if (!info.valid_data) continue;
+      {
+        std::lock_guard lock(mutex_);
+        robot_of_instance_[info.instance_handle] = sample_.robot_id();
+      }
+      on_sample_(sample_);
     }
   }
   void on_requested_deadline_missed(fdds::DataReader* reader,
                                     const fdds::RequestedDeadlineMissedStatus& s) override {
+    // Fast DDS 2.9's get_key_value() is unsupported (RETCODE_UNSUPPORTED), so the robot of
+    // an instance is remembered from its samples; a deadline can only be missed on an
+    // instance that has had samples.
     Msg key;
+    std::lock_guard lock(mutex_);
     std::uint32_t robot = 0;
-    if (reader->get_key_value(&key, s.last_instance_handle) == ReturnCode_t::RETCODE_OK) {
+    if (const auto it = robot_of_instance_.find(s.last_instance_handle);
+        it != robot_of_instance_.end()) {
+      robot = it->second;
+    } else if (reader->get_key_value(&key, s.last_instance_handle) == ReturnCode_t::RETCODE_OK) {
       robot = key.robot_id();
     }
-    std::lock_guard lock(mutex_);
     status_.deadline_missed[robot] += std::max<std::uint64_t>(1, s.total_count_change);
   }
   void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& s) override {
@@ -75,6 +86,7 @@ class WatchListener : public fdds::DataReaderListener {
   Msg sample_;
   mutable std::mutex mutex_;
   WriterStatus status_;
+  std::map<fdds::InstanceHandle_t, std::uint32_t> robot_of_instance_;
 };
 
 }  // namespace nadc::monitor
