@@ -95,8 +95,8 @@ std::string scenarioToYaml(const Scenario& s) {
       section = head;
       out << (head.empty() ? "" : "\n" + head + ":\n");
     }
-    out << (head.empty() ? "" : "  ") << leaf << ": " << *getScenarioValue(s, key.name)
-        << "  # " << key.description << " (" << key.type << ")\n";
+    out << (head.empty() ? "" : "  ") << leaf << ": " << *getScenarioValue(s, key.name) << "  # "
+        << key.description << " (" << key.type << ")\n";
   }
   return out.str();
 }
