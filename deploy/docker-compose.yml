@@ -8,6 +8,7 @@
 # See deploy/README.md. Variables (all optional):
 #   NADC_DOCKER_CONTEXT  build context made by stage-context.sh (default ../build/docker-context)
 #   NADC_TAG             image tag                                (default latest)
+#   NADC_SCENARIO        scenario file mounted into every service (default ./docker/scenario.yaml)
 #   NADC_DOMAIN          DDS domain id                            (default 0)
 #   NADC_HTTP_PUBLISH    host address:port of the monitor's HTTP  (default 127.0.0.1:9464)
 #   NADC_RECORD_NAME     folder of the recorder in the records volume (default latest)
@@ -17,7 +18,7 @@ x-service: &service
   restart: unless-stopped
   networks: [nadc]
   volumes:
-    - ./docker/scenario.yaml:/etc/nadc/scenario.yaml:ro
+    - ${NADC_SCENARIO:-./docker/scenario.yaml}:/etc/nadc/scenario.yaml:ro
     - ./profiles/compose.xml:/etc/nadc/profiles/compose.xml:ro
 
 services:
@@ -63,7 +64,7 @@ services:
     command: [record, --out, "/var/lib/nadc/records/${NADC_RECORD_NAME:-latest}",
               --profile, /etc/nadc/profiles/compose.xml, --domain, "${NADC_DOMAIN:-0}"]
     volumes:
-      - ./docker/scenario.yaml:/etc/nadc/scenario.yaml:ro
+      - ${NADC_SCENARIO:-./docker/scenario.yaml}:/etc/nadc/scenario.yaml:ro
       - ./profiles/compose.xml:/etc/nadc/profiles/compose.xml:ro
       - records:/var/lib/nadc/records
 

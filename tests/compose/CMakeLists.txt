@@ -1,0 +1,11 @@
+# The docker compose deployment, built and run for real (ctest label "compose"): images from
+# this build's binaries, a private dockerd in a loopback-only network namespace, the checks
+# of compose_test.sh. Needs root; cold (installs, debootstrap) several minutes, cached < 5.
+#   cmake --build build && (cd build && ctest -L compose --output-on-failure)
+if(NOT NADC_WITH_DDS)
+  return()  # the images hold the DDS services
+endif()
+add_test(NAME compose_deployment
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/compose_test.sh ${CMAKE_BINARY_DIR}/bin)
+# TIMEOUT stays above the script's own budget (840 s), so the script cleans up itself.
+set_tests_properties(compose_deployment PROPERTIES LABELS compose TIMEOUT 900 RUN_SERIAL TRUE)
