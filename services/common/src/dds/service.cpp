@@ -7,6 +7,9 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <fastdds/dds/log/Log.hpp>
 #include <thread>
 
 #include "nadc/common/scenario_file.hpp"
@@ -109,9 +112,16 @@ int serviceMain(int argc, char** argv, CLI::App& cli, const ServiceOptions& opti
   finished.store(true);
   pthread_kill(signal_thread.native_handle(), SIGTERM);  // wake the sigwait thread
   signal_thread.join();
-  service.reset();  // deletes every DDS entity
+  service.reset();  // deletes every DDS entity (and with them their shared-memory segments)
   spdlog::info("exit {}", code);
-  return code;
+  // Under load Fast DDS 2.9's static teardown after main() was seen to hang for seconds
+  // (a child SIGKILLed after logging "exit 0"). Everything this process owns in DDS is
+  // deleted above, so stop Fast DDS's log thread, flush ours, and leave without running
+  // static destructors.
+  eprosima::fastdds::dds::Log::KillThread();
+  spdlog::shutdown();
+  std::fflush(nullptr);
+  std::_Exit(code);
 }
 
 }  // namespace nadc::dds
