@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <array>
 #include <chrono>
 #include <thread>
 
@@ -126,10 +127,12 @@ void PlantApp::run() {
   spdlog::info("robot {}: every peer matched, starting", id);
 
   auto t0 = Clock::now();
+  std::array<Clock::time_point, 256> sampled_at{};  // when state k % 256 was sampled
   for (long k = 0; k <= n && !stopping_.load(); ++k) {
     const auto tick = t0 + k * period;
     if (realtime_) std::this_thread::sleep_until(tick);
     applyDisturbances(robot);
+    sampled_at[static_cast<std::size_t>(k) % sampled_at.size()] = Clock::now();
     const Measurement m = robot.sample();
     publishState(robot, m);
     const auto is_answer = [k](const msg::WheelTorque& w) { return w.k() == k; };
@@ -152,11 +155,13 @@ void PlantApp::run() {
       newest = torque_.peek();
     }
     // A command is as old as the sample it answers: one answering state j was computed from
-    // what the plant saw at t0 + j·T, however recently it arrived. A command for a step not
-    // yet sampled is bogus.
+    // what the plant saw when it sampled j, however recently it arrived. A command for a step
+    // not yet sampled (or too old to remember) is bogus.
     Vec2 tau{0, 0};
     const auto answers_fresh_state = [&](const msg::WheelTorque& w) {
-      return w.k() >= 0 && w.k() <= k && Clock::now() - (t0 + w.k() * period) <= deadline;
+      const long j = static_cast<long>(w.k());
+      if (j < 0 || j > k || k - j >= static_cast<long>(sampled_at.size())) return false;
+      return Clock::now() - sampled_at[static_cast<std::size_t>(j) % sampled_at.size()] <= deadline;
     };
     if (newest && answers_fresh_state(newest->value)) {
       tau = Vec2{newest->value.tau_Nm()[0], newest->value.tau_Nm()[1]};
