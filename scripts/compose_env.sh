@@ -9,6 +9,9 @@
 #
 # DIR must not exist before `start` (or be empty). Needs root, /usr/sbin/dockerd (docker.io),
 # nsenter and unshare (util-linux), ip (iproute2).
+# NADC_ENGINE_CPU_SHARES=N (optional, cgroup v1): the engine's containers run in a cgroup of
+# their own with this CPU weight (1024 = one ordinary process), so a realtime loop in them
+# keeps its period on a machine that other jobs load.
 set -euo pipefail
 
 usage() {
@@ -38,13 +41,25 @@ start() {
     return 1
   fi
   mkdir -p "$dir/data" "$dir/exec"
+  # Every container of this engine lives under a cgroup of its own: `stop` finds (and ends)
+  # whatever is left in it, and NADC_ENGINE_CPU_SHARES weighs it on the CPU.
+  local group
+  group=$(cgroup_name "$dir")
+  if [ -n "${NADC_ENGINE_CPU_SHARES:-}" ]; then
+    if [ -d /sys/fs/cgroup/cpu ] && mkdir -p "/sys/fs/cgroup/cpu/$group" \
+      && echo "$NADC_ENGINE_CPU_SHARES" >"/sys/fs/cgroup/cpu/$group/cpu.shares"; then
+      :
+    else
+      log "no cgroup v1 cpu controller: NADC_ENGINE_CPU_SHARES ignored"
+    fi
+  fi
   # setsid: dockerd gets its own session, so a terminal's Ctrl-C does not reach it directly;
   # the caller stops it by its PID.
   nsenter --net="$dir/netns" setsid /usr/sbin/dockerd \
     --data-root "$dir/data" --exec-root "$dir/exec" --pidfile "$dir/dockerd.pid" \
     -H "unix://$dir/docker.sock" --containerd-namespace nadc --containerd-plugins-namespace nadc-plugins \
     --storage-driver "${NADC_DOCKER_STORAGE_DRIVER:-overlay2}" \
-    --exec-opt native.cgroupdriver=cgroupfs --log-level warn \
+    --exec-opt native.cgroupdriver=cgroupfs --cgroup-parent "/$group" --log-level warn \
     >"$dir/dockerd.log" 2>&1 </dev/null &
   echo $! >"$dir/dockerd.launcher.pid"
   local _
@@ -64,6 +79,9 @@ start() {
   tail -n 30 "$dir/dockerd.log" >&2
   return 1
 }
+
+# The engine's own cgroup (NADC_ENGINE_CPU_SHARES), named after its work folder's path.
+cgroup_name() { echo "nadc-engine-$(printf '%s' "$1" | md5sum | cut -c1-12)"; }
 
 run_in() {
   local dir=$1
@@ -96,7 +114,7 @@ wait_gone() {
 # stop DIR: dockerd by its PID (TERM, then KILL), leftovers of this engine by PID, mounts,
 # the namespace, the folder. Safe to call more than once and on a half-started engine.
 stop() {
-  local dir=$1 pid p
+  local dir=$1 pid p pids
   [ -d "$dir" ] || return 0
   dir=$(cd "$dir" && pwd)
   for file in dockerd.pid dockerd.launcher.pid; do
@@ -115,6 +133,19 @@ stop() {
     log "left over: $(tr '\0' ' ' <"/proc/$p/cmdline" 2>/dev/null | cut -c1-120): KILL $p"
     kill -KILL "$p" 2>/dev/null || true
   done
+  # Container processes outlive a killed shim: end whatever is left in the engine's cgroups.
+  local group
+  group=$(cgroup_name "$dir")
+  for _ in 1 2 3 4 5; do
+    pids=$({ cat /sys/fs/cgroup/"$group"/cgroup.procs /sys/fs/cgroup/"$group"/*/cgroup.procs \
+      /sys/fs/cgroup/*/"$group"/cgroup.procs /sys/fs/cgroup/*/"$group"/*/cgroup.procs \
+      2>/dev/null || true; } | sort -u)
+    [ -n "$pids" ] || break
+    log "container processes left over: KILL $(echo "$pids" | tr '\n' ' ')"
+    # shellcheck disable=SC2086 # a list of PIDs
+    kill -KILL $pids 2>/dev/null || true
+    sleep 0.5
+  done
   # Mounts under DIR, deepest first (overlays, shm, the namespace file).
   local mounts
   mounts=$(awk -v d="$dir/" 'index($2, d) == 1 {print $2}' /proc/self/mounts | sort -r)
@@ -123,6 +154,10 @@ stop() {
     log "mounts remain under $dir; not removing it"
     return 1
   fi
+  # The engine's cgroups (every controller), deepest first; they are empty by now.
+  for c in /sys/fs/cgroup/"$group" /sys/fs/cgroup/*/"$group"; do
+    if [ -d "$c" ]; then find "$c" -depth -type d -exec rmdir {} + 2>/dev/null || true; fi
+  done
   rm -rf --one-file-system "$dir"
 }
 

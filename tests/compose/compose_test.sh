@@ -45,6 +45,9 @@ export COMPOSE_PROJECT_NAME=nadctest
 export NADC_DOCKER_CONTEXT=$work/context NADC_DOMAIN=$domain NADC_TAG=test
 export NADC_HTTP_PUBLISH=127.0.0.1:9464
 export DOCKER_HOST=unix://$engine/docker.sock
+# The services' containers weigh like 8 ordinary processes on the CPU: the realtime loop
+# (T = 50 ms) holds its period while other jobs (builds, tests) load this shared machine.
+export NADC_ENGINE_CPU_SHARES=${NADC_ENGINE_CPU_SHARES:-8192}
 export COMPOSE_DOCKER_CLI_BUILD=0 DOCKER_BUILDKIT=0  # the classic builder: no registry lookups
 health_url=http://127.0.0.1:9464
 profile_in_container=/etc/nadc/profiles/compose.xml
@@ -286,6 +289,10 @@ for series in nadc_innovation_norm nadc_nis nadc_covariance_trace nadc_covarianc
   grep -q "^# TYPE $series " "$work/metrics.txt" || fail "/metrics has no TYPE line for $series"
 done
 
+# The optional recorder (compose profile "recorder") records from here until the disturbance.
+compose --profile recorder up -d recorder >"$work/recorder.log" 2>&1 \
+  || { cat "$work/recorder.log" >&2; fail "docker-compose up recorder failed"; }
+
 step "HealthStatus OK (client container)"
 health_window 5 "$work/health_ok.jsonl"
 "$check" health "$work/health_ok.jsonl" --level OK || fail "HealthStatus is not OK"
@@ -312,12 +319,33 @@ fi
 diag_pid=""
 "$check" diagnostics "$work/diagnostics.jsonl" --min 300 || fail "EstimatorDiagnostics check"
 
+step "recorder: CSV per topic in the volume"
+compose --profile recorder stop -t 30 recorder >>"$work/recorder.log" 2>&1 \
+  || fail "docker-compose stop recorder failed"
+timeout 60 docker-compose -f "$compose_file" --profile recorder logs --no-color recorder \
+  >>"$work/recorder.log" 2>&1 || true
+docker run --rm --network none -v "${COMPOSE_PROJECT_NAME}_records:/records:ro" \
+  --entrypoint /bin/sh "nadc/cli:$NADC_TAG" -c 'cd /records/latest && wc -l *.csv' \
+  >"$work/records.txt" 2>&1 || { cat "$work/records.txt" "$work/recorder.log" >&2; fail "no records"; }
+sed 's/^/  /' "$work/records.txt"
+# Rows at least (about 20 s at 20 Hz were recorded; both disturbances are durable commands).
+for expected in RobotState:200 Reference:200 WheelTorque:200 EstimatorDiagnostics:200 \
+  trace_robot1:200 HealthStatus:10 Disturbance:2; do
+  file=${expected%%:*}.csv
+  rows=$(awk -v f="$file" '$2 == f {print $1 - 1}' "$work/records.txt")
+  if [ "${rows:-0}" -lt "${expected##*:}" ]; then
+    cat "$work/recorder.log" >&2
+    fail "the recorder wrote ${rows:-no} rows to $file, expected at least ${expected##*:}"
+  fi
+done
+
 step "health degrades"
 # The estimator sees the change first: its innovations jump (reason innovation_high).
 wait_healthz 503 60 'innovation_high' || fail "health did not degrade after the disturbance"
 
 step "health recovers (estimator adapts)"
 wait_healthz 200 200 || fail "health did not recover after the disturbance"
+docker stats --no-stream --format '  {{.Name}}: CPU {{.CPUPerc}}, memory {{.MemUsage}}' || true
 
 # --- 8. controller down -----------------------------------------------------------------------
 step "stop controller: zero torque, fault"
