@@ -26,8 +26,11 @@ services:
     <<: *service
     image: nadc/plant:${NADC_TAG:-latest}
     build: {context: "${NADC_DOCKER_CONTEXT:-../build/docker-context}", target: plant}
+    # Step 0 waits until RobotState has its 3 readers (controller, planner, monitor): the
+    # realtime clock starts once the controller has answered state 0.
     command: [--scenario, /etc/nadc/scenario.yaml, --profile, /etc/nadc/profiles/compose.xml,
-              --mode, realtime, --domain, "${NADC_DOMAIN:-0}", --robot-id, "1"]
+              --mode, realtime, --domain, "${NADC_DOMAIN:-0}", --robot-id, "1",
+              --wait-readers, "3"]
 
   controller:
     <<: *service
@@ -40,8 +43,10 @@ services:
     <<: *service
     image: nadc/planner:${NADC_TAG:-latest}
     build: {context: "${NADC_DOCKER_CONTEXT:-../build/docker-context}", target: planner}
+    # Reference readers: controller, monitor.
     command: [--scenario, /etc/nadc/scenario.yaml, --profile, /etc/nadc/profiles/compose.xml,
-              --mode, realtime, --domain, "${NADC_DOMAIN:-0}", --robot-id, "1"]
+              --mode, realtime, --domain, "${NADC_DOMAIN:-0}", --robot-id, "1",
+              --wait-readers, "2"]
 
   monitor:
     <<: *service
