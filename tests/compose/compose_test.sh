@@ -176,8 +176,9 @@ for p in docker.io docker-compose debootstrap curl iproute2 util-linux python3; 
 done
 if [ ${#missing[@]} -gt 0 ]; then
   echo "installing ${missing[*]}"
-  apt-get update -qq || fail "apt-get update failed"
-  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}" \
+  apt-get -o DPkg::Lock::Timeout=300 update -qq || fail "apt-get update failed"
+  DEBIAN_FRONTEND=noninteractive apt-get -o DPkg::Lock::Timeout=300 install -y -qq \
+    --no-install-recommends "${missing[@]}" \
     >"$work/apt.log" 2>&1 || { tail -20 "$work/apt.log" >&2; fail "cannot install ${missing[*]}"; }
 fi
 for tool in /usr/sbin/dockerd /usr/bin/docker docker-compose debootstrap nsenter unshare ip curl; do
