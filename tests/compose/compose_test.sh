@@ -251,8 +251,8 @@ fi
 
 # --- 4. the private engine --------------------------------------------------------------------
 step "start dockerd in a private netns"
-engine_up=true
 "$env_helper" start "$engine" >/dev/null || fail "dockerd does not run on this machine"
+engine_up=true  # (cleanup stops a half-started engine too)
 links=$(in_netns ip -o link show | awk -F': ' '{print $2}' | grep -v -e '^lo$' -e '^docker0' \
   -e '^br-' -e '^veth' || true)
 [ -z "$links" ] || fail "the engine's namespace has unexpected links: $links"
@@ -309,7 +309,7 @@ timeout 90 docker-compose -f "$compose_file" run --rm -T --entrypoint /bin/sh cl
   nadc inject payload --mass 15 --offset 0.4 --at 20 --robot 1 $dds_options
   nadc inject friction --wheel right --factor 10 --at 20 --robot 1 $dds_options" \
   >"$work/inject.log" 2>&1 || { cat "$work/inject.log" >&2; fail "nadc inject failed"; }
-sed 's/^/  /' "$work/inject.log"
+grep -v '^Creating' "$work/inject.log" | sed 's/^/  /'
 
 step "diagnostics flow (client container)"
 if ! wait "$diag_pid"; then
