@@ -12,18 +12,12 @@
 namespace nadc::cli {
 namespace {
 
-std::string quoted(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += (c == '\'') ? std::string("''") : std::string(1, c);
-  return q + "'";
-}
-
 // One panel: `curves` are "FILE using … title …" clauses, joined by commas.
 void panel(std::ostream& gp, const std::string& title, const std::string& xlabel,
            const std::string& ylabel, const std::vector<std::string>& curves,
            const std::string& extra = "") {
-  gp << "set title " << quoted(title) << "\nset xlabel " << quoted(xlabel) << "\nset ylabel "
-     << quoted(ylabel) << "\n"
+  gp << "set title " << gnuplotQuoted(title) << "\nset xlabel " << gnuplotQuoted(xlabel)
+     << "\nset ylabel " << gnuplotQuoted(ylabel) << "\n"
      << extra << "plot ";
   for (std::size_t i = 0; i < curves.size(); ++i) gp << (i ? ", " : "") << curves[i];
   gp << "\nunset logscale y\n";
@@ -31,18 +25,41 @@ void panel(std::ostream& gp, const std::string& title, const std::string& xlabel
 
 }  // namespace
 
+std::string gnuplotQuoted(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += (c == '\'') ? std::string("''") : std::string(1, c);
+  return q + "'";
+}
+
+void runGnuplot(const std::filesystem::path& script, const std::string& text) {
+  {
+    std::ofstream out(script);
+    if (!out) throw std::runtime_error("cannot write " + script.string());
+    out << text;
+  }
+  const std::string command = "gnuplot " + gnuplotQuoted(script.string()) + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) throw std::runtime_error("cannot start gnuplot (install gnuplot-nox)");
+  std::string output;
+  char buf[512];
+  while (fgets(buf, sizeof buf, pipe)) output += buf;
+  const int status = pclose(pipe);
+  if (status != 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error("gnuplot failed on " + script.string() + ": " + output);
+}
+
 void plotFig4(const std::string& adaptive_csv, const std::string& nonadaptive_csv,
               const std::string& png_path, const std::string& title) {
-  const std::string a = adaptive_csv.empty() ? "" : quoted(adaptive_csv);
-  const std::string n = nonadaptive_csv.empty() ? "" : quoted(nonadaptive_csv);
+  const std::string a = adaptive_csv.empty() ? "" : gnuplotQuoted(adaptive_csv);
+  const std::string n = nonadaptive_csv.empty() ? "" : gnuplotQuoted(nonadaptive_csv);
   const std::string main = a.empty() ? n : a;  // the run whose torques etc. are shown
   const std::string main_name = a.empty() ? "non-adaptive" : "adaptive";
   std::ostringstream gp;
   gp << "set terminal pngcairo size 1600,1500 font 'sans,10'\n"
-     << "set output " << quoted(png_path) << "\n"
+     << "set output " << gnuplotQuoted(png_path) << "\n"
      << "set datafile separator ','\nset datafile columnheaders\nset grid\n"
      << "set key top right\n"
-     << "set multiplot layout 3,2 title " << quoted(title) << "\n";
+     << "set multiplot layout 3,2 title " << gnuplotQuoted(title) << "\n";
 
   std::vector<std::string> err;
   if (!a.empty()) err.push_back(a + " using 't':'err_norm' with lines lw 1.5 title 'adaptive'");
@@ -82,20 +99,7 @@ void plotFig4(const std::string& adaptive_csv, const std::string& nonadaptive_cs
 
   const std::filesystem::path script =
       std::filesystem::path(png_path).replace_extension(".gnuplot");
-  {
-    std::ofstream out(script);
-    if (!out) throw std::runtime_error("cannot write " + script.string());
-    out << gp.str();
-  }
-  const std::string command = "gnuplot " + quoted(script.string()) + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) throw std::runtime_error("cannot start gnuplot (install gnuplot-nox)");
-  std::string output;
-  char buf[512];
-  while (fgets(buf, sizeof buf, pipe)) output += buf;
-  const int status = pclose(pipe);
-  if (status != 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw std::runtime_error("gnuplot failed on " + script.string() + ": " + output);
+  runGnuplot(script, gp.str());
 }
 
 }  // namespace nadc::cli

@@ -1,11 +1,18 @@
 #pragma once
 // Fig. 4 of the paper as one PNG of six panels, drawn by gnuplot from trace CSVs.
+#include <filesystem>
 #include <string>
 
 namespace nadc::cli {
 
 /// Draws `png_path` from the trace files (either may be empty: its curves are left out).
 /// Throws std::runtime_error when gnuplot is missing or fails.
+/// `s` as a single-quoted gnuplot string.
+std::string gnuplotQuoted(const std::string& s);
+/// Writes `text` to `script` and runs gnuplot on it; throws std::runtime_error with
+/// gnuplot's output when it is missing or fails.
+void runGnuplot(const std::filesystem::path& script, const std::string& text);
+
 void plotFig4(const std::string& adaptive_csv, const std::string& nonadaptive_csv,
               const std::string& png_path, const std::string& title);
 

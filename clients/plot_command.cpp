@@ -19,37 +19,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string quoted(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += (c == '\'') ? std::string("''") : std::string(1, c);
-  return q + "'";
-}
-
-void runGnuplot(const fs::path& script, const std::string& text) {
-  {
-    std::ofstream out(script);
-    if (!out) throw std::runtime_error("cannot write " + script.string());
-    out << text;
-  }
-  const std::string command = "gnuplot " + quoted(script.string()) + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) throw std::runtime_error("cannot start gnuplot (install gnuplot-nox)");
-  std::string output;
-  char buf[512];
-  while (fgets(buf, sizeof buf, pipe)) output += buf;
-  const int status = pclose(pipe);
-  if (status != 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw std::runtime_error("gnuplot failed on " + script.string() + ": " + output);
-}
-
 /// Innovations, NIS with the χ²(2) 99 % bound, trace(P) and mean diag(P) of one trace.
 void plotEstimator(const fs::path& csv, const fs::path& png, const std::string& title) {
-  const std::string f = quoted(csv.string());
+  const std::string f = gnuplotQuoted(csv.string());
   std::string gp;
-  gp += "set terminal pngcairo size 1400,1000 font 'sans,10'\nset output " + quoted(png.string()) +
+  gp += "set terminal pngcairo size 1400,1000 font 'sans,10'\nset output " +
+        gnuplotQuoted(png.string()) +
         "\nset datafile separator ','\nset datafile columnheaders\nset grid\nset key top right\n"
         "set multiplot layout 2,2 title " +
-        quoted(title) + "\nset xlabel 't [s]'\n";
+        gnuplotQuoted(title) + "\nset xlabel 't [s]'\n";
   gp += "set title 'innovations i_k'\nset ylabel 'N m'\nplot " + f +
         " using 't':'innov_r' with lines title 'i_r', " + f +
         " using 't':'innov_l' with lines title 'i_l'\n";
