@@ -26,6 +26,7 @@ struct InjectOptions {
   std::optional<double> at_s;
   std::uint32_t robot{1};
   double wait_s{10.0};
+  int subscribers{1};  ///< Disturbance readers to wait for before sending (the plant, a recorder…)
 };
 
 std::string robotList(const std::map<std::uint32_t, std::uint64_t>& seen) {
@@ -86,12 +87,16 @@ int runInject(const InjectOptions& o) {
     sleepUnlessInterrupted(std::chrono::milliseconds(20));
   }
   const auto keep = [] { return !interrupted(); };
-  if (!dds::waitForReaders(writer, 1,
+  // A command's writer leaves with this process: every reader that must get the sample (the
+  // plant, and e.g. a recorder) has to be matched before it is written.
+  if (!dds::waitForReaders(writer, o.subscribers,
                            std::chrono::duration_cast<std::chrono::milliseconds>(
                                deadline - std::chrono::steady_clock::now()),
                            keep)) {
     participant.reset();
-    std::cerr << "nadc inject: no plant subscribes to " << dds::topic::kDisturbance << '\n';
+    std::cerr << "nadc inject: " << dds::matchedReaders(writer) << " of the " << o.subscribers
+              << " subscribers wanted matched " << dds::topic::kDisturbance << " within "
+              << o.wait_s << " s (is the plant running?)\n";
     return 1;
   }
   writer->write(&d);
@@ -129,6 +134,11 @@ void addCommonOptions(CLI::App* c, InjectOptions& o) {
       ->capture_default_str();
   c->add_option("--wait", o.wait_s, "seconds to wait for the robot and the confirmation")
       ->check(CLI::Range(0.1, 3600.0))
+      ->capture_default_str();
+  c->add_option("--subscribers", o.subscribers,
+                "send once this many Disturbance subscribers matched (the plant, plus e.g. a "
+                "recorder)")
+      ->check(CLI::Range(1, 1000))
       ->capture_default_str();
   o.dds.addTo(*c);
 }

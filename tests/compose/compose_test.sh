@@ -302,12 +302,13 @@ health_window 5 "$work/health_ok.jsonl"
 # Scheduled at t = 20 s of the run (the paper's is at 10 s, before this test can have checked
 # health): the estimator's gain falls as P shrinks, so the later the disturbance the longer it
 # takes to adapt (in the in-process simulation ~70 s at 10-20 s, ~220 s at 30 s). Sent late,
-# it applies at once. `nadc inject` returns once the plant's RobotState counts it as queued.
+# it applies at once. `nadc inject` returns once the plant's RobotState counts it as queued;
+# it sends once both subscribers (plant and recorder) matched, so the recorder has both too.
 step "inject the paper's disturbance"
 timeout 90 docker-compose -f "$compose_file" run --rm -T --entrypoint /bin/sh cli -c "
   set -e
-  nadc inject payload --mass 15 --offset 0.4 --at 20 --robot 1 $dds_options
-  nadc inject friction --wheel right --factor 10 --at 20 --robot 1 $dds_options" \
+  nadc inject payload --mass 15 --offset 0.4 --at 20 --robot 1 --subscribers 2 $dds_options
+  nadc inject friction --wheel right --factor 10 --at 20 --robot 1 --subscribers 2 $dds_options" \
   >"$work/inject.log" 2>&1 || { cat "$work/inject.log" >&2; fail "nadc inject failed"; }
 grep -v '^Creating' "$work/inject.log" | sed 's/^/  /'
 

@@ -132,15 +132,15 @@ bool waitUntil(Count count_now, int count, std::chrono::milliseconds timeout,
 
 }  // namespace
 
+int matchedReaders(fdds::DataWriter* writer) {
+  fdds::PublicationMatchedStatus s;
+  writer->get_publication_matched_status(s);
+  return s.current_count;
+}
+
 bool waitForReaders(fdds::DataWriter* writer, int count, std::chrono::milliseconds timeout,
                     const std::function<bool()>& keep_waiting) {
-  return waitUntil(
-      [writer] {
-        fdds::PublicationMatchedStatus s;
-        writer->get_publication_matched_status(s);
-        return s.current_count;
-      },
-      count, timeout, keep_waiting);
+  return waitUntil([writer] { return matchedReaders(writer); }, count, timeout, keep_waiting);
 }
 
 bool waitForWriters(fdds::DataReader* reader, int count, std::chrono::milliseconds timeout,

@@ -71,6 +71,8 @@ class Participant {
   std::map<std::string, fdds::Topic*> topics_;
 };
 
+/// The readers a writer is matched with now.
+int matchedReaders(fdds::DataWriter* writer);
 /// Waits until `writer` has at least `count` matched readers (true), `timeout` passes or
 /// `keep_waiting()` turns false (false).
 bool waitForReaders(fdds::DataWriter* writer, int count, std::chrono::milliseconds timeout,
