@@ -68,7 +68,10 @@ std::vector<msg::Waypoint> parseWaypoints(const std::string& text) {
     points.push_back(w);
   }
   if (points.size() < 2) throw std::invalid_argument("--points: a path needs at least 2 points");
-  if (points.size() > 256) throw std::invalid_argument("--points: at most 256 points");
+  if (points.size() > msg::WAYPOINTS_MAX) {
+    throw std::invalid_argument("--points: at most " + std::to_string(msg::WAYPOINTS_MAX) +
+                                " points");
+  }
   return points;
 }
 

@@ -44,6 +44,7 @@ nadc_unit_test(fp_traps_test SOURCES unit/fp_traps_test.cpp)
 add_subdirectory(unit/health)
 # The tiers that start real services over DDS (each test in a private network namespace).
 if(NADC_WITH_DDS)
+  nadc_unit_test(safe_type_support_test SOURCES unit/safe_type_support_test.cpp LIBS nadc_dds)
   add_subdirectory(integration)
   add_subdirectory(fault)
   add_subdirectory(security)

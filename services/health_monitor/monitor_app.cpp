@@ -216,7 +216,7 @@ void MonitorApp::publish(std::uint32_t id, const Robot& r, const std::string& se
   h.level(toMsg(report.level));
   std::vector<msg::HealthReason> reasons;
   for (const HealthReason& reason : report.reasons) {
-    if (reasons.size() == 16) break;  // the IDL bound
+    if (reasons.size() == msg::HEALTH_REASONS_MAX) break;  // the IDL bounds
     msg::HealthReason m;
     m.code(reason.code.substr(0, 64));
     m.detail(describe(reason).substr(0, 256));

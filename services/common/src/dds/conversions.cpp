@@ -82,6 +82,7 @@ msg::EstimatorDiagnostics makeDiagnostics(std::uint32_t robot_id, long k,
   d.nis(out.nis);
   d.p_trace(out.p_trace);
   d.p_diag_mean(out.p_diag_mean);
+  static_assert(kNumWeights <= msg::P_DIAG_MAX, "diag(P) does not fit its IDL bound");
   std::vector<double> diag(static_cast<std::size_t>(kNumWeights));
   for (int i = 0; i < kNumWeights; ++i) diag[static_cast<std::size_t>(i)] = state.kalman.P(i, i);
   d.p_diag(std::move(diag));

@@ -1,0 +1,97 @@
+// SafeTypeSupport refuses what the IDL forbids: a well-formed CDR sample whose bounded
+// sequences are longer than their bounds is dropped and counted, exactly at the
+// bound + 1 (fastddsgen 2.3's own deserialize() accepts it).
+#include <fastdds/rtps/common/SerializedPayload.h>
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "nadc/dds/types.hpp"
+
+namespace nadc::dds {
+namespace {
+
+// Serialized by the generated serialize() (SafeTypeSupport keeps it: it does not check
+// bounds), into a buffer large enough for any length.
+template <class Msg>
+eprosima::fastrtps::rtps::SerializedPayload_t serialized(Msg sample) {
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(1u << 20);
+  typename TypeOf<Msg>::type support;
+  EXPECT_TRUE(support.serialize(&sample, &payload));
+  return payload;
+}
+
+// true when the safe type support accepts the sample; checks the drop counter either way.
+template <class Msg>
+bool accepted(const Msg& sample) {
+  auto payload = serialized(sample);
+  typename TypeOf<Msg>::type support;
+  Msg out;
+  const auto before = malformedSampleCount().load();
+  const bool ok = support.deserialize(&payload, &out);
+  EXPECT_EQ(malformedSampleCount().load(), before + (ok ? 0 : 1));
+  if (ok) {
+    EXPECT_EQ(out, sample);
+  }
+  return ok;
+}
+
+msg::EstimatorDiagnostics diagnostics(std::size_t n) {
+  msg::EstimatorDiagnostics d;
+  d.robot_id(1);
+  d.p_diag(std::vector<double>(n, 1.0));
+  return d;
+}
+
+msg::HealthStatus health(std::size_t reasons) {
+  msg::HealthStatus h;
+  h.robot_id(1);
+  h.service("controller");
+  msg::HealthReason r;
+  r.code("nis_high");
+  r.detail("NIS rate 0.4 > 0.05");
+  h.reasons(std::vector<msg::HealthReason>(reasons, r));
+  return h;
+}
+
+msg::PlanRequest plan(std::size_t n) {
+  msg::PlanRequest p;
+  p.robot_id(1);
+  p.waypoints(std::vector<msg::Waypoint>(n));
+  return p;
+}
+
+TEST(SafeTypeSupport, DiagonalOfPUpToItsBound) {
+  EXPECT_TRUE(accepted(diagnostics(msg::P_DIAG_MAX)));
+  EXPECT_FALSE(accepted(diagnostics(msg::P_DIAG_MAX + 1)));
+  // What the bound check is for: the generated type support alone accepts it.
+  auto payload = serialized(diagnostics(msg::P_DIAG_MAX + 1));
+  msg::EstimatorDiagnosticsPubSubType generated;
+  msg::EstimatorDiagnostics out;
+  EXPECT_TRUE(generated.deserialize(&payload, &out));
+  EXPECT_EQ(out.p_diag().size(), msg::P_DIAG_MAX + 1);
+}
+
+TEST(SafeTypeSupport, HealthReasonsUpToTheirBound) {
+  EXPECT_TRUE(accepted(health(msg::HEALTH_REASONS_MAX)));
+  EXPECT_FALSE(accepted(health(msg::HEALTH_REASONS_MAX + 1)));
+}
+
+TEST(SafeTypeSupport, WaypointsUpToTheirBound) {
+  EXPECT_TRUE(accepted(plan(msg::WAYPOINTS_MAX)));
+  EXPECT_FALSE(accepted(plan(msg::WAYPOINTS_MAX + 1)));
+}
+
+TEST(SafeTypeSupport, TruncatedPayloadIsDroppedAndCounted) {
+  auto payload = serialized(diagnostics(10));
+  payload.length = 40;  // cut inside the fixed part
+  TypeOf<msg::EstimatorDiagnostics>::type support;
+  msg::EstimatorDiagnostics out;
+  const auto before = malformedSampleCount().load();
+  EXPECT_FALSE(support.deserialize(&payload, &out));
+  EXPECT_EQ(malformedSampleCount().load(), before + 1);
+}
+
+}  // namespace
+}  // namespace nadc::dds
