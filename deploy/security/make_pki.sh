@@ -12,7 +12,7 @@
 # CVE-2023-24010 when one CA signs both identities and permissions; the script checks it.
 #
 # Usage: make_pki.sh --out DIR [--identity NAME[:ROLE]]... [--base-profile FILE]
-#                    [--prefix PATH] [--days N]
+#                    [--prefix PATH] [--days N] [--owner UID:GID] [--compose]
 #   --identity     an identity to issue (ROLE: plant, controller, planner, monitor, client;
 #                  default ROLE = NAME). Default: plant controller planner monitor client.
 #                  Several robots may each get their own, e.g. --identity plant-2:plant.
@@ -21,6 +21,11 @@
 #   --prefix       where DIR will be seen by the services (e.g. a container mount point);
 #                  the profiles name files under it. Default: DIR itself.
 #   --days         validity of the CAs and certificates (default 30).
+#   --owner        give every identity's directory (its key) to this user (needs root), e.g.
+#                  the user the containers run as.
+#   --compose      for deploy/docker-compose.secure.yml: --base-profile
+#                  deploy/profiles/compose.xml --prefix /etc/nadc/pki --owner 10001:10001
+#                  (the images' user nadc).
 # CAs already in DIR are reused, so identities can be added later.
 set -euo pipefail
 
@@ -28,6 +33,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 out=""
 prefix=""
 days=30
+owner=""
 base_profile="$here/../profiles/localhost.xml"
 identities=()
 
@@ -43,6 +49,10 @@ while [ "$#" -gt 0 ]; do
     --base-profile) base_profile=${2:?--base-profile needs a file}; shift 2 ;;
     --prefix) prefix=${2:?--prefix needs a path}; shift 2 ;;
     --days) days=${2:?--days needs a number}; shift 2 ;;
+    --owner) owner=${2:?--owner needs UID:GID}; shift 2 ;;
+    --compose)
+      base_profile="$here/../profiles/compose.xml" prefix=/etc/nadc/pki owner=10001:10001
+      shift ;;
     -h | --help) sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//'; exit 0 ;;
     *) die "unknown argument '$1' (see --help)" ;;
   esac
@@ -50,6 +60,7 @@ done
 [ -n "$out" ] || die "--out DIR is required"
 [[ "$days" =~ ^[1-9][0-9]*$ ]] || die "--days must be a positive integer, got '$days'"
 [ -f "$base_profile" ] || die "base profile not found: $base_profile"
+[ -z "$owner" ] || [[ "$owner" =~ ^[0-9]+:[0-9]+$ ]] || die "--owner must be UID:GID, got '$owner'"
 command -v openssl >/dev/null || die "openssl is not installed"
 [ "${#identities[@]}" -gt 0 ] || identities=(plant controller planner monitor client)
 
@@ -134,6 +145,7 @@ issue() {
   chmod 644 "$dir/permissions.xml"
   sign_document "$dir/permissions.xml" "$dir/permissions.p7s"
   render_profile "$name"
+  if [ -n "$owner" ]; then chown -R "$owner" "$dir" || die "cannot give $dir to $owner"; fi
   printf '%s\t%s\t%s\n' "$name" "$role" "$subject" >>"$out/identities.tsv"
 }
 

@@ -9,3 +9,8 @@ add_test(NAME compose_deployment
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/compose_test.sh ${CMAKE_BINARY_DIR}/bin)
 # TIMEOUT stays above the script's own budget (840 s), so the script cleans up itself.
 set_tests_properties(compose_deployment PROPERTIES LABELS compose TIMEOUT 900 RUN_SERIAL TRUE)
+# The secure mode (deploy/docker-compose.secure.yml, DDS-Security): cached, about 2 minutes.
+add_test(NAME compose_secure_deployment
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/compose_secure_test.sh ${CMAKE_BINARY_DIR}/bin)
+# TIMEOUT above the script's budget (420 s).
+set_tests_properties(compose_secure_deployment PROPERTIES LABELS compose TIMEOUT 480 RUN_SERIAL TRUE)

@@ -8,6 +8,8 @@
                                                  service OK (L = OK), or of some service at L
   check_samples.py stopped FILE --min N          RobotState: zero applied torque, stale
                                                  intervals counting up (no controller)
+  check_samples.py applied FILE --min N          RobotState: a non-zero torque applied in at
+                                                 least 90 % of the samples (a controller)
 
 Exit 0 when the check holds; otherwise 1 with one line saying what does not hold.
 """
@@ -120,9 +122,22 @@ def check_stopped(samples, minimum):
           f"{stale[0]} -> {stale[-1]}")
 
 
+def check_applied(samples, minimum):
+    """Nearly every sample applies a torque: a late command (stale interval, zero torque) now
+    and then is tolerated on a loaded machine, a missing controller is not."""
+    if len(samples) < minimum:
+        fail(f"{len(samples)} RobotState samples, expected at least {minimum}")
+    idle = [s for s in samples if not any(abs(x) > 0.0 for x in field(s, "tau_applied_Nm"))]
+    if len(idle) > len(samples) // 10:
+        fail(f"{len(idle)} of {len(samples)} samples apply no torque: k = {[s['k'] for s in idle][:10]}")
+    stale = [field(s, "stale_intervals") for s in samples]
+    print(f"{len(samples) - len(idle)} of {len(samples)} RobotState samples apply a torque; "
+          f"stale intervals {stale[0]} -> {stale[-1]}")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("check", choices=["diagnostics", "health", "stopped"])
+    parser.add_argument("check", choices=["diagnostics", "health", "stopped", "applied"])
     parser.add_argument("file")
     parser.add_argument("--min", type=int, default=1)
     parser.add_argument("--level", default="OK")
@@ -133,8 +148,10 @@ def main():
         check_diagnostics(samples, args.min)
     elif args.check == "health":
         check_health(samples, args.level.upper(), args.robot)
-    else:
+    elif args.check == "stopped":
         check_stopped(samples, args.min)
+    else:
+        check_applied(samples, args.min)
 
 
 if __name__ == "__main__":
