@@ -1,6 +1,7 @@
 // `nadc record --out DIR`: every topic to DIR/<Type>.csv (header row, one row per sample), and
 // DIR/trace_robot<N>.csv in MODEL.md's trace format when RobotState, Reference and WheelTorque
-// were recorded for a robot.
+// were recorded for a robot (assembled as it goes: memory stays bounded, see
+// trace_assembler.hpp).
 #include <unistd.h>
 
 #include <atomic>
@@ -13,9 +14,9 @@
 
 #include "commands.hpp"
 #include "dds_client.hpp"
-#include "nadc/common/trace_csv.hpp"
-#include "nadc/simulation.hpp"
+#include "nadc/scenario.hpp"
 #include "topic_catalog.hpp"
+#include "trace_assembler.hpp"
 
 namespace nadc::cli {
 
@@ -37,59 +38,13 @@ struct TopicFile {
   std::uint64_t rows{0};
 };
 
-struct RobotTrace {
-  std::map<long, json> states, references, torques, diagnostics;
-};
-
-double at(const json& a, std::size_t i) {
-  return a.at(i).is_number() ? a.at(i).get<double>() : NAN;
-}
-
-std::vector<TraceRow> buildTrace(const RobotTrace& r, const RobotParams& nominal) {
-  std::vector<TraceRow> rows;
-  for (const auto& [k, s] : r.states) {
-    const auto ref = r.references.find(k);
-    const auto torque = r.torques.find(k);
-    if (ref == r.references.end() || torque == r.torques.end()) continue;
-    PlantState x;
-    for (int i = 0; i < 7; ++i) x(i) = at(s["true_state"], static_cast<std::size_t>(i));
-    ReferencePoint rp;
-    const json& now = ref->second["ref_now"];
-    rp.pose = Vec3{at(now["pose"], 0), at(now["pose"], 1), at(now["pose"], 2)};
-    rp.v_mps = now["v_mps"].get<double>();
-    rp.omega_radps = now["omega_radps"].get<double>();
-    ControllerOutput out;
-    out.tau_Nm = Vec2{at(torque->second["tau_Nm"], 0), at(torque->second["tau_Nm"], 1)};
-    out.tau_cmd_Nm = Vec2{at(torque->second["tau_cmd_Nm"], 0), at(torque->second["tau_cmd_Nm"], 1)};
-    if (const auto d = r.diagnostics.find(k); d != r.diagnostics.end()) {
-      const json& j = d->second;
-      out.innovation_Nm = Vec2{at(j["innovation_Nm"], 0), at(j["innovation_Nm"], 1)};
-      out.nis = j["nis"].is_number() ? j["nis"].get<double>() : NAN;
-      out.p_diag_mean = j["p_diag_mean"].is_number() ? j["p_diag_mean"].get<double>() : NAN;
-      out.p_trace = j["p_trace"].is_number() ? j["p_trace"].get<double>() : NAN;
-      out.G_hat(0, 0) = out.G_hat(1, 1) = j["g1"].get<double>();
-      out.G_hat(0, 1) = out.G_hat(1, 0) = j["g2"].get<double>();
-      out.nu_c_now = Vec2{at(j["nu_c_now_radps"], 0), at(j["nu_c_now_radps"], 1)};
-    }
-    // The torque applied on [t_k, t_{k+1}) is what the plant reports at k+1.
-    Vec2 applied = out.tau_Nm;
-    if (const auto next = r.states.find(k + 1); next != r.states.end()) {
-      applied = Vec2{at(next->second["tau_applied_Nm"], 0), at(next->second["tau_applied_Nm"], 1)};
-    }
-    TraceRow row = makeTraceRow(k, s["t_s"].get<double>(), x, rp, out, applied, nominal);
-    row.v_r = rp.v_mps;
-    row.omega_r = rp.omega_radps;
-    rows.push_back(row);
-  }
-  return rows;
-}
-
 int runRecord(const RecordOptions& o) {
   fs::create_directories(o.out_dir);
   installInterruptHandler();
   std::mutex mutex;
   std::map<std::string, TopicFile> files;
-  std::map<std::uint32_t, RobotTrace> traces;
+  std::map<std::uint32_t, TraceAssembler> traces;
+  const RobotParams nominal = paperScenario().robot;
   std::string write_error;
   const auto on_sample = [&](const TopicInfo& topic, TapSample&& s) {
     std::lock_guard lock(mutex);
@@ -117,12 +72,17 @@ int runRecord(const RecordOptions& o) {
     }
     f.out << '\n';
     ++f.rows;
-    const long k = s.value.contains("k") ? s.value["k"].get<long>() : -1;
-    RobotTrace& t = traces[s.robot_id];
-    if (topic.short_name == "RobotState") t.states[k] = std::move(s.value);
-    if (topic.short_name == "Reference") t.references[k] = std::move(s.value);
-    if (topic.short_name == "WheelTorque") t.torques[k] = std::move(s.value);
-    if (topic.short_name == "EstimatorDiagnostics") t.diagnostics[k] = std::move(s.value);
+    auto t = traces.find(s.robot_id);
+    if (t == traces.end()) {
+      const fs::path path =
+          fs::path(o.out_dir) / ("trace_robot" + std::to_string(s.robot_id) + ".csv");
+      t = traces.try_emplace(s.robot_id, path.string(), nominal).first;
+    }
+    try {
+      t->second.add(topic.short_name, s.value);
+    } catch (const std::exception& e) {
+      write_error = e.what();
+    }
   };
 
   auto participant = o.dds.participant("record");
@@ -162,16 +122,13 @@ int runRecord(const RecordOptions& o) {
     total += f.rows;
     std::cout << "  " << name << ".csv: " << f.rows << " rows\n";
   }
-  const RobotParams nominal = paperScenario().robot;
-  for (const auto& [id, t] : traces) {
-    if (t.states.empty() || t.references.empty() || t.torques.empty()) continue;
-    const std::vector<TraceRow> rows = buildTrace(t, nominal);
-    if (rows.empty()) continue;
-    const std::string path =
-        (fs::path(o.out_dir) / ("trace_robot" + std::to_string(id) + ".csv")).string();
-    writeTraceCsv(path, rows);
-    std::cout << "  trace_robot" << id << ".csv: " << rows.size() << " rows (k = " << rows.front().k
-              << " … " << rows.back().k << ")\n";
+  for (auto& [id, t] : traces) {
+    t.finish();
+    if (t.rows() == 0) continue;
+    std::cout << "  trace_robot" << id << ".csv: " << t.rows() << " rows (k = " << t.firstK()
+              << " … " << t.lastK() << ")";
+    if (t.incomplete() > 0) std::cout << ", " << t.incomplete() << " steps incomplete";
+    std::cout << '\n';
   }
   if (total == 0) {
     std::cerr << "nadc record: no sample on domain " << o.dds.domain

@@ -41,6 +41,10 @@ nadc_unit_test(golden_trace_test SOURCES unit/golden_trace_test.cpp LIBS nadc_go
                nadc_outputs)
 nadc_unit_test(failsafe_test SOURCES unit/failsafe_test.cpp)
 nadc_unit_test(fp_traps_test SOURCES unit/fp_traps_test.cpp)
+# `nadc record`'s trace assembly (clients/, no DDS in it).
+nadc_unit_test(trace_assembler_test SOURCES unit/trace_assembler_test.cpp
+               ${PROJECT_SOURCE_DIR}/clients/trace_assembler.cpp LIBS nadc_outputs)
+target_include_directories(trace_assembler_test PRIVATE ${PROJECT_SOURCE_DIR}/clients)
 add_subdirectory(unit/health)
 # The tiers that start real services over DDS (each test in a private network namespace).
 if(NADC_WITH_DDS)

@@ -1,0 +1,63 @@
+#pragma once
+// Joins recorded RobotState, Reference, WheelTorque and EstimatorDiagnostics samples of one
+// robot by step k into MODEL.md trace rows, in k order, holding only a bounded window of
+// unfinished steps: a step is written once a state `window` steps newer has arrived (or at
+// the end), so a recording of any length uses constant memory.
+#include <cstdint>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "nadc/dynamic_controller.hpp"
+#include "nadc/kinematic_controller.hpp"
+#include "nadc/plant.hpp"
+#include "nadc/robot_params.hpp"
+#include "nadc/types.hpp"
+
+namespace nadc::cli {
+
+class TraceAssembler {
+ public:
+  /// Rows go to `path` (created at the first complete row).
+  TraceAssembler(std::string path, const RobotParams& nominal, long window_steps = 50);
+
+  /// One sample of a trace topic (others are ignored), as TopicTap's JSON.
+  void add(const std::string& short_name, const nlohmann::ordered_json& sample);
+  /// Writes every step still held (at the end of the recording).
+  void finish();
+
+  std::uint64_t rows() const { return rows_; }
+  long firstK() const { return first_k_; }
+  long lastK() const { return last_k_; }
+  /// Steps that could not be written: a part missing, or a sample older than the window.
+  std::uint64_t incomplete() const { return incomplete_; }
+  const std::string& path() const { return path_; }
+  /// Steps held in memory now (bounded by the window plus what arrives ahead of the states).
+  std::size_t held() const { return steps_.size(); }
+
+ private:
+  struct Step {
+    std::optional<double> t_s;
+    PlantState true_state{PlantState::Zero()};
+    std::optional<Vec2> tau_applied_Nm;  ///< applied on [t_{k−1}, t_k)
+    std::optional<ReferencePoint> ref_now;
+    std::optional<Vec2> tau_Nm, tau_cmd_Nm;
+    std::optional<ControllerOutput> diagnostics;
+  };
+  void writeUpTo(long k_last);
+  void write(long k, const Step& s, const Step* next);
+
+  std::string path_;
+  RobotParams nominal_;
+  long window_;
+  std::map<long, Step> steps_;
+  long newest_state_k_{-1};
+  long written_k_{-1};  ///< every step ≤ this one has been written or given up
+  std::ofstream out_;
+  std::uint64_t rows_{0}, incomplete_{0};
+  long first_k_{-1}, last_k_{-1};
+};
+
+}  // namespace nadc::cli
