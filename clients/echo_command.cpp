@@ -49,11 +49,11 @@ int runEcho(const EchoOptions& o) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (o.timeout_s > 0 && printed.load() == 0 && waited > o.timeout_s) {
       done.store(true);
+      const auto matched = tap.matchedWriters();  // the reader dies with the participant
       participant.reset();
       std::cerr << "nadc echo: no sample on " << topic.name
                 << (o.robot >= 0 ? " from robot " + std::to_string(o.robot) : std::string())
-                << " within " << o.timeout_s << " s (publishers matched: " << tap.matchedWriters()
-                << ")\n";
+                << " within " << o.timeout_s << " s (publishers matched: " << matched << ")\n";
       return 1;
     }
   }
