@@ -93,8 +93,11 @@
       </times>
     </data_reader>
 
-    <!-- realtime control topics (RobotState, WheelTorque): newest value wins; a period
-         without a sample is a missed deadline; a writer silent for 1 s is not alive -->
+    <!-- realtime control topics (RobotState, WheelTorque): newest value wins; 200 ms
+         without a sample is a missed deadline; a writer whose process has not asserted it
+         for 1 s (killed, stopped) is not alive. MANUAL_BY_TOPIC, asserted by
+         nadc::dds::Participant every announcement_period: Fast DDS 2.9.1's AUTOMATIC
+         liveliness is kept alive by any other live participant (participant.hpp). -->
     <data_writer profile_name="realtime_control_writer">
       <qos>
         <reliability><kind>RELIABLE</kind><max_blocking_time><nanosec>10000000</nanosec></max_blocking_time></reliability>
@@ -102,7 +105,7 @@
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
         <deadline><period><nanosec>200000000</nanosec></period></deadline>
         <liveliness>
-          <kind>AUTOMATIC</kind>
+          <kind>MANUAL_BY_TOPIC</kind>
           <lease_duration><sec>1</sec></lease_duration>
           <announcement_period><nanosec>250000000</nanosec></announcement_period>
         </liveliness>
@@ -129,7 +132,7 @@
         <durability><kind>VOLATILE</kind></durability>
         <deadline><period><nanosec>200000000</nanosec></period></deadline>
         <liveliness>
-          <kind>AUTOMATIC</kind>
+          <kind>MANUAL_BY_TOPIC</kind>
           <lease_duration><sec>1</sec></lease_duration>
         </liveliness>
       </qos>

@@ -171,21 +171,22 @@ def cmd_health(a):
               (f"{ms(h['recv'] - kill):+.0f} ms ({h['level']} {h['codes']})" if h else "never"))
     expect(fault is not None, "the monitor reports the controller FAULT after the signal")
     # DDS itself (a probe reader with the same QoS) is the positive control of each counter.
-    if qd:
-        expect(dl is not None, "DDS reported missed deadlines of the torque writer "
-               f"({ms(qd['t'] - kill):+.0f} ms): the monitor counts them for robot 1")
-    else:
-        print("NOT VERIFIED  deadline misses: DDS reported none to the probe")
-    if ql:
-        expect(lv is not None, "DDS reported the torque writer's liveliness lost "
-               f"({ms(ql['t'] - kill):+.0f} ms): the monitor counts it")
-    else:
-        print("NOT VERIFIED  liveliness loss: DDS reported none to a reader with the services' "
-              "QoS (lease 1 s) while the watch ran")
+    expect(qd is not None, "DDS reported missed deadlines of the torque writer to the probe" +
+           (f" ({ms(qd['t'] - kill):+.0f} ms)" if qd else ""))
+    expect(ql is not None, "DDS reported the torque writer's liveliness lost to the probe" +
+           (f" ({ms(ql['t'] - kill):+.0f} ms)" if ql else ""))
+    expect(dl is not None and "deadline_missed" in dl["codes"].split(","),
+           "the monitor counts the deadline misses of robot 1's controller, reason deadline_missed")
+    expect(lv is not None and "liveliness_lost" in lv["codes"].split(","),
+           "the monitor counts the controller's liveliness loss, reason liveliness_lost")
     if dl and lv:
-        expect(dl["recv"] < lv["recv"],
-               f"deadline miss ({ms(dl['recv'] - kill):.0f} ms) is seen before the liveliness "
-               f"loss ({ms(lv['recv'] - kill):.0f} ms): the two are distinguished")
+        # The writer asserts its liveliness every announcement period, so the lease runs out
+        # between lease - announcement and lease after the signal; a deadline (200 ms) sooner.
+        earliest = a.lease_s - a.announcement_s
+        expect(dl["recv"] < lv["recv"] and lv["recv"] - kill >= earliest * 1e9,
+               f"deadline miss ({ms(dl['recv'] - kill):.0f} ms) first, liveliness loss after the "
+               f"lease ({ms(lv['recv'] - kill):.0f} ms >= {earliest * 1e3:.0f} ms): the two are "
+               "distinguished")
     return 1 if failed else 0
 
 
@@ -357,6 +358,9 @@ def main():
         p.add_argument("log")
         p.add_argument("--deadline-s", type=float, default=0.1)
         p.add_argument("--period-s", type=float, default=0.05)
+        # liveliness of the control writers (deploy/profiles/localhost.xml)
+        p.add_argument("--lease-s", type=float, default=1.0)
+        p.add_argument("--announcement-s", type=float, default=0.25)
         p.add_argument("--answer-budget-s", type=float, default=None)
         p.add_argument("--from-s", type=float, default=0)
         p.add_argument("--to-s", type=float, default=1e9)

@@ -79,6 +79,7 @@ Participant::Participant(const std::string& profile_file, int domain, const std:
 
 Participant::~Participant() {
   if (participant_ == nullptr) return;
+  stopAsserting();
   participant_->set_listener(nullptr);
   participant_->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
@@ -104,7 +105,38 @@ fdds::DataWriter* Participant::writer(fdds::Topic* t, const std::string& profile
   if (w == nullptr) {
     throw DdsError("cannot create writer of " + t->get_name() + " from profile " + profile);
   }
+  if (w->get_qos().liveliness().kind == fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS) assertLiveliness(w);
   return w;
+}
+
+void Participant::assertLiveliness(fdds::DataWriter* w) {
+  const auto& liveliness = w->get_qos().liveliness();
+  const auto period = std::chrono::nanoseconds(liveliness.announcement_period.to_ns());
+  if (period <= std::chrono::nanoseconds::zero() ||
+      period >= std::chrono::nanoseconds(liveliness.lease_duration.to_ns())) {
+    throw DdsError("writer of " + w->get_topic()->get_name() +
+                   ": MANUAL_BY_TOPIC liveliness needs 0 < announcement_period < lease_duration");
+  }
+  std::lock_guard lock(asserted_mutex_);
+  asserted_.push_back(w);
+  if (assert_period_ == std::chrono::nanoseconds::zero() || period < assert_period_)
+    assert_period_ = period;
+  if (asserter_.joinable()) return;
+  asserter_ = std::thread([this] {
+    std::unique_lock held(asserted_mutex_);
+    while (!asserted_wake_.wait_for(held, assert_period_, [this] { return asserting_stops_; })) {
+      for (fdds::DataWriter* writer : asserted_) writer->assert_liveliness();
+    }
+  });
+}
+
+void Participant::stopAsserting() {
+  {
+    std::lock_guard lock(asserted_mutex_);
+    asserting_stops_ = true;
+  }
+  asserted_wake_.notify_all();
+  if (asserter_.joinable()) asserter_.join();
 }
 
 fdds::DataReader* Participant::reader(fdds::Topic* t, const std::string& profile,

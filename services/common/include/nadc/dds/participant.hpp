@@ -2,7 +2,16 @@
 // One DDS participant created from the XML profile file (never from hand-made QoS), with
 // helpers that create topics, writers and readers from named profiles. The destructor deletes
 // every contained entity, then the participant.
+//
+// Liveliness: the control profiles use MANUAL_BY_TOPIC, because Fast DDS 2.9.1 tracks AUTOMATIC
+// (and MANUAL_BY_PARTICIPANT) liveliness per kind, not per remote participant: a WLP message or
+// a sample from any alive participant asserts every AUTOMATIC writer the reading participant
+// knows, so a killed or stopped writer stays "alive" while any other one lives (Fast DDS
+// issue #4373, fixed by PR #4501 on the 2.6, 2.10, 2.12 and 2.13 branches, not on 2.9). The
+// participant asserts each of its MANUAL_BY_TOPIC writers every announcement_period of its profile,
+// from its own thread: a writer is alive while its process runs, whether or not it has data.
 #include <chrono>
+#include <condition_variable>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -12,8 +21,11 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <functional>
 #include <map>
+#include <mutex>
 #include <stdexcept>
 #include <string>
+#include <thread>
+#include <vector>
 
 namespace nadc::dds {
 
@@ -65,10 +77,19 @@ class Participant {
   fdds::DomainParticipant* get() const { return participant_; }
 
  private:
+  void assertLiveliness(fdds::DataWriter* writer);
+  void stopAsserting();
+
   fdds::DomainParticipant* participant_{nullptr};
   fdds::Publisher* publisher_{nullptr};
   fdds::Subscriber* subscriber_{nullptr};
   std::map<std::string, fdds::Topic*> topics_;
+  std::mutex asserted_mutex_;
+  std::condition_variable asserted_wake_;
+  bool asserting_stops_{false};
+  std::vector<fdds::DataWriter*> asserted_;  ///< MANUAL_BY_TOPIC writers
+  std::chrono::nanoseconds assert_period_{0};
+  std::thread asserter_;
 };
 
 /// The readers a writer is matched with now.
