@@ -1,4 +1,6 @@
 add_library(nadc_core
+  src/controller_checkpoint.cpp
+  src/crc32.cpp
   src/disturbance.cpp
   src/dynamic_controller.cpp
   src/health_rules.cpp

@@ -36,8 +36,16 @@ services:
     <<: *service
     image: nadc/controller:${NADC_TAG:-latest}
     build: {context: "${NADC_DOCKER_CONTEXT:-../build/docker-context}", target: controller}
+    # The estimator state survives a restart or re-creation of the container: volume
+    # `checkpoints` on the home of user nadc (owned by it: docker fills an empty volume from
+    # the image), the files in its checkpoints/ folder.
     command: [--scenario, /etc/nadc/scenario.yaml, --profile, /etc/nadc/profiles/compose.xml,
-              --mode, realtime, --domain, "${NADC_DOMAIN:-0}"]
+              --mode, realtime, --domain, "${NADC_DOMAIN:-0}",
+              --checkpoint-dir, /var/lib/nadc/checkpoints]
+    volumes:
+      - ${NADC_SCENARIO:-./docker/scenario.yaml}:/etc/nadc/scenario.yaml:ro
+      - ./profiles/compose.xml:/etc/nadc/profiles/compose.xml:ro
+      - checkpoints:/var/lib/nadc
 
   planner:
     <<: *service
@@ -89,3 +97,4 @@ networks:
 
 volumes:
   records:
+  checkpoints:

@@ -142,10 +142,11 @@ void PlantApp::run() {
       std::optional<dds::LatestValue<msg::WheelTorque>::Stamped> answer;
       while (!answer && !stopping_.load()) {
         answer = torque_.waitFor(is_answer, Clock::now() + std::chrono::milliseconds(500));
+        // Repeat the same sample (the controller drops duplicates) until it is answered.
         // Realtime topics are volatile: a reader whose side of the match completed after the
-        // first sample never gets it, and the loop would never close. Repeat the same sample
-        // (the controller drops duplicates) until it is answered.
-        if (!answer && realtime_ && !stopping_.load()) publishState(robot, m);
+        // first sample never gets it, and the loop would never close. Lockstep: a restarted
+        // controller answers only states sent after it started.
+        if (!answer && !stopping_.load()) publishState(robot, m);
       }
       if (!answer) break;
       if (k < n) robot.advance(Vec2{answer->value.tau_Nm()[0], answer->value.tau_Nm()[1]});

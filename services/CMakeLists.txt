@@ -11,7 +11,8 @@ target_link_libraries(nadc_dds PUBLIC nadc_idl nadc_config nadc_core fastrtps fa
                       spdlog::spdlog CLI11::CLI11 PRIVATE nadc_warnings)
 target_compile_definitions(nadc_dds PRIVATE NADC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-add_executable(nadc-controller controller/main.cpp controller/controller_app.cpp)
+add_executable(nadc-controller controller/main.cpp controller/controller_app.cpp
+                               controller/checkpoint_store.cpp)
 target_link_libraries(nadc-controller PRIVATE nadc_dds nadc_warnings)
 
 add_executable(nadc-planner planner/main.cpp planner/planner_app.cpp)

@@ -30,6 +30,7 @@ void DynamicController::initialise(ControllerState& state, std::uint64_t seed) c
   state.last_tau_Nm.setZero();
   state.steps = 0;
   state.rejected = 0;
+  state.has_history = false;
   resetKalmanState(config_.kalman, w0, state.kalman);
 }
 
@@ -74,7 +75,7 @@ ControllerOutput DynamicController::step(ControllerState& s, const ControllerInp
   }
 
   const double r = config_.nominal.r_m, b = config_.nominal.b_m;
-  const bool first = s.steps == 0;
+  const bool first = !s.has_history;
   if (first) {
     // Start-up: ν^c_0 from p_0 and p_r(0); p_{−1} = p_0; ν_{−1} = ν_0.
     s.nu_c_now = kinematicCommand(config_.kinematic, r, b, in.ref_now, in.pose);
@@ -125,6 +126,7 @@ ControllerOutput DynamicController::step(ControllerState& s, const ControllerInp
   s.pose_prev = in.pose;
   s.nu_c_now = nu_c_next;
   s.last_tau_Nm = out.tau_Nm;
+  s.has_history = true;
   ++s.steps;
   return out;
 }

@@ -1,23 +1,18 @@
 #include "nadc/health_rules.hpp"
 
-#include <charconv>
 #include <cmath>
+
+#include "nadc/format_number.hpp"
 
 namespace nadc {
 
 namespace {
 
-std::string formatValue(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
 class Violations {
  public:
   void check(bool ok, const char* key, double v, const char* rule) {
     if (!ok)
-      messages.push_back(std::string("health.") + key + " = " + formatValue(v) + ": " + rule);
+      messages.push_back(std::string("health.") + key + " = " + formatNumber(v) + ": " + rule);
   }
   void positive(const char* key, double v) {
     check(std::isfinite(v) && v > 0, key, v, "must be > 0");

@@ -6,6 +6,8 @@
 #include <system_error>
 #include <utility>
 
+#include "nadc/format_number.hpp"
+
 namespace nadc {
 namespace {
 
@@ -14,13 +16,6 @@ struct KeyEntry {
   std::function<std::optional<std::string>(Scenario&, std::string_view)> set;
   std::function<std::string(const Scenario&)> get;
 };
-
-// Shortest text that reads back to the same double.
-std::string formatNumber(double v) {
-  char buf[64];
-  const auto result = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, result.ptr);
-}
 
 std::string bad(std::string_view key, std::string_view value, std::string_view expected) {
   return std::string(key) + ": '" + std::string(value) + "' is not " + std::string(expected);
@@ -261,9 +256,11 @@ std::vector<KeyEntry> makeTable() {
                      NADC_FIELD(health.nis_rate_degraded)));
   t.push_back(number("health.nis_rate_clear", "exceedance rate below which nis_rate_high clears",
                      NADC_FIELD(health.nis_rate_clear)));
-  t.push_back(number("health.innovation_window_s", "time constant of the filtered innovation norm [s]",
+  t.push_back(number("health.innovation_window_s",
+                     "time constant of the filtered innovation norm [s]",
                      NADC_FIELD(health.innovation_window_s)));
-  t.push_back(number("health.innovation_degraded_Nm", "filtered innovation norm that degrades [N m]",
+  t.push_back(number("health.innovation_degraded_Nm",
+                     "filtered innovation norm that degrades [N m]",
                      NADC_FIELD(health.innovation_degraded_Nm)));
   t.push_back(number("health.innovation_clear_Nm", "filtered innovation norm that clears [N m]",
                      NADC_FIELD(health.innovation_clear_Nm)));
@@ -275,13 +272,15 @@ std::vector<KeyEntry> makeTable() {
                      NADC_FIELD(health.saturation_window_s)));
   t.push_back(number("health.saturation_degraded", "filtered saturated fraction that degrades",
                      NADC_FIELD(health.saturation_degraded)));
-  t.push_back(number("health.clear_ratio", "tracking error, saturation clear below ratio x threshold",
+  t.push_back(number("health.clear_ratio",
+                     "tracking error, saturation clear below ratio x threshold",
                      NADC_FIELD(health.clear_ratio)));
   t.push_back(number("health.clear_hold_s", "a value must stay below its clear level this long [s]",
                      NADC_FIELD(health.clear_hold_s)));
   t.push_back(number("health.event_hold_s", "a counter reason stays up this long [s]",
                      NADC_FIELD(health.event_hold_s)));
-  t.push_back(number("health.silence_fault_s", "realtime: a service silent this long is a fault [s]",
+  t.push_back(number("health.silence_fault_s",
+                     "realtime: a service silent this long is a fault [s]",
                      NADC_FIELD(health.silence_fault_s)));
   t.push_back(integer("seed", "random seed (noise, initial weights)", NADC_FIELD(seed), 0,
                       std::numeric_limits<std::uint64_t>::max()));

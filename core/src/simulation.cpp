@@ -40,32 +40,40 @@ TraceRow makeTraceRow(long k, double t_s, const PlantState& x, const ReferencePo
   return r;
 }
 
+ClosedLoop::ClosedLoop(const Scenario& scenario, std::uint32_t robot_id)
+    : nominal_(scenario.robot),
+      trajectory_(trajectoryForRobot(scenario, robot_id)),
+      robot_(simulatorConfig(scenario), initialPlantState(scenario, robot_id),
+             noiseSeed(scenario, robot_id)),
+      T_s_(scenario.timing.T_s),
+      steps_(scenario.steps()),
+      ref_now_(sampleTrajectory(trajectory_, 0.0)) {}
+
+TraceRow ClosedLoop::step(const DynamicController& controller, ControllerState& state) {
+  const long k = k_;
+  const Measurement m = robot_.sample();
+  const ReferencePoint ref_next = sampleTrajectory(trajectory_, static_cast<double>(k + 1) * T_s_);
+  const ControllerOutput out =
+      controller.step(state, {m.pose, m.nu_radps, robot_.lastApplied(), ref_now_, ref_next});
+  const PlantState x = robot_.state();
+  const Vec2 applied =
+      k < steps_ ? robot_.advance(out.tau_Nm) : saturateTorque(out.tau_Nm, robot_.torqueLimit());
+  const TraceRow row =
+      makeTraceRow(k, static_cast<double>(k) * T_s_, x, ref_now_, out, applied, nominal_);
+  ref_now_ = ref_next;
+  ++k_;
+  return row;
+}
+
 std::vector<TraceRow> simulate(const Scenario& scenario, ControllerKind kind,
                                std::uint32_t robot_id) {
-  const long n = scenario.steps();
-  const double T = scenario.timing.T_s;
-  const TrajectoryConfig trajectory = trajectoryForRobot(scenario, robot_id);
-  RobotSimulator robot(simulatorConfig(scenario), initialPlantState(scenario, robot_id),
-                       noiseSeed(scenario, robot_id));
+  ClosedLoop loop(scenario, robot_id);
   const DynamicController controller(controllerConfig(scenario, kind));
   auto state = std::make_unique<ControllerState>();  // ~80 kB: P lives on the heap
   controller.initialise(*state, weightSeed(scenario, robot_id));
-
   std::vector<TraceRow> trace;
-  trace.reserve(static_cast<std::size_t>(n + 1));
-  ReferencePoint ref_now = sampleTrajectory(trajectory, 0.0);
-  for (long k = 0; k <= n; ++k) {
-    const Measurement m = robot.sample();
-    const ReferencePoint ref_next = sampleTrajectory(trajectory, static_cast<double>(k + 1) * T);
-    const ControllerOutput out =
-        controller.step(*state, {m.pose, m.nu_radps, robot.lastApplied(), ref_now, ref_next});
-    const PlantState x = robot.state();
-    const Vec2 applied =
-        k < n ? robot.advance(out.tau_Nm) : saturateTorque(out.tau_Nm, robot.torqueLimit());
-    trace.push_back(
-        makeTraceRow(k, static_cast<double>(k) * T, x, ref_now, out, applied, scenario.robot));
-    ref_now = ref_next;
-  }
+  trace.reserve(static_cast<std::size_t>(scenario.steps() + 1));
+  while (!loop.done()) trace.push_back(loop.step(controller, *state));
   return trace;
 }
 

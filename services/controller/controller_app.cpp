@@ -3,23 +3,40 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <cmath>
 
 #include "nadc/dds/conversions.hpp"
 
 namespace nadc::controller {
 
 ControllerApp::ControllerApp(const dds::ServiceOptions& options, ControllerKind kind,
-                             int torque_observers)
+                             int torque_observers, const CheckpointOptions& checkpoints)
     : scenario_(options.loadScenario()),
       options_(options),
       realtime_(scenario_.timing.mode == TimingMode::kRealtime),
       torque_observers_(torque_observers),
-      controller_(controllerConfig(scenario_, kind)) {
+      controller_(controllerConfig(scenario_, kind)),
+      started_ns_(dds::steadyNowNs()) {
+  if (!checkpoints.dir.empty()) {
+    checkpoints_ = std::make_unique<CheckpointStore>(checkpoints.dir, controller_.config());
+    checkpoint_every_steps_ =
+        std::max(1L, std::lround(checkpoints.period_s / scenario_.timing.T_s));
+  }
   state_listener_ = std::make_unique<dds::TakeListener<msg::RobotState>>(
-      [this](const msg::RobotState& s, const dds::fdds::SampleInfo&) {
+      [this](const msg::RobotState& s, const dds::fdds::SampleInfo& info) {
         if (!dds::isValid(s)) {
           refused_.fetch_add(1);
           return;
+        }
+        // Lockstep: the durable history would have a restarted controller answer (and relearn
+        // from) every state since k = 0. No plant waits for those: the plant repeats the state
+        // it waits for, and what this controller knows of the robot comes from its checkpoint.
+        if (!realtime_ && s.sent_ns() < started_ns_) {
+          history_skipped_.fetch_add(1);
+          return;
+        }
+        if (runs_.isNewRun(s.robot_id(), info)) {
+          inbox_.push(dds::NewPlantRun{s.robot_id(), static_cast<long>(s.k())});
         }
         inbox_.push(s);
       });
@@ -43,9 +60,12 @@ ControllerApp::ControllerApp(const dds::ServiceOptions& options, ControllerKind 
   diagnostics_writer_ = participant_->writer(diag_topic, qos.stream_writer);
   participant_->reader(state_topic, qos.control_reader, state_listener_.get());
   participant_->reader(ref_topic, qos.stream_reader, reference_listener_.get());
-  spdlog::info("{} controller ready ({} mode, domain {})",
+  spdlog::info("{} controller ready ({} mode, domain {}{})",
                kind == ControllerKind::kAdaptive ? "adaptive" : "non-adaptive",
-               realtime_ ? "realtime" : "lockstep", options.domain);
+               realtime_ ? "realtime" : "lockstep", options.domain,
+               checkpoints_ ? fmt::format(", checkpoints every {} steps in {}",
+                                          checkpoint_every_steps_, checkpoints.dir)
+                            : std::string());
 }
 
 ControllerApp::~ControllerApp() { participant_.reset(); }
@@ -62,6 +82,7 @@ ControllerApp::Robot& ControllerApp::robot(std::uint32_t id) {
   r.state = std::make_unique<ControllerState>();
   controller_.initialise(*r.state, weightSeed(scenario_, id));
   spdlog::info("serving robot {}", id);
+  if (checkpoints_) r.resume = checkpoints_->load(id);
   // Lockstep: nothing may be lost, so the first answer to a new robot waits until the torque
   // writer has matched one reader per robot (plus the observers) and the diagnostics writer every
   // recorder.
@@ -78,6 +99,19 @@ ControllerApp::Robot& ControllerApp::robot(std::uint32_t id) {
 }
 
 void ControllerApp::accept(const Event& event) {
+  if (const auto* n = std::get_if<dds::NewPlantRun>(&event)) {
+    // A restarted plant: the same robot from step n->k again. What the estimator learned of
+    // it (ŵ, P) still holds; the sample before the next one is not ν_{k−1}, τ_{k−1} of (25).
+    Robot& r = robot(n->robot_id);
+    forgetHistory(*r.state);
+    r.pending.clear();
+    r.last_k = n->k - 1;
+    r.latest_reference.reset();
+    // The old run's references ahead of its last step; the new run's first ones stay.
+    r.references.erase(r.references.upper_bound(n->k + 2), r.references.end());
+    spdlog::info("robot {}: new plant run from k = {}, estimator kept", n->robot_id, n->k);
+    return;
+  }
   if (const auto* s = std::get_if<msg::RobotState>(&event)) {
     Robot& r = robot(s->robot_id());
     if (s->k() <= r.last_k) return;  // a duplicate or an old sample
@@ -86,7 +120,8 @@ void ControllerApp::accept(const Event& event) {
   }
   const auto& ref = std::get<msg::Reference>(event);
   Robot& r = robot(ref.robot_id());
-  if (ref.k() <= r.last_k) return;
+  // Kept even if not newer than the last step: a restarted plant's first references can come
+  // before its first state. The next step erases every older one.
   r.references[static_cast<long>(ref.k())] = ref;
   if (!r.latest_reference || ref.k() >= r.latest_reference->k()) r.latest_reference = ref;
 }
@@ -109,6 +144,14 @@ bool ControllerApp::stepOnce(std::uint32_t id, Robot& r) {
   } else {
     return false;  // lockstep: wait for Reference k
   }
+  if (r.resume) {
+    importCheckpoint(*r.resume, k, *r.state);
+    spdlog::info("robot {}: first step k = {}, checkpoint k = {}{}", id, k, r.resume->k,
+                 k != r.resume->k + 1 ? ": samples missed, history restarted" : "");
+    r.resume.reset();
+  } else if (r.last_k < 0) {
+    spdlog::info("robot {}: first step k = {}", id, k);
+  }
   const ControllerOutput out = controller_.step(*r.state, dds::makeControllerInput(s, *ref));
   msg::WheelTorque torque = dds::makeWheelTorque(id, k, out);
   torque.state_sent_ns(s.sent_ns());
@@ -119,6 +162,7 @@ bool ControllerApp::stepOnce(std::uint32_t id, Robot& r) {
   diag.missing_reference(r.missing_reference);
   diagnostics_writer_->write(&diag);
   r.last_k = k;
+  if (checkpoints_ && (k + 1) % checkpoint_every_steps_ == 0) checkpoints_->offer(id, k, *r.state);
   r.references.erase(r.references.begin(), r.references.upper_bound(k));
   r.pending.erase(r.pending.begin());
   return true;
@@ -134,7 +178,13 @@ void ControllerApp::run() {
   for (const auto& [id, r] : robots_) {
     spdlog::info("robot {}: {} steps, {} rejected inputs, {} without their reference", id,
                  r.last_k + 1, r.state->rejected, r.missing_reference);
+    // A robot never stepped keeps its loaded checkpoint (or has none worth writing).
+    if (checkpoints_ && !r.resume && r.last_k >= 0) checkpoints_->save(id, r.last_k, *r.state);
   }
+  if (checkpoints_) spdlog::info("{}", checkpoints_->summary());
+  if (history_skipped_.load() > 0)
+    spdlog::info("{} RobotState samples from before this controller started skipped",
+                 history_skipped_.load());
   spdlog::info("refused samples {}, malformed samples {}, inbox overflows {}", refused_.load(),
                dds::malformedSampleCount().load(), inbox_.overflowed());
 }

@@ -14,10 +14,18 @@ int main(int argc, char** argv) {
                  "lockstep: WheelTorque readers besides the plants (recorders) to wait for")
       ->check(CLI::Range(0, 1000))
       ->capture_default_str();
+  nadc::controller::CheckpointOptions checkpoints;
+  cli.add_option("--checkpoint-dir", checkpoints.dir,
+                 "estimator state per robot in DIR/robot_<id>.ckpt: resumed at start, "
+                 "written every --checkpoint-period-s of sim time and on a clean stop");
+  cli.add_option("--checkpoint-period-s", checkpoints.period_s,
+                 "sim time between two checkpoints of a robot [s]")
+      ->check(CLI::Range(0.001, 3600.0))
+      ->capture_default_str();
   return nadc::dds::serviceMain(argc, argv, cli, options, "controller", [&] {
     return std::make_unique<nadc::controller::ControllerApp>(
         options,
         kind == "adaptive" ? nadc::ControllerKind::kAdaptive : nadc::ControllerKind::kNonAdaptive,
-        torque_observers);
+        torque_observers, checkpoints);
   });
 }

@@ -13,7 +13,7 @@ target_link_libraries(fault_probe PRIVATE nadc_dds nadc_warnings)
 
 # Everything the fault tests start.
 add_custom_target(fault_tests DEPENDS fault_probe nadc-plant nadc-controller nadc-planner
-                                      nadc-monitor)
+                                      nadc-monitor nadc)
 
 # nadc_fault_test(NAME SCRIPT TIMEOUT [ARGS...]): one script run by bash; it re-executes itself inside a
 # private network namespace before it starts any participant (lib.sh).
@@ -34,3 +34,4 @@ nadc_fault_test(fault_sigterm sigterm_test.sh 90)
 nadc_fault_test(fault_flood flood_test.sh 100)
 nadc_fault_test(fault_restart_late_join restart_test.sh 100)
 nadc_fault_test(fault_lossy_link lossy_link_test.sh 100)
+nadc_fault_test(fault_checkpoint_restart checkpoint_restart_test.sh 120)

@@ -62,10 +62,10 @@ setup_work() {
   echo "domain $domain, work $work"
 }
 
-# The common options of every service: realtime, the test's domain and profile.
+# The common options of every service: realtime (or $fault_mode), the test's domain and profile.
 # run_s: simulated run length (the plant then idles).
 service_args() {
-  echo "--profile ${fault_profile:-$profile} --domain $domain --mode realtime" \
+  echo "--profile ${fault_profile:-$profile} --domain $domain --mode ${fault_mode:-realtime}" \
     "--set timing.duration_s=${run_s:-60} --log-level info"
 }
 

@@ -77,7 +77,16 @@ struct ControllerState {
   Vec2 last_tau_Nm{0, 0};
   std::uint64_t steps{0};     ///< control steps taken (k of the next step)
   std::uint64_t rejected{0};  ///< steps whose input was rejected
+  /// ν_{k−1}, φ(ν_{k−1}), p_{k−1} and ν^c_k above belong to the sample right before the next
+  /// one. False at start-up, and after a gap in the samples (forgetHistory): the next step
+  /// then starts up like step 0 (no Kalman update) but keeps ŵ, P and the counters.
+  bool has_history{false};
 };
+
+/// After a gap in the samples (a restart from a checkpoint older than the sample now
+/// answered): the stored ν_{k−1}, τ_{k−1} pair no longer precedes the next sample, so the
+/// next step must not form a regressor from it.
+inline void forgetHistory(ControllerState& state) { state.has_history = false; }
 
 /// The controller's immutable structure: config plus what is derived from it once.
 class DynamicController {

@@ -1,0 +1,82 @@
+#!/usr/bin/env bash
+# fault/dds test: restart without forgetting. The paper scenario (payload and wheel fault at
+# 10 s) in lockstep, the adaptive controller checkpointing every 1 s of sim time; once the
+# estimator has relearnt the robot (k >= 1400, 70 s) the controller is SIGKILLed and a new one
+# started. Lockstep makes both cases exact to compare: the plant waits (repeating the state it
+# waits on) and no interval goes without a command.
+#   warm: the new controller reads the same checkpoint dir. Its RMS tracking error over the
+#     10 s after the restart must be no worse than over the 10 s before the kill, within the
+#     tolerance this run itself shows without a restart (the largest growth of the RMS from one
+#     10 s window to the next, from 40 s to the kill; tests/fault/checkpoint_windows.py).
+#   cold (the positive control): the same with an empty dir. It relearns from scratch and must
+#     fail that very check, so the warm check can fail.
+source "$(dirname "$0")/lib.sh"
+enter_private_netns "$@"
+setup_work
+
+fault_mode=lockstep
+run_s=300   # lockstep runs ~1000 steps/s: the kill lands somewhere after kill_k
+kill_k=1400
+window=200   # steps: 10 s
+first_window_k=800
+windows="$NADC_SOURCE_DIR/tests/fault/checkpoint_windows.py"
+
+# run_case NAME RESTART_DIR: one run, the controller killed at kill_k and restarted on
+# RESTART_DIR; prints the analysis line; the logs stay in $work/logs/NAME.*.
+run_case() {
+  local name=$1 restart_dir=$2 i
+  mkdir -p "$work/$name.first"
+  start_service "$name.controller" nadc-controller --torque-observers 1 \
+    --checkpoint-dir "$work/$name.first"
+  start_service "$name.planner" nadc-planner --robot-id 1 --wait-readers 2
+  timeout --kill-after=5 "$child_timeout_s" "$NADC_BIN_DIR/nadc" record --profile "$profile" \
+    --domain "$domain" --out "$work/$name.rec" >"$work/logs/$name.record.log" 2>&1 &
+  local recorder=$!
+  children+=($!)
+  start_service "$name.plant" nadc-plant --robot-id 1 --wait-readers 3
+  # Progress from the checkpoint file itself (k: i64 at byte 84, checkpoint_windows.py).
+  for i in $(seq 600); do
+    [ "$(python3 "$windows" k "$work/$name.first/robot_1.ckpt")" -ge "$kill_k" ] && break
+    sleep 0.1
+  done
+  kill -KILL "${pid[$name.controller]}"
+  wait "${wrapper[$name.controller]}" 2>/dev/null || true
+  cp "$work/$name.first/robot_1.ckpt" "$work/logs/$name.ckpt" 2>/dev/null || true
+  start_service "$name.controller2" nadc-controller --torque-observers 1 \
+    --checkpoint-dir "$restart_dir"
+  for i in $(seq 600); do
+    log_has "$name.plant" 'run finished' >/dev/null && break
+    sleep 0.1
+  done
+  log_has "$name.plant" 'run finished' >/dev/null || { echo "FATAL: $name: the run did not finish" >&2; exit 1; }
+  kill -INT "$recorder"
+  wait "$recorder" || true
+  stop_service "$name.controller2"  # its checkpoint summary
+  kill -TERM "${pid[$name.plant]}" "${pid[$name.planner]}" 2>/dev/null || true
+  local restart_k
+  restart_k=$(sed -n 's/.*robot 1: first step k = \([0-9]*\).*/\1/p' "$work/logs/$name.controller2.log")
+  result=$(python3 "$windows" windows "$work/$name.rec/trace_robot1.csv" "$restart_k" "$window" \
+    "$first_window_k")
+}
+
+run_case warm "$work/warm.first"
+warm=$result
+echo "warm restart: $warm"
+check "warm: the new controller resumed from the checkpoint" \
+  log_has warm.controller2 'robot 1: resumed from checkpoint at k = [0-9]+'
+check "warm: the checkpoint of the killed controller was whole ($(stat -c %s "$work/logs/warm.ckpt") bytes)" \
+  test -s "$work/logs/warm.ckpt"
+check "warm: checkpoints written in the background, none failed" \
+  log_has warm.controller2 'checkpoints in .*: [1-9][0-9]* written .* 0 failed'
+check "warm: RMS error after the restart $(field after "$warm") m <= before the kill $(field before "$warm") m x tolerance $(field tolerance "$warm")" \
+  awk -v a="$(field after "$warm")" -v l="$(field limit "$warm")" 'BEGIN { exit !(a <= l) }'
+
+domain=$((domain + 1))  # the first run's leftovers never meet the second
+run_case cold "$work/cold.empty"
+cold=$result
+echo "cold restart: $cold"
+check "cold: the new controller found no checkpoint" \
+  log_has cold.controller2 'robot 1: no checkpoint .*, cold start'
+check "positive control: after a cold restart the RMS error $(field after "$cold") m exceeds before x tolerance $(field limit "$cold") m" \
+  awk -v a="$(field after "$cold")" -v l="$(field limit "$cold")" 'BEGIN { exit !(a > l) }'
+finish
