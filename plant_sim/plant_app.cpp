@@ -4,6 +4,7 @@
 
 #include <array>
 #include <chrono>
+#include <optional>
 #include <thread>
 
 #include "nadc/dds/conversions.hpp"
@@ -90,7 +91,7 @@ void PlantApp::applyDisturbances(RobotSimulator& robot) {
   }
 }
 
-void PlantApp::publishState(const RobotSimulator& robot, const Measurement& m) {
+std::int64_t PlantApp::publishState(const RobotSimulator& robot, const Measurement& m) {
   msg::RobotState s = dds::makeRobotState(options_.robot_id, robot.step(), robot.time_s(), m,
                                           robot.state(), robot.lastApplied());
   s.stale_intervals(stale_intervals_);
@@ -99,6 +100,7 @@ void PlantApp::publishState(const RobotSimulator& robot, const Measurement& m) {
   s.realtime(realtime_);
   s.sent_ns(dds::steadyNowNs());
   state_writer_->write(&s);
+  return s.sent_ns();
 }
 
 void PlantApp::idleUntilStopped() {
@@ -127,14 +129,17 @@ void PlantApp::run() {
   spdlog::info("robot {}: every peer matched, starting", id);
 
   auto t0 = Clock::now();
-  std::array<Clock::time_point, 256> sampled_at{};  // when state k % 256 was sampled
+  // State k % 256: when it was sampled, and its sent_ns (which its answer echoes).
+  std::array<Clock::time_point, 256> sampled_at{};
+  std::array<std::int64_t, 256> sent_ns{};
   for (long k = 0; k <= n && !stopping_.load(); ++k) {
     const auto tick = t0 + k * period;
     if (realtime_) std::this_thread::sleep_until(tick);
     applyDisturbances(robot);
-    sampled_at[static_cast<std::size_t>(k) % sampled_at.size()] = Clock::now();
+    const std::size_t slot = static_cast<std::size_t>(k) % sampled_at.size();
+    sampled_at[slot] = Clock::now();
     const Measurement m = robot.sample();
-    publishState(robot, m);
+    sent_ns[slot] = publishState(robot, m);
     const auto is_answer = [k](const msg::WheelTorque& w) { return w.k() == k; };
     // Lockstep, and the first sample of a realtime run: wait for the answer (realtime: the
     // wall clock starts once the loop is closed, so start-up is never counted as stale).
@@ -161,15 +166,20 @@ void PlantApp::run() {
     }
     // A command is as old as the sample it answers: one answering state j was computed from
     // what the plant saw when it sampled j, however recently it arrived. A command for a step
-    // not yet sampled (or too old to remember) is bogus.
+    // not yet sampled (or too old to remember), or for step j of another run of this robot (a
+    // plant restarted at k = 0 sees its old k again: the echoed sent_ns tells), is bogus.
     Vec2 tau{0, 0};
-    const auto answers_fresh_state = [&](const msg::WheelTorque& w) {
+    const auto age_of = [&](const msg::WheelTorque& w) -> std::optional<Clock::duration> {
       const long j = static_cast<long>(w.k());
-      if (j < 0 || j > k || k - j >= static_cast<long>(sampled_at.size())) return false;
-      return Clock::now() - sampled_at[static_cast<std::size_t>(j) % sampled_at.size()] <= deadline;
+      if (j < 0 || j > k || k - j >= static_cast<long>(sampled_at.size())) return std::nullopt;
+      const std::size_t at = static_cast<std::size_t>(j) % sampled_at.size();
+      if (w.state_sent_ns() != sent_ns[at]) return std::nullopt;
+      return Clock::now() - sampled_at[at];
     };
-    if (newest && answers_fresh_state(newest->value)) {
+    const auto age = newest ? age_of(newest->value) : std::nullopt;
+    if (age && *age <= deadline) {
       tau = Vec2{newest->value.tau_Nm()[0], newest->value.tau_Nm()[1]};
+      applied_.add(std::chrono::duration<double>(*age).count());
     } else {
       ++stale_intervals_;
     }
@@ -180,6 +190,12 @@ void PlantApp::run() {
       "refused samples {}, malformed samples {})",
       id, robot.step(), stale_intervals_, late_commands_, refused_.load(),
       dds::malformedSampleCount().load());
+  if (realtime_) {
+    spdlog::info(
+        "robot {}: applied commands {}, age mean {:.1f} ms max {:.1f} ms (deadline {:.0f} ms)", id,
+        applied_.count, applied_.mean_s() * 1e3, applied_.max_s * 1e3,
+        scenario_.timing.deadline_s * 1e3);
+  }
   idleUntilStopped();
 }
 

@@ -3,7 +3,9 @@
 // and integrates k → k+1 only after WheelTorque k arrived. Realtime: it samples every T on
 // the wall clock, applies the newest torque, and zero torque (counted) when the newest
 // command is older than timing.deadline_s.
+#include <algorithm>
 #include <atomic>
+#include <cstdint>
 #include <memory>
 
 #include "nadc/dds/latest_value.hpp"
@@ -26,7 +28,8 @@ class PlantApp : public dds::Service {
  private:
   void applyDisturbances(RobotSimulator& robot);
   bool waitForPeers();
-  void publishState(const RobotSimulator& robot, const Measurement& m);
+  /// Returns the sample's sent_ns.
+  std::int64_t publishState(const RobotSimulator& robot, const Measurement& m);
   void idleUntilStopped();
 
   Scenario scenario_;
@@ -39,6 +42,17 @@ class PlantApp : public dds::Service {
   std::uint64_t stale_intervals_{0};
   std::uint64_t late_commands_{0};
   std::uint64_t disturbances_applied_{0};
+  /// Realtime: the age of each applied command (now − sampling of the state it answers) [s].
+  struct Ages {
+    std::uint64_t count{0};
+    double sum_s{0}, max_s{0};
+    void add(double s) {
+      ++count;
+      sum_s += s;
+      max_s = std::max(max_s, s);
+    }
+    double mean_s() const { return count ? sum_s / static_cast<double>(count) : 0.0; }
+  } applied_;
 
   std::unique_ptr<dds::TakeListener<msg::WheelTorque>> torque_listener_;
   std::unique_ptr<dds::TakeListener<msg::Disturbance>> disturbance_listener_;

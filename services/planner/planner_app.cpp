@@ -23,12 +23,13 @@ PlannerApp::PlannerApp(const dds::ServiceOptions& options)
   plan_.curve = trajectoryForRobot(scenario_, options.robot_id);
   const std::uint32_t id = options.robot_id;
   state_listener_ = std::make_unique<dds::TakeListener<msg::RobotState>>(
-      [this, id](const msg::RobotState& s, const dds::fdds::SampleInfo&) {
+      [this, id](const msg::RobotState& s, const dds::fdds::SampleInfo& info) {
         if (s.robot_id() != id) return;
         if (!dds::isValid(s)) {
           refused_.fetch_add(1);
           return;
         }
+        if (runs_.isNewRun(id, info)) inbox_.push(dds::NewPlantRun{id, static_cast<long>(s.k())});
         inbox_.push(s);
       });
   plan_listener_ = std::make_unique<dds::TakeListener<msg::PlanRequest>>(
@@ -109,6 +110,13 @@ void PlannerApp::run() {
     for (const Event& e : events) {
       if (const auto* p = std::get_if<msg::PlanRequest>(&e)) {
         acceptPlan(*p, next_k_);
+        continue;
+      }
+      if (const auto* n = std::get_if<dds::NewPlantRun>(&e)) {
+        next_k_ = n->k;
+        if (plan_.id != 0) plan_.start_s = static_cast<double>(n->k) * scenario_.timing.T_s;
+        spdlog::info("new plant run from k = {}: references from there, plan {} from its start",
+                     n->k, plan_.id);
         continue;
       }
       const auto& s = std::get<msg::RobotState>(e);

@@ -2,13 +2,16 @@
 // The planner service for one robot: Reference 0 and 1 at start, then Reference k+2 when it
 // sees RobotState k, so the controller always has the reference of its step (one ahead).
 // Reference j carries p_r, v_r, ω_r at t_j and at t_{j+1}. A PlanRequest replaces the plan
-// from the next reference it publishes; the new plan's time starts there.
+// from the next reference it publishes; the new plan's time starts there. A restarted plant (a
+// new RobotState writer) is a new run from its first k: references from there, the active
+// plan from its beginning.
 #include <atomic>
 #include <memory>
 #include <variant>
 
 #include "nadc/dds/mailbox.hpp"
 #include "nadc/dds/participant.hpp"
+#include "nadc/dds/plant_runs.hpp"
 #include "nadc/dds/service.hpp"
 #include "nadc/dds/types.hpp"
 #include "nadc/scenario.hpp"
@@ -34,7 +37,7 @@ class PlannerApp : public dds::Service {
   void stop() override;
 
  private:
-  using Event = std::variant<msg::RobotState, msg::PlanRequest>;
+  using Event = std::variant<msg::RobotState, msg::PlanRequest, dds::NewPlantRun>;
   void publish(long k);
   void acceptPlan(const msg::PlanRequest& request, long next_k);
 
@@ -46,6 +49,7 @@ class PlannerApp : public dds::Service {
   std::atomic<bool> stopping_{false};
   dds::Mailbox<Event> inbox_{4096};
   std::atomic<std::uint64_t> refused_{0};
+  dds::PlantRuns runs_;
 
   std::unique_ptr<dds::TakeListener<msg::RobotState>> state_listener_;
   std::unique_ptr<dds::TakeListener<msg::PlanRequest>> plan_listener_;

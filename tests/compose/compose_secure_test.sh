@@ -13,11 +13,11 @@
 #   - a client container with the client identity receives EstimatorDiagnostics (finite
 #     innovations, mean diag(P) decreasing) and publishes a Disturbance the plant queues (its
 #     payload mass is the marker looked for on the wire; it applies after the test, t = 80000 s)
-#   - with the controller stopped, a rogue controller and a client container WITHOUT
-#     credentials (docker-compose.yml alone: the plain compose.xml) get nothing: the rogue
-#     never serves the robot, the plant applies zero torque (stale intervals count up), the
-#     client receives no RobotState, EstimatorDiagnostics or HealthStatus (no publisher
-#     matched); control: the secure controller, started again, drives the plant
+#   - containers WITHOUT credentials (docker-compose.yml alone: the plain compose.xml) get
+#     nothing: a client receives no RobotState, Reference, EstimatorDiagnostics or
+#     HealthStatus (no secure publisher matched); a rogue controller never serves the robot,
+#     and with the real one stopped the plant applies zero torque (stale intervals count up);
+#     control: the secure controller, started again, drives the plant
 #   - the capture: RTPS from every container, yet neither the marker nor the type names of
 #     the secure-only topics (Disturbance, PlanRequest) anywhere; control: the type names
 #     the credential-less containers announce are readable in the same capture
@@ -111,31 +111,39 @@ grep -q 'queued it' "$work/inject.log" || fail "the plant did not confirm: $(cat
 sed '1,/^---$/d; s/^/  /' "$work/inject.log"
 
 # --- no credentials -----------------------------------------------------------------------------
-step "no credentials: rogue controller, client"
-controller=$(container_of controller)
-docker stop -t 2 "$controller" >/dev/null || fail "docker stop controller failed"
-# Three readers in one plain client container; each reports its exit code and sample count.
+step "no credentials: client and rogue controller"
+# Readers in one plain client container while the secure system runs; each reports its exit
+# code, sample count and matched publishers.
+plain_topics=(RobotState Reference EstimatorDiagnostics HealthStatus)
 plain_compose 90 run --rm -T --entrypoint /bin/sh cli -c "
-  for t in RobotState EstimatorDiagnostics HealthStatus; do
+  for t in ${plain_topics[*]}; do
     (nadc echo \$t --count 1 --json --timeout 8 $dds_options >/tmp/\$t.json 2>/tmp/\$t.err
      echo \"\$t exit=\$? samples=\$(grep -c '^{' /tmp/\$t.json) \$(tail -1 /tmp/\$t.err)\") &
   done
   wait" >"$work/plain_client.txt" 2>"$work/plain_client.err" &
 plain_pid=$!
 background "$plain_pid"
+# Meanwhile a rogue controller (the same compose file alone): the two plain participants see
+# each other (so the refusal is the security's, not a broken profile).
 rogue=${COMPOSE_PROJECT_NAME}_rogue_controller
 plain_compose 60 run -d --name "$rogue" controller >/dev/null 2>"$work/rogue.err" \
   || { cat "$work/rogue.err" >&2; fail "cannot start the rogue controller"; }
-# Meanwhile, through the client identity: the plant applies no torque.
+wait_background "$plain_pid" || { cat "$work/plain_client.err" >&2; fail "the plain client failed"; }
+sed 's/^/  /' "$work/plain_client.txt"
+for topic in "${plain_topics[@]}"; do
+  # Only the rogue's own EstimatorDiagnostics writer may match (it has nothing to publish).
+  matched=0
+  [ "$topic" != EstimatorDiagnostics ] || matched="[01]"
+  grep -Eq "^$topic exit=[1-9][0-9]* samples=0 .*publishers matched: $matched\)" \
+    "$work/plain_client.txt" || fail "the client without credentials got $topic (or failed otherwise)"
+done
+# The secure controller stopped, the rogue still running: through the client identity, the
+# plant applies no torque.
+controller=$(container_of controller)
+docker stop -t 2 "$controller" >/dev/null || fail "docker stop controller failed"
 nadc_client 60 echo RobotState --count 40 --json --timeout 30 >"$work/state_rogue.jsonl" \
   2>"$work/state.err" || { tail -20 "$work/state.err" >&2; fail "no RobotState (client identity)"; }
 "$check" stopped "$work/state_rogue.jsonl" --min 40 || fail "the plant applies a torque"
-wait_background "$plain_pid" || { cat "$work/plain_client.err" >&2; fail "the plain client failed"; }
-sed 's/^/  /' "$work/plain_client.txt"
-for topic in RobotState EstimatorDiagnostics HealthStatus; do
-  grep -Eq "^$topic exit=[1-9][0-9]* samples=0 .*publishers matched: 0" "$work/plain_client.txt" \
-    || fail "the client without credentials got $topic (or failed otherwise)"
-done
 [ "$(docker inspect -f '{{.State.Running}}' "$rogue")" = true ] \
   || fail "the rogue controller did not keep running: $(docker logs --tail 20 "$rogue" 2>&1)"
 docker logs "$rogue" >"$work/rogue.log" 2>&1
@@ -161,7 +169,7 @@ kill -INT "$tcpdump_pid"
 wait_background "$tcpdump_pid" || true
 grep -E 'packets (captured|dropped by kernel)' "$work/tcpdump.log" | sed 's/^/  /'
 sources=$(tcpdump -r "$work/compose.pcap" -n -q 2>/dev/null \
-  | awk '$2 == "IP" || $3 == "IP" {for (i = 1; i <= NF; i++) if ($i == ">") print $(i - 1)}' \
+  | awk '{for (i = 1; i <= NF; i++) if ($i == ">") print $(i - 1)}' \
   | sed -E 's/^([0-9]+\.[0-9]+\.[0-9]+\.[0-9]+).*/\1/' | sort -u | tr '\n' ' ')
 rtps=$(count_in "$work/compose.pcap" "$(hex_of_text RTPS)")
 echo "  $(stat -c %s "$work/compose.pcap") bytes, $rtps RTPS messages, from: $sources"

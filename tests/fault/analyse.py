@@ -5,7 +5,7 @@ Prints the figures; exits 1 when an assertion fails (the message says which), 2 
 
   safe_stop LOG --deadline-s D --period-s T    time from the signal to zero torque, and after
   health LOG --since-signal                    what HealthStatus said about the controller
-  resume LOG --deadline-s D                    after SIGCONT: old commands applied or not
+  resume LOG --deadline-s D [--from-ns T]      after SIGCONT (or T): old commands applied or not
   period LOG --from-s A --to-s B               loop period and jitter in a window
   progress LOG --after-s A --min-steps N       RobotState k keeps increasing after A
   counters LOG --marks PROBE-LOG ...           drop counters across an injection
@@ -192,38 +192,58 @@ def cmd_health(a):
 
 def cmd_resume(a):
     states, torques, _, _, signals = load(a.log)
-    if len(signals) < 2:
+    if not a.from_ns and len(signals) < 2:
         print("no SIGCONT")
         return 2
-    cont = signals[1]["t"]
+    # From SIGCONT, or from a given instant (a restarted plant: only its own states, whose k
+    # start over, are looked at).
+    cont = a.from_ns or signals[1]["t"]
+    what = "SIGCONT" if not a.from_ns else "the restart"
     D = a.deadline_s * 1e9
     budget = answer_budget(a) * 1e9
     late = [w for w in torques if w["recv"] > cont]
     old = [w for w in late if w["recv"] - w["state_sent"] > D]
-    print(f"after SIGCONT: {len(late)} WheelTorque, {len(old)} answering a RobotState older "
+    print(f"after {what}: {len(late)} WheelTorque, {len(old)} answering a RobotState older "
           f"than the deadline (ages ms: {sorted(round(ms(w['recv'] - w['state_sent'])) for w in old)[:8]})")
     after = [s for s in states if s["sent"] > cont]
     resumed = next((s for s in after if not zero(s["tau"])), None)
-    expect(resumed is not None, "the loop resumed with non-zero torque after SIGCONT" +
+    expect(resumed is not None, f"the loop resumed with non-zero torque after {what}" +
            (f" ({ms(resumed['sent'] - cont):.0f} ms)" if resumed else ""))
-    # Step k: the plant samples, publishes RobotState k, waits for WheelTorque k until
-    # sent_k + budget, else takes the newest command it has (late_commands + 1 in RobotState
-    # k+1). A non-zero torque in RobotState k+1 after such a late step was the newest command
-    # received by then: if every command received by then answers a state older than the
-    # deadline, an old command was applied.
-    applied_old = []
-    by_k = {s["k"]: s for s in states}
+    # Step k: the plant samples, publishes RobotState k, waits for WheelTorque k until its
+    # scheduled tick + budget (not at all when it woke up later than that), else takes the
+    # newest command it has (late_commands + 1 in RobotState k+1). RobotState k+1 carries the
+    # torque applied: the command with exactly that torque is the one applied (the probe sees
+    # what the plant saw). If it answers an older state j < k, its age at the decision is the
+    # decision instant minus state j's sent_ns. A tick is t0 + kT and a state is sent after its
+    # tick, so min(sent - kT) bounds t0 from above: the decision instant is never taken too
+    # early, the age never too small. (A command answering k itself is applied on arrival,
+    # within the budget <= the deadline.)
+    T = a.period_s * 1e9
+    ticked = [s for s in after if s["k"] >= 1]
+    t0 = min(s["sent"] - s["k"] * T for s in ticked) if ticked else 0
+    by_tau = {}
+    for w in torques:
+        by_tau.setdefault(w["tau"], []).append(w)
+    applied_old, unmatched, checked = [], 0, 0
+    by_k = {s["k"]: s for s in after}
     for s in after:
         nxt = by_k.get(s["k"] + 1)
         if nxt is None or nxt["late"] <= s["late"] or zero(nxt["tau"]):
             continue
-        decision = s["sent"] + budget
-        had = [w for w in torques if w["recv"] <= decision]
-        if had and decision - had[-1]["state_sent"] > D:
-            applied_old.append((s["k"], had[-1]["k"], round(ms(decision - had[-1]["state_sent"]))))
-    expect(not applied_old,
-           "no command older than the deadline is applied after SIGCONT (step, newest command k "
-           f"the plant had, its age ms: {applied_old[:5]})")
+        sent = [w for w in by_tau.get(nxt["tau"], []) if w["state_sent"] <= s["sent"]]
+        if not sent:
+            unmatched += 1
+            continue
+        w = max(sent, key=lambda x: x["state_sent"])
+        checked += 1
+        decision = max(s["sent"], t0 + s["k"] * T + budget)
+        if w["state_sent"] < s["sent"] and decision - w["state_sent"] > D:
+            applied_old.append((s["k"], w["k"], round(ms(decision - w["state_sent"]))))
+    print(f"late steps with a non-zero torque: {checked} matched to the command applied, "
+          f"{unmatched} not seen by the probe")
+    expect(not applied_old and unmatched <= checked,
+           f"no command older than the deadline is applied after {what} (step, command k "
+           f"applied, its age ms: {applied_old[:5]})")
     return 1 if failed else 0
 
 
@@ -332,7 +352,7 @@ def cmd_diag(a):
     """EstimatorDiagnostics and HealthStatus in [from_ns, to_ns]: reference misses, tracking error,
     health per service."""
     _, _, diags, health, _ = load(a.log)
-    w = [d for d in diags if a.from_ns <= d["recv"] <= a.to_ns]
+    w = [d for d in diags if a.from_ns <= d["recv"] <= a.to_ns and a.from_k <= d["k"] <= a.to_k]
     if len(w) < 2:
         print(f"only {len(w)} diagnostics in the window")
         return 1
@@ -369,6 +389,8 @@ def main():
         p.add_argument("--max-stale", type=int, default=None)
         p.add_argument("--marks", default="")
         p.add_argument("--from-ns", type=int, default=0)
+        p.add_argument("--from-k", type=int, default=0)
+        p.add_argument("--to-k", type=int, default=2**62)
         p.add_argument("--to-ns", type=int, default=2**63)
         p.add_argument("--min-controller", type=int, default=1)
         p.add_argument("--min-monitor", type=int, default=1)
