@@ -10,6 +10,7 @@ Prints the figures; exits 1 when an assertion fails (the message says which), 2 
   progress LOG --after-s A --min-steps N       RobotState k keeps increasing after A
   counters LOG --marks PROBE-LOG ...           drop counters across an injection
   finite LOG                                   every applied torque is finite
+  converge LOG --from-ns T --threshold-m E     when |e| came below E to stay (for --hold-s)
 """
 import argparse
 import math
@@ -370,10 +371,28 @@ def cmd_diag(a):
     return 0
 
 
+def cmd_converge(a):
+    """The first instant after --from-ns from which |e_k| stays <= --threshold-m for --hold-s."""
+    _, _, diags, _, _ = load(a.log)
+    w = [d for d in diags if d["recv"] >= a.from_ns]
+    hold = a.hold_s * 1e9
+    for i, d in enumerate(w):
+        rest = [x for x in w[i:] if x["recv"] <= d["recv"] + hold]
+        if w[-1]["recv"] - d["recv"] < hold:
+            break
+        if all(x["error"] <= a.threshold_m for x in rest):
+            print(f"converged_s={(d['recv'] - a.from_ns) / 1e9:.2f} (|e| <= {a.threshold_m:.4f} m "
+                  f"for {a.hold_s} s from step {d['k']})")
+            return 0
+    print(f"not converged: |e| of the last diagnostics {w[-1]['error'] if w else '-'} m")
+    return 1
+
+
 def main():
     ap = argparse.ArgumentParser()
     sub = ap.add_subparsers(dest="cmd", required=True)
-    for name in ("safe_stop", "health", "resume", "period", "progress", "finite", "counters", "diag"):
+    for name in ("safe_stop", "health", "resume", "period", "progress", "finite", "counters", "diag",
+                 "converge"):
         p = sub.add_parser(name)
         p.add_argument("log")
         p.add_argument("--deadline-s", type=float, default=0.1)
@@ -394,6 +413,8 @@ def main():
         p.add_argument("--to-ns", type=int, default=2**63)
         p.add_argument("--min-controller", type=int, default=1)
         p.add_argument("--min-monitor", type=int, default=1)
+        p.add_argument("--threshold-m", type=float, default=0.0)
+        p.add_argument("--hold-s", type=float, default=1.0)
     a = ap.parse_args()
     return globals()["cmd_" + a.cmd](a)
 

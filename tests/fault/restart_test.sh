@@ -3,7 +3,9 @@
 #   planner: SIGKILL, a new planner 3 s later. While it is gone the controller runs on the
 #     newest reference (EstimatorDiagnostics.missing_reference grows: the positive control);
 #     after the new one matched, every step has its reference again (missing_reference flat)
-#     and the tracking error converges back to what it was before the kill.
+#     and the tracking error converges back to what it was before the kill, within a bound.
+#     The scenario's disturbance (t = 10 s) is off: the error after it would be compared with
+#     one before it, and its adaptation time depends on the machine's load.
 #   monitor: SIGTERM, a new monitor 2 s later (late join): it sees the robot and publishes
 #     HealthStatus for every service, OK.
 # RobotState k keeps increasing throughout, with no stale interval.
@@ -12,8 +14,8 @@ enter_private_netns "$@"
 setup_work
 
 start_services
-start_watch 34
-start_plant
+start_watch 50
+start_plant --set disturbance.payload_enabled=false --set disturbance.fault_enabled=false
 wait_states 120 60
 t_kill=$(mono_ns)
 kill -KILL "${pid[planner]}"
@@ -44,10 +46,25 @@ check "positive control: without a planner the controller ran on its newest refe
 check "the new planner re-matched: every step has its reference again (missing +$(field missing "$after"))" \
   test "$(field missing "$after")" -eq 0
 # While the planner is gone the reference is frozen and the trajectory runs away (the error
-# right after the restart is the catch-up transient); the loop must converge back.
+# right after the restart is the catch-up transient); the loop must converge back: |e| within
+# twice its maximum before the kill plus 2 cm, for 1 s without a break. Waited for (a loaded
+# machine stretches the catch-up), up to a bound from the Kanayama loop (29)-(31) linearised
+# about the reference: e1 decays at k1 = 6 /s; e2, e3 at zeta*omega_n = k3 v_r / 2, slowest
+# where the figure-eight is slowest (v_r = a*sqrt(9/2) = 0.30 m/s, a = 1.2/sqrt(73) rad/s):
+# tau = 2 / (k3 v_r) = 1.3 s. The frozen reference lets the error grow to at most the distance
+# the reference runs in the 3 s outage (1.2 m/s peak: 3.6 m); down to 2 cm takes
+# ln(3.6 / 0.02) tau = 6.9 s; twice that for steps lost on a loaded machine (a stale interval
+# brakes the robot).
 echo "catch-up transient after the new planner: max |e| $(field error_max "$after") m"
-check "tracking error converges back after the planner restart ($(field error_max "$late") m 9-15 s after, $(field error_max "$before") m before the kill)" \
-  awk -v a="$(field error_max "$late")" -v b="$(field error_max "$before")" 'BEGIN { exit !(a <= 2 * b + 0.02) }'
+threshold=$(awk -v b="$(field error_max "$before")" 'BEGIN { print 2 * b + 0.02 }')
+converge_bound_s=$(awk 'BEGIN { tau = 2 / (5 * 1.2 / sqrt(73) * sqrt(4.5)); printf "%.0f", 2 * log(3.6 / 0.02) * tau }')
+while :; do
+  conv=$(python3 "$analyse" converge "$work/logs/watch.log" --from-ns "$t_restart" --threshold-m "$threshold") && break
+  [ $(( ($(mono_ns) - t_restart) / 1000000000 )) -le $((converge_bound_s + 1)) ] || break
+  sleep 0.5
+done
+check "tracking error converges back after the planner restart: $conv (bound $converge_bound_s s; $(field error_max "$before") m before the kill)" \
+  awk -v t="$(field converged_s "$conv")" -v b=$converge_bound_s 'BEGIN { exit !(t != "" && t <= b) }'
 check "the late-joining monitor reports every service OK" \
   awk -v t="$((t_monitor_start + 2000000000))" '$1 == "H" && $2 > t { n[$3]++; if ($4 != "OK") bad[$3]++ }
     END { for (s in n) printf "%s: %d reports, %d not OK\n", s, n[s], bad[s];
