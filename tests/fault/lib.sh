@@ -79,11 +79,17 @@ start_service() {
     >"$work/logs/$name.log" 2>&1 &
   wrapper[$name]=$!
   children+=($!)
-  local i child=""
-  for i in $(seq 100); do
+  # Until the wrapper's child is the service itself: before the background child has exec'd
+  # `timeout`, its child is the $(service_args) subshell, which exits at once (a wrong PID:
+  # the service would never get its SIGTERM and stop_service would wait forever).
+  local i child="" cmd
+  for i in $(seq 250); do
     child=$(cat "/proc/${wrapper[$name]}/task/${wrapper[$name]}/children" 2>/dev/null || true)
     child=${child%% *}
-    [ -n "$child" ] && break
+    cmd=""
+    [ -n "$child" ] && cmd=$(tr '\0' '\n' <"/proc/$child/cmdline" 2>/dev/null | head -1 || true)
+    [ "$cmd" = "$NADC_BIN_DIR/$exe" ] && break
+    child=""
     sleep 0.02
   done
   [ -n "$child" ] || { echo "FATAL: $name did not start" >&2; exit 1; }
