@@ -1,7 +1,12 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!--
   nadc default Fast DDS profile: localhost only.
-  - builtin transports off; user transports: shared memory + UDPv4 whitelisted to 127.0.0.1
+  - builtin transports off; one user transport: UDPv4 whitelisted to 127.0.0.1. No
+    shared-memory transport: Fast DDS 2.9.1 reuses a SIGKILLed process's SHM port for the next
+    participant with the same participant id and recreates its segment while the others keep
+    writing into the old one (fixed upstream after 2.9, PR #4728), so a restarted controller
+    matched but received nothing in 1 of 3 restarts here; UDP loopback was as fast (lockstep
+    round trip p50 133-152 us vs 151-174 us with SHM, p99 the same).
   - no multicast at all: discovery is unicast to initial peers on 127.0.0.1, metatraffic
     unicast locators on 127.0.0.1 (an empty multicast list stops Fast DDS adding 239.255.0.1)
   - QoS of the topics: lockstep (reliable, transient-local with a history deeper than any
@@ -12,10 +17,6 @@
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <transport_descriptors>
-      <transport_descriptor>
-        <transport_id>nadc_shm</transport_id>
-        <type>SHM</type>
-      </transport_descriptor>
       <transport_descriptor>
         <transport_id>nadc_udp_loopback</transport_id>
         <type>UDPv4</type>
@@ -31,7 +32,6 @@
         <name>nadc</name>
         <useBuiltinTransports>false</useBuiltinTransports>
         <userTransports>
-          <transport_id>nadc_shm</transport_id>
           <transport_id>nadc_udp_loopback</transport_id>
         </userTransports>
         <builtin>
