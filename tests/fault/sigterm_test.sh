@@ -3,10 +3,17 @@
 # (controller, planner, monitor, plant). Asserted for each: it exits within 2 s with code 0.
 # When the controller stops, the plant brakes to zero torque within one deadline (RobotState).
 # At the end no Fast DDS shared-memory file is left in the test's private /dev/shm (positive
-# control: the files exist while the services run).
+# control: the files exist while the services run). The default profile has no SHM transport
+# (localhost.xml says why); the services run here on a derived profile that adds it back, as
+# a user may on a host without crashing processes, so the clean stop of SHM is tested too.
 source "$(dirname "$0")/lib.sh"
 enter_private_netns "$@"
 setup_work
+fault_profile="$work/with_shm.xml"
+sed -e 's|<transport_descriptors>|&<transport_descriptor><transport_id>nadc_shm</transport_id><type>SHM</type></transport_descriptor>|' \
+  -e 's|<userTransports>|&<transport_id>nadc_shm</transport_id>|' "$profile" >"$fault_profile"
+check "derived profile: the SHM transport added" \
+  test "$(grep -o '<transport_id>nadc_shm</transport_id>' "$fault_profile" | wc -l)" -eq 2
 
 start_services
 start_watch 30
