@@ -4,10 +4,15 @@
 # estimator has relearnt the robot (k >= 1400, 70 s) the controller is SIGKILLed and a new one
 # started. Lockstep makes both cases exact to compare: the plant waits (repeating the state it
 # waits on) and no interval goes without a command.
+#   reference: the same scenario and seed in-process (`nadc sim`), which a lockstep DDS run
+#     equals bit for bit: up to the restart each run must equal it exactly.
 #   warm: the new controller reads the same checkpoint dir. Its RMS tracking error over the
-#     10 s after the restart must be no worse than over the 10 s before the kill, within the
-#     tolerance this run itself shows without a restart (the largest growth of the RMS from one
-#     10 s window to the next, from 40 s to the kill; tests/fault/checkpoint_windows.py).
+#     10 s after the restart must be no worse than over the 10 s before the kill, allowing for
+#     the change the path itself brings between those two windows (the reference's ratio of
+#     the same windows: the error varies along the figure-eight by -30..+60 %) and a margin of
+#     25 % for the restart's own cost (up to one checkpoint period, 20 steps, of learning and one
+#     Kalman update skipped; measured -1..+8 % in 7 runs; a cold restart is 9-15x worse;
+#     tests/fault/checkpoint_windows.py).
 #   cold (the positive control): the same with an empty dir. It relearns from scratch and must
 #     fail that very check, so the warm check can fail.
 source "$(dirname "$0")/lib.sh"
@@ -18,7 +23,7 @@ fault_mode=lockstep
 run_s=300   # lockstep runs ~1000 steps/s: the kill lands somewhere after kill_k
 kill_k=1400
 window=200   # steps: 10 s
-first_window_k=800
+margin=0.25
 windows="$NADC_SOURCE_DIR/tests/fault/checkpoint_windows.py"
 
 # run_case NAME RESTART_DIR: one run, the controller killed at kill_k and restarted on
@@ -53,12 +58,15 @@ run_case() {
   wait "$recorder" || true
   stop_service "$name.controller2"  # its checkpoint summary
   kill -TERM "${pid[$name.plant]}" "${pid[$name.planner]}" 2>/dev/null || true
+  cp "$work/$name.rec/trace_robot1.csv" "$work/logs/$name.trace.csv" 2>/dev/null || true
   local restart_k
   restart_k=$(sed -n 's/.*robot 1: first step k = \([0-9]*\).*/\1/p' "$work/logs/$name.controller2.log")
   result=$(python3 "$windows" windows "$work/$name.rec/trace_robot1.csv" "$restart_k" "$window" \
-    "$first_window_k")
+    "$work/reference/trace_adaptive.csv" "$margin")
 }
 
+"$NADC_BIN_DIR/nadc" sim --controller adaptive --set timing.duration_s=$run_s \
+  --out "$work/reference" >"$work/logs/reference.log" 2>&1 || { echo "FATAL: nadc sim" >&2; exit 1; }
 run_case warm "$work/warm.first"
 warm=$result
 echo "warm restart: $warm"
@@ -68,6 +76,8 @@ check "warm: the checkpoint of the killed controller was whole ($(stat -c %s "$w
   test -s "$work/logs/warm.ckpt"
 check "warm: checkpoints written in the background, none failed" \
   log_has warm.controller2 'checkpoints in .*: [1-9][0-9]* written .* 0 failed'
+check "warm: the run equals the uninterrupted in-process run up to the restart ($(field mismatched "$warm") of $(field compared "$warm") steps differ)" \
+  test "$(field mismatched "$warm")" -eq 0 -a "$(field compared "$warm")" -ge "$window"
 check "warm: RMS error after the restart $(field after "$warm") m <= before the kill $(field before "$warm") m x tolerance $(field tolerance "$warm")" \
   awk -v a="$(field after "$warm")" -v l="$(field limit "$warm")" 'BEGIN { exit !(a <= l) }'
 
@@ -75,6 +85,8 @@ domain=$((domain + 1))  # the first run's leftovers never meet the second
 run_case cold "$work/cold.empty"
 cold=$result
 echo "cold restart: $cold"
+check "cold: the run equals the uninterrupted in-process run up to the restart ($(field mismatched "$cold") of $(field compared "$cold") steps differ)" \
+  test "$(field mismatched "$cold")" -eq 0 -a "$(field compared "$cold")" -ge "$window"
 check "cold: the new controller found no checkpoint" \
   log_has cold.controller2 'robot 1: no checkpoint .*, cold start'
 check "positive control: after a cold restart the RMS error $(field after "$cold") m exceeds before x tolerance $(field limit "$cold") m" \

@@ -2,17 +2,22 @@
 """Tracking error around a controller restart (checkpoint_restart_test.sh).
 
   checkpoint_windows.py k CKPT_FILE          the step k of a checkpoint (-1: no file yet)
-  checkpoint_windows.py windows TRACE_CSV RESTART_K WINDOW_STEPS FIRST_WINDOW_K
+  checkpoint_windows.py windows TRACE_CSV RESTART_K WINDOW_STEPS REF_CSV MARGIN
 
 TRACE_CSV is `nadc record`'s trace_robot1.csv (err_norm = |p_r - p| of the true pose, per k);
-RESTART_K the first step answered by the new controller (its log). Prints NAME=VALUE fields:
+RESTART_K the first step answered by the new controller (its log); REF_CSV the trace of the
+same scenario and seed without a restart (`nadc sim`: a lockstep DDS run equals it bit for bit,
+so up to the restart the two traces are identical). Prints NAME=VALUE fields:
+  compared    steps before the restart in both traces (the recorder may miss the first ones)
+  mismatched  of those, rows whose physical columns differ from the reference (0 expected)
   before      RMS over [restart_k - W, restart_k)         (the old controller)
   after       RMS over [restart_k + 1, restart_k + 1 + W) (the new one; row restart_k still
               shows the old controller's last torque)
-  tolerance   largest ratio RMS(next window) / RMS(window) between consecutive W-step
-              windows from FIRST_WINDOW_K to restart_k: how much the error of this very run
-              varies from one window to the next without any restart (at least 1)
-  limit       before * tolerance: "no worse than before the kill"
+  ref_before, ref_after   the same windows of the reference: how the error changes between
+              these two windows along the path without any restart
+  tolerance   ref_after / ref_before * (1 + MARGIN): "no worse than before the kill", the
+              change the path itself brings allowed, plus MARGIN for the restart's own cost
+  limit       before * tolerance
 Exit code 0; 2 on a malformed input (a trace missing a row of a window).
 """
 import csv
@@ -36,23 +41,38 @@ def checkpoint_k(path):
     return struct.unpack_from("<q", data, 84)[0] if len(data) == 92 else -1
 
 
-def windows(trace_csv, restart_k, w, first):
-    errors = {}
+# The trace's physical columns (state, torque, reference, error): the estimator's diagnostic
+# columns of the killed controller's last step may be missing (killed between its torque and
+# its diagnostics sample).
+PHYSICAL = ("k", "t", "x", "y", "phi", "nu_r", "nu_l", "tau_r", "tau_l", "x_r", "y_r", "phi_r",
+            "err_norm")
+
+
+def load(trace_csv):
     with open(trace_csv) as f:
-        for row in csv.DictReader(f):
-            errors[int(row["k"])] = float(row["err_norm"])
-    missing = [k for k in range(first, restart_k + 1 + w) if k not in errors]
-    if missing:
-        print(f"trace misses {len(missing)} rows in [{first}, {restart_k + 1 + w}), "
-              f"first {missing[0]}", file=sys.stderr)
-        return 2
-    before = rms(errors, restart_k - w, restart_k)
-    after = rms(errors, restart_k + 1, restart_k + 1 + w)
-    series = [rms(errors, lo, lo + w) for lo in range(restart_k - w, first - 1, -w)][::-1]
-    ratios = [b / a for a, b in zip(series, series[1:])]
-    tolerance = max([1.0] + ratios)
-    print(f"restart_k={restart_k} before={before:.6f} after={after:.6f} "
-          f"tolerance={tolerance:.3f} limit={before * tolerance:.6f} windows={len(series)}")
+        return {int(row["k"]): row for row in csv.DictReader(f)}
+
+
+def windows(trace_csv, restart_k, w, ref_csv, margin):
+    run, ref = load(trace_csv), load(ref_csv)
+    for name, rows in (("trace", run), ("reference", ref)):
+        missing = [k for k in range(restart_k - w, restart_k + 1 + w) if k not in rows]
+        if missing:
+            print(f"{name} misses {len(missing)} rows of the windows, first {missing[0]}",
+                  file=sys.stderr)
+            return 2
+    common = [k for k in run if k < restart_k and k in ref]
+    mismatched = sum(1 for k in common if any(run[k][c] != ref[k][c] for c in PHYSICAL))
+    err = {k: float(r["err_norm"]) for k, r in run.items()}
+    ref_err = {k: float(r["err_norm"]) for k, r in ref.items()}
+    before = rms(err, restart_k - w, restart_k)
+    after = rms(err, restart_k + 1, restart_k + 1 + w)
+    ref_before = rms(ref_err, restart_k - w, restart_k)
+    ref_after = rms(ref_err, restart_k + 1, restart_k + 1 + w)
+    tolerance = ref_after / ref_before * (1.0 + margin)
+    print(f"restart_k={restart_k} compared={len(common)} mismatched={mismatched} before={before:.6f} after={after:.6f} "
+          f"ref_before={ref_before:.6f} ref_after={ref_after:.6f} tolerance={tolerance:.3f} "
+          f"limit={before * tolerance:.6f}")
     return 0
 
 
@@ -60,8 +80,9 @@ def main():
     if len(sys.argv) == 3 and sys.argv[1] == "k":
         print(checkpoint_k(sys.argv[2]))
         return 0
-    if len(sys.argv) == 6 and sys.argv[1] == "windows":
-        return windows(sys.argv[2], *(int(a) for a in sys.argv[3:]))
+    if len(sys.argv) == 7 and sys.argv[1] == "windows":
+        return windows(sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), sys.argv[5],
+                       float(sys.argv[6]))
     sys.exit(__doc__)
 
 
