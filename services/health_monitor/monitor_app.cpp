@@ -139,9 +139,12 @@ void MonitorApp::handle(const Arrival& a) {
   const double T = scenario_.timing.T_s;
   if (const auto* s = std::get_if<msg::RobotState>(&a.sample)) {
     Robot& r = robot(s->robot_id());
+    r.last_state_s = a.received_s;
+    // A plant waiting for its answer repeats the same state (same k): alive, not a new sample.
+    if (static_cast<long>(s->k()) == r.last_state_k) return;
+    r.last_state_k = static_cast<long>(s->k());
     r.rules.addPlantSample({s->t_s(), s->stale_intervals()});
     r.arrivals.add(a.received_s);
-    r.last_state_s = a.received_s;
     r.stale_intervals = s->stale_intervals();
     ++r.state_samples;
     r.t_s = std::max(r.t_s, s->t_s());

@@ -113,7 +113,7 @@ std::string prometheusText(const MonitorSnapshot& s) {
          [](const RobotSnapshot& r) { return number(r.figures.saturated_samples); });
   robots({"nadc_diagnostics_samples_total", "counter", "EstimatorDiagnostics samples received."},
          [](const RobotSnapshot& r) { return number(r.figures.samples); });
-  robots({"nadc_state_samples_total", "counter", "RobotState samples received."},
+  robots({"nadc_state_samples_total", "counter", "RobotState samples received (a repeated state, same k, counted once)."},
          [](const RobotSnapshot& r) { return number(r.state_samples); });
   robots({"nadc_sample_rate_hz", "gauge", "Filtered RobotState arrival rate [Hz]."},
          [](const RobotSnapshot& r) { return number(r.sample_rate_hz); });
