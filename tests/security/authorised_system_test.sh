@@ -30,7 +30,11 @@ check_log plant "every peer matched, starting" \
   "the plant matched the secure controller and every secure state reader"
 check_log plant "run finished at step $steps " "the plant ran all $steps lockstep steps"
 finish_probe observer 0 "a client-identity probe received every RobotState (k = 0..$steps)"
-check_log observer "received=$((steps + 1)) " "the observer counted exactly $((steps + 1)) states"
+# A lockstep plant repeats the state it waits on every 500 ms (start-up, a restarted
+# controller), so a state may arrive more than once: at least every state, and a few repeats.
+received=$(sed -n 's/.* received=\([0-9]*\) .*/\1/p' "$work/logs/observer.log" | tail -1)
+check "the observer counted ${received:-no} samples of the $((steps + 1)) states (repeats <= 20)" \
+  test "${received:-0}" -ge $((steps + 1)) -a "${received:-0}" -le $((steps + 21))
 for s in plant planner controller monitor; do stop_service "$s"; done
 check_log controller "robot 1: $((steps + 1)) steps, 0 rejected inputs, 0 without their reference" \
   "the controller answered every state (k = 0..$steps), none without its reference"
