@@ -4,10 +4,10 @@
 
 #include <memory>
 
-#include "nadc/dynamic_controller.hpp"
-#include "nadc/robot_simulator.hpp"
-#include "nadc/scenario.hpp"
-#include "nadc/simulation.hpp"
+#include "nadc/control/dynamic_controller.hpp"
+#include "nadc/robot/robot_simulator.hpp"
+#include "nadc/scenario/scenario.hpp"
+#include "nadc/scenario/simulation.hpp"
 
 namespace {
 

@@ -7,7 +7,7 @@
 
 #include "commands.hpp"
 #include "dds_client.hpp"
-#include "nadc/period_stats.hpp"
+#include "nadc/health/period_stats.hpp"
 #include "topic_catalog.hpp"
 
 namespace nadc::cli {

@@ -11,7 +11,7 @@
 
 #include "commands.hpp"
 #include "fig4_plot.hpp"
-#include "nadc/health_rules.hpp"
+#include "nadc/health/health_rules.hpp"
 
 namespace nadc::cli {
 

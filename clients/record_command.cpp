@@ -1,5 +1,5 @@
 // `nadc record --out DIR`: every topic to DIR/<Type>.csv (header row, one row per sample), and
-// DIR/trace_robot<N>.csv in MODEL.md's trace format when RobotState, Reference and WheelTorque
+// DIR/trace_robot<N>.csv in docs/MODEL.md's trace format when RobotState, Reference and WheelTorque
 // were recorded for a robot (assembled as it goes: memory stays bounded, see
 // trace_assembler.hpp).
 #include <unistd.h>
@@ -14,7 +14,7 @@
 
 #include "commands.hpp"
 #include "dds_client.hpp"
-#include "nadc/scenario.hpp"
+#include "nadc/scenario/scenario.hpp"
 #include "topic_catalog.hpp"
 #include "trace_assembler.hpp"
 

@@ -8,7 +8,7 @@
 #include "nadc/common/metrics_json.hpp"
 #include "nadc/common/scenario_file.hpp"
 #include "nadc/common/trace_csv.hpp"
-#include "nadc/scenario_keys.hpp"
+#include "nadc/scenario/scenario_keys.hpp"
 
 namespace nadc::cli {
 

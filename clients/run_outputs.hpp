@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "nadc/metrics.hpp"
-#include "nadc/scenario.hpp"
-#include "nadc/trace.hpp"
+#include "nadc/record/metrics.hpp"
+#include "nadc/record/trace.hpp"
+#include "nadc/scenario/scenario.hpp"
 
 namespace nadc::cli {
 

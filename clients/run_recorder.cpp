@@ -3,8 +3,9 @@
 #include <cmath>
 
 #include "nadc/dds/conversions.hpp"
-#include "nadc/plant.hpp"
-#include "nadc/simulation.hpp"
+#include "nadc/robot/actuator.hpp"
+#include "nadc/robot/plant.hpp"
+#include "nadc/scenario/simulation.hpp"
 
 namespace nadc::cli {
 

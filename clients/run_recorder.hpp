@@ -10,8 +10,8 @@
 
 #include "nadc/dds/participant.hpp"
 #include "nadc/dds/types.hpp"
-#include "nadc/scenario.hpp"
-#include "nadc/trace.hpp"
+#include "nadc/record/trace.hpp"
+#include "nadc/scenario/scenario.hpp"
 
 namespace nadc::cli {
 

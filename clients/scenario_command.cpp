@@ -3,7 +3,7 @@
 
 #include "commands.hpp"
 #include "nadc/common/scenario_file.hpp"
-#include "nadc/scenario_keys.hpp"
+#include "nadc/scenario/scenario_keys.hpp"
 
 namespace nadc::cli {
 
@@ -16,8 +16,9 @@ void addScenarioCommand(CLI::App& app, Action& action) {
   auto options = std::make_shared<Options>();
   CLI::App* c = app.add_subcommand(
       "scenario", "Print the effective scenario (defaults, file, --set) as YAML, validated");
-  c->footer("Example: nadc scenario --set controller.kd=0.3 > my.yaml\n"
-            "         nadc scenario --keys");
+  c->footer(
+      "Example: nadc scenario --set controller.kd=0.3 > my.yaml\n"
+      "         nadc scenario --keys");
   c->add_option("--scenario", options->file, "scenario YAML file")->check(CLI::ExistingFile);
   c->add_option("--set", options->overrides, "override one key")->type_name("KEY=VALUE");
   c->add_flag("--keys", options->keys, "list every key with its type and meaning");

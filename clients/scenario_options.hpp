@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "nadc/dynamic_controller.hpp"
-#include "nadc/scenario.hpp"
+#include "nadc/control/dynamic_controller.hpp"
+#include "nadc/scenario/scenario.hpp"
 
 namespace nadc::cli {
 

@@ -4,7 +4,7 @@
 
 #include "commands.hpp"
 #include "nadc/common/scenario_file.hpp"
-#include "nadc/simulation.hpp"
+#include "nadc/scenario/simulation.hpp"
 #include "run_outputs.hpp"
 #include "scenario_options.hpp"
 

@@ -5,7 +5,7 @@
 #include <utility>
 
 #include "nadc/common/trace_csv.hpp"
-#include "nadc/simulation.hpp"
+#include "nadc/scenario/simulation.hpp"
 
 namespace nadc::cli {
 

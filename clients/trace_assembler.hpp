@@ -1,6 +1,6 @@
 #pragma once
 // Joins recorded RobotState, Reference, WheelTorque and EstimatorDiagnostics samples of one
-// robot by step k into MODEL.md trace rows, in k order, holding only a bounded window of
+// robot by step k into docs/MODEL.md trace rows, in k order, holding only a bounded window of
 // unfinished steps: a step is written once a state `window` steps newer has arrived (or at
 // the end), so a recording of any length uses constant memory.
 #include <cstdint>
@@ -10,11 +10,11 @@
 #include <optional>
 #include <string>
 
-#include "nadc/dynamic_controller.hpp"
-#include "nadc/kinematic_controller.hpp"
-#include "nadc/plant.hpp"
-#include "nadc/robot_params.hpp"
-#include "nadc/types.hpp"
+#include "nadc/base/types.hpp"
+#include "nadc/control/dynamic_controller.hpp"
+#include "nadc/control/kinematic_controller.hpp"
+#include "nadc/robot/plant.hpp"
+#include "nadc/robot/robot_params.hpp"
 
 namespace nadc::cli {
 

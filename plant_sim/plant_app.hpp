@@ -13,8 +13,8 @@
 #include "nadc/dds/participant.hpp"
 #include "nadc/dds/service.hpp"
 #include "nadc/dds/types.hpp"
-#include "nadc/robot_simulator.hpp"
-#include "nadc/scenario.hpp"
+#include "nadc/robot/robot_simulator.hpp"
+#include "nadc/scenario/scenario.hpp"
 
 namespace nadc::plant {
 

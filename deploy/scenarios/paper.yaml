@@ -1,4 +1,4 @@
-# The paper scenario (Bugeja & Fabri 2006, Section 5) with every choice MODEL.md makes.
+# The paper scenario (Bugeja & Fabri 2006, Section 5) with every choice docs/MODEL.md makes.
 # These are exactly the built-in defaults: a run with this file equals a run without it.
 # Regenerate: build/bin/nadc scenario > deploy/scenarios/paper.yaml
 # nadc scenario (every key; see `nadc scenario --keys`)

@@ -13,7 +13,7 @@
 #include <thread>
 #include <vector>
 
-#include "nadc/controller_checkpoint.hpp"
+#include "nadc/record/controller_checkpoint.hpp"
 
 namespace nadc::controller {
 

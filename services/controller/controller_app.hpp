@@ -9,13 +9,13 @@
 #include <variant>
 
 #include "checkpoint_store.hpp"
+#include "nadc/control/dynamic_controller.hpp"
 #include "nadc/dds/mailbox.hpp"
 #include "nadc/dds/participant.hpp"
 #include "nadc/dds/plant_runs.hpp"
 #include "nadc/dds/service.hpp"
 #include "nadc/dds/types.hpp"
-#include "nadc/dynamic_controller.hpp"
-#include "nadc/scenario.hpp"
+#include "nadc/scenario/scenario.hpp"
 
 namespace nadc::controller {
 

@@ -16,9 +16,9 @@
 #include "nadc/dds/participant.hpp"
 #include "nadc/dds/service.hpp"
 #include "nadc/dds/types.hpp"
-#include "nadc/health_rules.hpp"
-#include "nadc/period_stats.hpp"
-#include "nadc/scenario.hpp"
+#include "nadc/health/health_rules.hpp"
+#include "nadc/health/period_stats.hpp"
+#include "nadc/scenario/scenario.hpp"
 #include "watch_listener.hpp"
 
 namespace nadc::monitor {

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "nadc/health_rules.hpp"
+#include "nadc/health/health_rules.hpp"
 
 namespace nadc::monitor {
 

@@ -14,9 +14,9 @@
 #include "nadc/dds/plant_runs.hpp"
 #include "nadc/dds/service.hpp"
 #include "nadc/dds/types.hpp"
-#include "nadc/scenario.hpp"
-#include "nadc/trajectory.hpp"
-#include "nadc/waypoint_trajectory.hpp"
+#include "nadc/reference/trajectory.hpp"
+#include "nadc/reference/waypoint_trajectory.hpp"
+#include "nadc/scenario/scenario.hpp"
 
 namespace nadc::planner {
 

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "nadc/common/scenario_file.hpp"
-#include "nadc/scenario_keys.hpp"
+#include "nadc/scenario/scenario_keys.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

@@ -1,7 +1,7 @@
 #include "golden_trace.hpp"
 
 #include "nadc/common/trace_csv.hpp"
-#include "nadc/simulation.hpp"
+#include "nadc/scenario/simulation.hpp"
 
 namespace nadc::test {
 

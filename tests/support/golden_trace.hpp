@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "nadc/scenario.hpp"
-#include "nadc/trace.hpp"
+#include "nadc/record/trace.hpp"
+#include "nadc/scenario/scenario.hpp"
 
 namespace nadc::test {
 

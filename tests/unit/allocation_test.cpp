@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "allocation_counter.hpp"
-#include "nadc/dynamic_controller.hpp"
-#include "nadc/robot_simulator.hpp"
-#include "nadc/scenario.hpp"
+#include "nadc/control/dynamic_controller.hpp"
+#include "nadc/robot/robot_simulator.hpp"
+#include "nadc/scenario/scenario.hpp"
 
 namespace nadc {
 namespace {

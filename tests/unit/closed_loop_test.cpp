@@ -5,8 +5,8 @@
 #include <cstring>
 #include <string>
 
-#include "nadc/metrics.hpp"
-#include "nadc/simulation.hpp"
+#include "nadc/record/metrics.hpp"
+#include "nadc/scenario/simulation.hpp"
 
 namespace nadc {
 namespace {

@@ -1,7 +1,7 @@
 // Checkpoints of the controller's per-robot state (nadc/controller_checkpoint.hpp): a restore
 // is bit-exact, and anything that is not exactly a checkpoint of this network is refused with
 // the right reason and leaves the target untouched.
-#include "nadc/controller_checkpoint.hpp"
+#include "nadc/record/controller_checkpoint.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,8 +11,8 @@
 #include <memory>
 #include <vector>
 
-#include "nadc/crc32.hpp"
-#include "nadc/simulation.hpp"
+#include "nadc/record/crc32.hpp"
+#include "nadc/scenario/simulation.hpp"
 
 namespace nadc {
 namespace {

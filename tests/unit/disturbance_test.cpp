@@ -1,14 +1,14 @@
 // Parameter changes during a run: payload (parallel-axis theorem), wheel friction fault, and
 // their scheduling at the 10 s sampling instant.
-#include "nadc/disturbance.hpp"
+#include "nadc/robot/disturbance.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
-#include "nadc/plant.hpp"
-#include "nadc/robot_simulator.hpp"
+#include "nadc/robot/plant.hpp"
+#include "nadc/robot/robot_simulator.hpp"
 
 namespace nadc {
 namespace {

@@ -1,5 +1,5 @@
-// The dynamic control laws (32) and (34) and the control step of MODEL.md.
-#include "nadc/dynamic_controller.hpp"
+// The dynamic control laws (32) and (34) and the control step of docs/MODEL.md.
+#include "nadc/control/dynamic_controller.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,8 +8,9 @@
 #include <limits>
 #include <memory>
 
-#include "nadc/scenario.hpp"
-#include "nadc/trajectory.hpp"
+#include "nadc/reference/trajectory.hpp"
+#include "nadc/robot/actuator.hpp"
+#include "nadc/scenario/scenario.hpp"
 
 namespace nadc {
 namespace {

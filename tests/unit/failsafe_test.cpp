@@ -1,5 +1,5 @@
 // The failsafe state machine with synthetic time.
-#include "nadc/failsafe.hpp"
+#include "nadc/health/failsafe.hpp"
 
 #include <gtest/gtest.h>
 

@@ -7,9 +7,9 @@
 #include <limits>
 #include <memory>
 
-#include "nadc/dynamic_controller.hpp"
-#include "nadc/scenario.hpp"
-#include "nadc/simulation.hpp"
+#include "nadc/control/dynamic_controller.hpp"
+#include "nadc/scenario/scenario.hpp"
+#include "nadc/scenario/simulation.hpp"
 
 namespace nadc {
 namespace {

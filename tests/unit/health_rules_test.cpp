@@ -1,6 +1,6 @@
-// The health rules of nadc-monitor (core/include/nadc/health_rules.hpp) with synthetic inputs
-// and synthetic time, then fed with real closed-loop runs of nadc::simulate.
-#include "nadc/health_rules.hpp"
+// The health rules of nadc-monitor (core/health/include/nadc/health/health_rules.hpp) with
+// synthetic inputs and synthetic time, then fed with real closed-loop runs of nadc::simulate.
+#include "nadc/health/health_rules.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,9 +9,9 @@
 #include <random>
 #include <string>
 
-#include "nadc/scenario.hpp"
-#include "nadc/scenario_keys.hpp"
-#include "nadc/simulation.hpp"
+#include "nadc/scenario/scenario.hpp"
+#include "nadc/scenario/scenario_keys.hpp"
+#include "nadc/scenario/simulation.hpp"
 
 namespace nadc {
 namespace {

@@ -1,5 +1,5 @@
 // Kalman weight tuning (23)–(28) on a synthetic linear model τ = H w + ε with known w.
-#include "nadc/kalman_tuner.hpp"
+#include "nadc/control/kalman_tuner.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 #include <memory>
 #include <random>
 
-#include "nadc/random.hpp"
+#include "nadc/base/random.hpp"
 
 namespace nadc {
 namespace {

@@ -1,5 +1,5 @@
 // Kanayama kinematic tracking controller (29)–(31).
-#include "nadc/kinematic_controller.hpp"
+#include "nadc/control/kinematic_controller.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,10 +7,10 @@
 #include <limits>
 #include <numbers>
 
-#include "nadc/angle.hpp"
-#include "nadc/random.hpp"
-#include "nadc/robot_model.hpp"
-#include "nadc/trajectory.hpp"
+#include "nadc/base/angle.hpp"
+#include "nadc/base/random.hpp"
+#include "nadc/reference/trajectory.hpp"
+#include "nadc/robot/robot_model.hpp"
 
 namespace nadc {
 namespace {

@@ -1,5 +1,5 @@
 // The continuous-time plant: RK4 integration of (4) and (6) under a held torque.
-#include "nadc/plant.hpp"
+#include "nadc/robot/plant.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,8 @@
 #include <limits>
 #include <vector>
 
-#include "nadc/disturbance.hpp"
+#include "nadc/robot/actuator.hpp"
+#include "nadc/robot/disturbance.hpp"
 
 namespace nadc {
 namespace {

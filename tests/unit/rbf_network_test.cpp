@@ -1,12 +1,12 @@
 // The Gaussian RBF network (12)–(14) and the regressor H = [Φ | Γ] (15)–(21).
-#include "nadc/rbf_network.hpp"
+#include "nadc/control/rbf_network.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
-#include "nadc/random.hpp"
+#include "nadc/base/random.hpp"
 
 namespace nadc {
 namespace {

@@ -1,5 +1,5 @@
-// Kinematics (1)–(4) and reduced dynamics (5)–(7) of MODEL.md.
-#include "nadc/robot_model.hpp"
+// Kinematics (1)–(4) and reduced dynamics (5)–(7) of docs/MODEL.md.
+#include "nadc/robot/robot_model.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,8 +8,8 @@
 #include <limits>
 #include <numbers>
 
-#include "nadc/disturbance.hpp"
-#include "nadc/random.hpp"
+#include "nadc/base/random.hpp"
+#include "nadc/robot/disturbance.hpp"
 
 namespace nadc {
 namespace {
@@ -104,7 +104,7 @@ TEST(RobotDynamics, reduced_mass_matrix_matches_the_closed_form_for_the_paper_pa
   EXPECT_NEAR(dyn.mass(1, 1), 0.574925, tol);
   EXPECT_NEAR(dyn.mass(0, 1), -0.209925, tol);
   EXPECT_NEAR(dyn.mass(1, 0), -0.209925, tol);
-  // and the same from MODEL.md's formula written out independently
+  // and the same from docs/MODEL.md's formula written out independently
   const double b = params.b_m, r = params.r_m;
   const double m = params.m_c_kg + 2 * params.m_w_kg;
   const double I = params.I_c_kgm2 + params.m_c_kg * params.d_m * params.d_m +

@@ -1,5 +1,5 @@
 // The scenario schema: validation, `KEY=VALUE` setting, YAML files and their round trip.
-#include "nadc/scenario.hpp"
+#include "nadc/scenario/scenario.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "nadc/common/scenario_file.hpp"
-#include "nadc/scenario_keys.hpp"
+#include "nadc/scenario/scenario_keys.hpp"
 
 namespace nadc {
 namespace {
@@ -41,7 +41,7 @@ TEST(Scenario, paper_defaults_are_valid_and_are_the_model_numbers) {
   const Scenario s = paperScenario();
   // WHEN it is validated
   const std::vector<std::string> violations = s.validate();
-  // THEN nothing is reported, and the values are MODEL.md's default scenario
+  // THEN nothing is reported, and the values are docs/MODEL.md's default scenario
   EXPECT_TRUE(violations.empty()) << joined(violations);
   EXPECT_EQ(s.steps(), 3600);
   EXPECT_EQ(s.timing.T_s, 0.05);

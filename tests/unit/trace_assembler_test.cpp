@@ -13,7 +13,7 @@
 #include <utility>
 #include <vector>
 
-#include "nadc/scenario.hpp"
+#include "nadc/scenario/scenario.hpp"
 
 namespace nadc::cli {
 namespace {

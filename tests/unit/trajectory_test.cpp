@@ -1,5 +1,5 @@
 // Reference trajectories: analytic v_r, ω_r, φ_r against finite differences of the positions.
-#include "nadc/trajectory.hpp"
+#include "nadc/reference/trajectory.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <numbers>
 #include <tuple>
 
-#include "nadc/angle.hpp"
+#include "nadc/base/angle.hpp"
 
 namespace nadc {
 namespace {

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "nadc/scenario_keys.hpp"
+#include "nadc/scenario/scenario_keys.hpp"
 
 namespace nadc {
 namespace {

@@ -1,7 +1,7 @@
 #pragma once
 #include <nlohmann/json.hpp>
 
-#include "nadc/metrics.hpp"
+#include "nadc/record/metrics.hpp"
 
 namespace nadc {
 

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "nadc/scenario.hpp"
+#include "nadc/scenario/scenario.hpp"
 
 namespace nadc {
 

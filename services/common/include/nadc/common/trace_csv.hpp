@@ -1,9 +1,9 @@
 #pragma once
-// The trace CSV of MODEL.md: header row, one row per sample, numbers as %.17g.
+// The trace CSV of docs/MODEL.md: header row, one row per sample, numbers as %.17g.
 #include <string>
 #include <vector>
 
-#include "nadc/trace.hpp"
+#include "nadc/record/trace.hpp"
 
 namespace nadc {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "nadc/scenario.hpp"
+#include "nadc/scenario/scenario.hpp"
 
 namespace nadc::dds {
 

@@ -1,0 +1,53 @@
+#pragma once
+// Kalman-filter weight tuning (23)–(28) of the RBF network, with the numerical guards of a
+// production estimator (each is a setting; the paper's update is the default).
+#include <cstdint>
+
+#include "nadc/base/types.hpp"
+#include "nadc/control/rbf_network.hpp"
+
+namespace nadc {
+
+enum class CovarianceForm {
+  kStandard,  ///< P ← P − K H P  (28), computed as P − W Wᵀ: exactly symmetric, 1 rank-2 update
+  kJoseph,  ///< P ← (I − K H) P (I − K H)ᵀ + K R Kᵀ, as 3 rank-2 updates (same in exact maths)
+};
+
+struct KalmanTunerConfig {
+  double p0{100.0};   ///< P_0 = p0 · I
+  double r_Nm2{0.1};  ///< R = r · I₂ [N²·m²], covariance of ε in (10)
+  CovarianceForm form{CovarianceForm::kStandard};
+  bool symmetrise{true};          ///< Joseph form: P ← (P + Pᵀ)/2 after each update
+  double variance_floor{0.0};     ///< diag(P) floor; 0 = off (keeps P from collapsing)
+  double variance_ceiling{0.0};   ///< diag(P) ceiling; 0 = off
+  double gate_nis{0.0};           ///< reject an update whose NIS exceeds this; 0 = off
+  int reset_after_rejections{0};  ///< that many rejections in a row → reset; 0 = never
+  double reset_trace{0.0};        ///< reset when trace(P) exceeds this; 0 = off
+};
+
+enum class KalmanUpdateResult : std::uint8_t { kApplied, kGated, kReset, kRejectedInput };
+
+struct KalmanTunerState {
+  WeightVector w = WeightVector::Zero();          ///< ŵ_k
+  WeightCovariance P = WeightCovariance::Zero();  ///< P_k
+  WeightVector w_good =
+      WeightVector::Zero();  ///< last weights that passed the finiteness check (reset target)
+  Vec2 innovation{0, 0};     ///< i_k of the last update [N·m]
+  double nis{0};             ///< i_kᵀ S⁻¹ i_k of the last update
+  double trace{0};           ///< trace(P) after the last update
+  std::uint32_t updates{0};
+  std::uint32_t gated{0};
+  std::uint32_t resets{0};
+  std::uint32_t consecutive_gated{0};
+};
+
+/// P_0 = p0 I, ŵ = w0, trace set.
+void resetKalmanState(const KalmanTunerConfig& config, const WeightVector& w0,
+                      KalmanTunerState& state);
+
+/// One update (25)–(28) with measurement τ_{k−1} (the applied torque) and regressor H.
+/// Never throws, never allocates; non-finite inputs leave the state unchanged.
+KalmanUpdateResult kalmanUpdate(const KalmanTunerConfig& config, const Regressor& H,
+                                const Vec2& tau_Nm, KalmanTunerState& state);
+
+}  // namespace nadc

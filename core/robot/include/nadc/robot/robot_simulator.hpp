@@ -1,0 +1,65 @@
+#pragma once
+// The simulated robot as a sampled-data system: continuous plant, actuator saturation,
+// zero-order-held torque, scheduled and injected disturbances, noisy sampling.
+#include <cstdint>
+
+#include "nadc/base/random.hpp"
+#include "nadc/robot/disturbance.hpp"
+#include "nadc/robot/plant.hpp"
+
+namespace nadc {
+
+struct MeasurementNoise {
+  double sigma_xy_m{0.001};     ///< [m] on x and y
+  double sigma_phi_rad{0.001};  ///< [rad] on φ
+  double sigma_nu_radps{0.01};  ///< [rad/s] on each wheel velocity
+  bool enabled{true};
+};
+
+struct RobotSimulatorConfig {
+  RobotParams params{};  ///< the robot at t = 0
+  DisturbanceSchedule disturbances{};
+  MeasurementNoise noise{};
+  double T_s{0.05};              ///< [s] sampling interval
+  double substep_s{0.001};       ///< [s] longest RK4 substep
+  double torque_limit_Nm{50.0};  ///< [N·m] per wheel
+};
+
+struct Measurement {
+  Pose pose{0, 0, 0};   ///< sampled p_k (noisy)
+  Vec2 nu_radps{0, 0};  ///< sampled ν_k (noisy)
+};
+
+class RobotSimulator {
+ public:
+  RobotSimulator(const RobotSimulatorConfig& config, const PlantState& initial,
+                 std::uint64_t noise_seed);
+
+  /// The noisy sample of the current state (advances the noise stream).
+  Measurement sample();
+  /// Saturates τ, applies due disturbances, integrates [t_k, t_{k+1}); returns the torque
+  /// applied. No allocation.
+  Vec2 advance(const Vec2& tau_cmd_Nm);
+  /// Queues a disturbance; false when the queue is full.
+  bool inject(const DisturbanceEvent& event) { return pending_.push(event); }
+
+  const PlantState& state() const { return state_; }
+  const RobotParams& params() const { return params_; }
+  long step() const { return step_; }
+  double time_s() const { return static_cast<double>(step_) * config_.T_s; }
+  /// Torque applied on the last interval [t_{k−1}, t_k) (zero before the first).
+  const Vec2& lastApplied() const { return last_applied_; }
+  double torqueLimit() const { return config_.torque_limit_Nm; }
+
+ private:
+  RobotSimulatorConfig config_;
+  RobotParams params_;
+  RobotDynamics dynamics_;
+  DisturbanceQueue pending_;
+  PlantState state_;
+  Vec2 last_applied_{0, 0};
+  long step_{0};
+  GaussianRng rng_;
+};
+
+}  // namespace nadc
