@@ -37,9 +37,9 @@ nadc_core_library(control DEPS nadc_robot nadc_reference SOURCES
   control/src/kalman_tuner.cpp
   control/src/kinematic_controller.cpp
   control/src/rbf_network.cpp)
-# Health rules, period statistics, the failsafe.
+# Health rules, period statistics, the command gate (every torque the plant applies).
 nadc_core_library(health DEPS nadc_base SOURCES
-  health/src/failsafe.cpp
+  health/src/command_gate.cpp
   health/src/health_rules.cpp
   health/src/period_stats.cpp)
 # What a run leaves: trace rows, metrics, estimator checkpoints, CRC-32.

@@ -40,7 +40,7 @@ nadc_unit_test(controller_checkpoint_test SOURCES unit/controller_checkpoint_tes
 nadc_unit_test(allocation_test SOURCES unit/allocation_test.cpp support/allocation_counter.cpp)
 nadc_unit_test(golden_trace_test SOURCES unit/golden_trace_test.cpp LIBS nadc_golden_trace
                nadc_outputs)
-nadc_unit_test(failsafe_test SOURCES unit/failsafe_test.cpp)
+nadc_unit_test(command_gate_test SOURCES unit/command_gate_test.cpp)
 nadc_unit_test(fp_traps_test SOURCES unit/fp_traps_test.cpp)
 # `nadc record`'s trace assembly (clients/, no DDS in it).
 nadc_unit_test(trace_assembler_test SOURCES unit/trace_assembler_test.cpp
