@@ -1,6 +1,8 @@
 #!/usr/bin/env python3
 """Fails if anything under core/ includes more than the standard library, Eigen and core's own
-headers, or if a core concern includes a concern that is not below it.
+headers, or if a core concern includes a concern that is not below it. The pure core has no
+threads, clocks, files or console I/O either (STYLE.md's house rules): those standard headers
+are refused too (in-memory <sstream> formatting is allowed).
 
 The layers (core/CMakeLists.txt, docs/MODEL.md is the maths they implement):
     base ← robot, reference, health ← control ← record ← scenario
@@ -40,6 +42,16 @@ syncstream system_error thread tuple type_traits typeindex typeinfo unordered_ma
 unordered_set utility valarray variant vector version
 """.split())
 
+# Standard headers the pure core must not use: threads, clocks, files, console I/O, signals.
+FORBIDDEN_STD = {
+    "thread": "threads", "mutex": "threads", "shared_mutex": "threads",
+    "condition_variable": "threads", "future": "threads", "semaphore": "threads",
+    "latch": "threads", "barrier": "threads", "stop_token": "threads", "atomic": "threads",
+    "execution": "threads", "chrono": "clocks", "ctime": "clocks", "iostream": "console I/O",
+    "cstdio": "console and file I/O", "syncstream": "console I/O", "fstream": "file I/O",
+    "filesystem": "file I/O", "csignal": "signals", "csetjmp": "non-local jumps",
+}
+
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')
 OWN = re.compile(r"^nadc/([a-z_]+)/[A-Za-z0-9_]+\.hpp$")
 
@@ -66,6 +78,10 @@ def check(core: pathlib.Path) -> list[str]:
             bracket, name = match.groups()
             where = f"{rel}:{number}: #include {bracket}{name}"
             if bracket == "<":
+                if name in FORBIDDEN_STD:
+                    errors.append(f"{where}: {FORBIDDEN_STD[name]} have no place in the pure "
+                                  "core (time and data come in as arguments)")
+                    continue
                 if name in STD_HEADERS or name.startswith("Eigen/"):
                     continue
                 errors.append(f"{where}: neither the standard library nor Eigen")
@@ -103,6 +119,7 @@ def self_test() -> int:
         "base/include/nadc/base/d.hpp": '#include "nadc/dds/types.hpp"\n',
         "health/src/e.cpp": '#include "local.hpp"\n',
         "control/src/f.cpp": '#include "nadc/health/g.hpp"\n',
+        "scenario/src/i.cpp": "#include <chrono>\n",
     }
     good = {"control/include/nadc/control/c.hpp": "#include <vector>\n#include <Eigen/Core>\n",
             "health/include/nadc/health/g.hpp": '#include "nadc/base/h.hpp"\n',
