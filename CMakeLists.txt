@@ -15,10 +15,16 @@ option(NADC_WITH_TESTS "Build the tests" ON)
 option(NADC_WITH_BENCH "Build the benchmarks" ON)
 option(NADC_NATIVE "Tune for this CPU (-march=native)" OFF)
 option(NADC_FUZZ "Build the libFuzzer targets (clang)" OFF)
+option(NADC_WERROR "Treat warnings as errors (ON in CI: the ci presets, scripts/test.sh with CI=true)"
+       OFF)
 
+# Every nadc target links nadc_warnings (generated IDL code does not: it is not ours to fix).
 add_library(nadc_warnings INTERFACE)
 target_compile_options(nadc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                                                -Wnon-virtual-dtor -Wcast-align)
+if(NADC_WERROR)
+  target_compile_options(nadc_warnings INTERFACE -Werror)
+endif()
 if(NADC_NATIVE)
   target_compile_options(nadc_warnings INTERFACE -march=native)
 endif()
