@@ -47,6 +47,8 @@ nadc_unit_test(trace_assembler_test SOURCES unit/trace_assembler_test.cpp
                ${PROJECT_SOURCE_DIR}/clients/trace_assembler.cpp LIBS nadc_outputs)
 target_include_directories(trace_assembler_test PRIVATE ${PROJECT_SOURCE_DIR}/clients)
 add_subdirectory(unit/health)
+# The middle tier: the services' logic with fake I/O (ctest label "app"; no DDS, no processes).
+add_subdirectory(app)
 # The tiers that start real services over DDS (each test in a private network namespace).
 if(NADC_WITH_DDS)
   nadc_unit_test(safe_type_support_test SOURCES unit/safe_type_support_test.cpp LIBS nadc_dds)
