@@ -16,5 +16,12 @@ add_test(NAME check_idl_extensibility
 add_test(NAME check_idl_extensibility_self_test
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/idl_extensibility.py
                  --self-test)
+# Every section of docs/MODEL.md that a comment cites exists.
+add_test(NAME check_model_sections
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/model_sections.py
+                 ${PROJECT_SOURCE_DIR})
+add_test(NAME check_model_sections_self_test
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/model_sections.py --self-test)
 set_tests_properties(check_core_includes check_core_includes_self_test check_idl_extensibility
-                     check_idl_extensibility_self_test PROPERTIES LABELS unit TIMEOUT 60)
+                     check_idl_extensibility_self_test check_model_sections
+                     check_model_sections_self_test PROPERTIES LABELS unit TIMEOUT 60)
