@@ -1,0 +1,26 @@
+// What every subcommand of nadc-test-probe shares (probe.hpp).
+#include <string>
+
+#include "nadc/dds/service.hpp"
+#include "probe.hpp"
+
+namespace nadc::probe {
+
+std::atomic<bool> g_stop{false};
+
+std::int64_t nowNs() { return nadc::dds::steadyNowNs(); }
+
+Clock::duration seconds(double s) {
+  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+}
+
+std::string writerProfileOf(const std::string& name) {
+  namespace topic = nadc::dds::topic;
+  if (name == topic::kRobotState || name == topic::kWheelTorque) return "realtime_control_writer";
+  if (name == topic::kDisturbance || name == topic::kPlanRequest || name == topic::kHealth) {
+    return "command_writer";
+  }
+  return "realtime_writer";
+}
+
+}  // namespace nadc::probe
