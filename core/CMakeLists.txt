@@ -29,6 +29,9 @@ nadc_core_library(robot DEPS nadc_base SOURCES
   robot/src/robot_simulator.cpp)
 # What the robot is to track: reference points, analytic trajectories, waypoint paths.
 nadc_core_library(reference DEPS nadc_base SOURCES
+  reference/src/active_plan.cpp
+  reference/src/plan_spec.cpp
+  reference/src/plan_transition.cpp
   reference/src/trajectory.cpp
   reference/src/waypoint_trajectory.cpp)
 # The laws: RBF network (12)–(14), Kalman tuner (23)–(28), Kanayama (29)–(31), (32)/(34).
