@@ -2,11 +2,15 @@
 
 #include <sys/wait.h>
 
+#include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 #include <vector>
 
 namespace nadc::cli {
@@ -23,7 +27,71 @@ void panel(std::ostream& gp, const std::string& title, const std::string& xlabel
   gp << "\nunset logscale y\n";
 }
 
+// The columns the Fig. 4 and estimator panels read.
+constexpr std::array<std::string_view, 18> kPlottedColumns{
+    "t",     "x",   "y",       "x_r",     "y_r",     "err_norm",    "tau_r",   "tau_l", "v",
+    "omega", "v_r", "omega_r", "innov_r", "innov_l", "p_diag_mean", "p_trace", "nis",   "k"};
+
+std::vector<std::string> splitCsv(const std::string& line) {
+  std::vector<std::string> fields;
+  std::string field;
+  std::istringstream in(line);
+  while (std::getline(in, field, ',')) fields.push_back(field);
+  if (!line.empty() && line.back() == ',') fields.emplace_back();
+  return fields;
+}
+
+bool parseNumber(const std::string& text, double& v) {
+  const char* begin = text.c_str();
+  char* end = nullptr;
+  v = std::strtod(begin, &end);
+  return end != begin && *end == '\0';
+}
+
 }  // namespace
+
+TraceFileInfo checkTraceCsv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(path + ": cannot be read");
+  const auto bad = [&](long line, const std::string& what) {
+    return std::invalid_argument(path + ":" + std::to_string(line) + ": " + what +
+                                 " (not a trace CSV of nadc sim/up/record)");
+  };
+  std::string line;
+  if (!std::getline(in, line)) throw bad(1, "empty file");
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  const std::vector<std::string> header = splitCsv(line);
+  std::map<std::string, std::size_t> column;
+  for (std::size_t i = 0; i < header.size(); ++i) column[header[i]] = i;
+  for (std::string_view name : kPlottedColumns)
+    if (!column.count(std::string(name)))
+      throw bad(1, "no column '" + std::string(name) + "' in the header");
+  TraceFileInfo info;
+  const std::size_t innov_r = column["innov_r"], innov_l = column["innov_l"],
+                    p_trace = column["p_trace"];
+  double first_p_trace = 0;
+  long number = 1;
+  while (std::getline(in, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    const std::vector<std::string> fields = splitCsv(line);
+    if (fields.size() != header.size())
+      throw bad(number, std::to_string(fields.size()) + " fields, the header has " +
+                            std::to_string(header.size()));
+    std::vector<double> v(fields.size());
+    for (std::size_t i = 0; i < fields.size(); ++i)
+      if (!parseNumber(fields[i], v[i]))
+        throw bad(number, "'" + fields[i] + "' in column " + header[i] + " is not a number");
+    if (info.rows == 0) first_p_trace = v[p_trace];
+    info.adaptive =
+        info.adaptive || v[innov_r] != 0 || v[innov_l] != 0 || v[p_trace] != first_p_trace;
+    ++info.rows;
+  }
+  if (info.rows < 2)
+    throw bad(number, std::to_string(info.rows) + " data row(s): a plot needs at least 2");
+  return info;
+}
 
 std::string gnuplotQuoted(const std::string& s) {
   std::string q = "'";
@@ -50,6 +118,8 @@ void runGnuplot(const std::filesystem::path& script, const std::string& text) {
 
 void plotFig4(const std::string& adaptive_csv, const std::string& nonadaptive_csv,
               const std::string& png_path, const std::string& title) {
+  if (!adaptive_csv.empty()) checkTraceCsv(adaptive_csv);
+  if (!nonadaptive_csv.empty()) checkTraceCsv(nonadaptive_csv);
   const std::string a = adaptive_csv.empty() ? "" : gnuplotQuoted(adaptive_csv);
   const std::string n = nonadaptive_csv.empty() ? "" : gnuplotQuoted(nonadaptive_csv);
   const std::string main = a.empty() ? n : a;  // the run whose torques etc. are shown
@@ -99,7 +169,13 @@ void plotFig4(const std::string& adaptive_csv, const std::string& nonadaptive_cs
 
   const std::filesystem::path script =
       std::filesystem::path(png_path).replace_extension(".gnuplot");
-  runGnuplot(script, gp.str());
+  try {
+    runGnuplot(script, gp.str());
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove(png_path, ignored);  // no blank or partial figure
+    throw;
+  }
 }
 
 }  // namespace nadc::cli

@@ -8,6 +8,8 @@
 #include <fstream>
 #include <iostream>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "commands.hpp"
 #include "fig4_plot.hpp"
@@ -51,6 +53,17 @@ std::vector<fs::path> plotDirectory(const fs::path& d) {
   std::vector<fs::path> written;
   const fs::path adaptive = d / "trace_adaptive.csv", nonadaptive = d / "trace_nonadaptive.csv";
   const bool has_a = fs::is_regular_file(adaptive), has_n = fs::is_regular_file(nonadaptive);
+  // Every trace is checked before any figure is drawn: a bad file leaves no figure behind.
+  if (has_a) checkTraceCsv(adaptive.string());
+  if (has_n) checkTraceCsv(nonadaptive.string());
+  std::vector<std::pair<fs::path, TraceFileInfo>> recordings;
+  for (const auto& entry : fs::directory_iterator(d)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("trace_robot", 0) != 0 || entry.path().extension() != ".csv") continue;
+    recordings.emplace_back(entry.path(), checkTraceCsv(entry.path().string()));
+  }
+  std::sort(recordings.begin(), recordings.end(),
+            [](const auto& x, const auto& y) { return x.first < y.first; });
   if (has_a || has_n) {
     std::cerr << "plotting Fig. 4 of " << dir << " …\n";
     plotFig4(has_a ? adaptive.string() : "", has_n ? nonadaptive.string() : "",
@@ -61,16 +74,19 @@ std::vector<fs::path> plotDirectory(const fs::path& d) {
       written.push_back(d / "estimator_adaptive.png");
     }
   }
-  for (const auto& entry : fs::directory_iterator(d)) {
-    const std::string name = entry.path().filename().string();
-    if (name.rfind("trace_robot", 0) != 0 || entry.path().extension() != ".csv") continue;
+  for (const auto& [path, info] : recordings) {
+    const std::string name = path.filename().string();
     const std::string robot = name.substr(11, name.size() - 11 - 4);  // "trace_robot<N>.csv"
-    std::cerr << "plotting robot " << robot << " …\n";
+    // A recording does not name its controller: the trace tells (innovations, trace(P)).
+    const char* kind = info.adaptive ? "adaptive" : "non-adaptive";
+    std::cerr << "plotting robot " << robot << " (" << kind << ") …\n";
     const fs::path fig = d / ("fig4_robot" + robot + ".png");
-    plotFig4(entry.path().string(), "", fig.string(), "nadc: robot " + robot);
-    const fs::path est = d / ("estimator_robot" + robot + ".png");
-    plotEstimator(entry.path(), est, "estimator, robot " + robot);
+    plotFig4(info.adaptive ? path.string() : "", info.adaptive ? "" : path.string(), fig.string(),
+             "nadc: robot " + robot + " (" + kind + ")");
     written.push_back(fig);
+    if (!info.adaptive) continue;  // no estimator ran: nothing to show
+    const fs::path est = d / ("estimator_robot" + robot + ".png");
+    plotEstimator(path, est, "estimator, robot " + robot);
     written.push_back(est);
   }
   return written;

@@ -1,10 +1,12 @@
 #include "run_outputs.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 
 #include "fig4_plot.hpp"
+#include "nadc/base/format_number.hpp"
 #include "nadc/common/metrics_json.hpp"
 #include "nadc/common/scenario_file.hpp"
 #include "nadc/common/trace_csv.hpp"
@@ -12,9 +14,41 @@
 
 namespace nadc::cli {
 
-void printResults(std::ostream& out, const TracesByController& traces, double duration_s) {
+namespace {
+
+/// "after the disturbance, [40,180] s: non-adaptive / adaptive RMS = 11.5x" for every window
+/// after a disturbance where both runs have samples and the adaptive error is not zero.
+void printRatios(std::ostream& out, const std::map<std::string, RunMetrics>& metrics) {
+  const auto a = metrics.find("adaptive"), n = metrics.find("nonadaptive");
+  if (a == metrics.end() || n == metrics.end()) return;
   char line[256];
-  out << "\nTracking error ||p_r - p|| (RMS / max, m and rad combined):\n";
+  for (const ErrorWindow& wa : a->second.windows) {
+    if (wa.role != WindowRole::kAfter && wa.role != WindowRole::kSettled) continue;
+    for (const ErrorWindow& wn : n->second.windows) {
+      if (wn.name != wa.name || wn.samples == 0 || wa.samples == 0 || !(wa.rms_m > 0)) continue;
+      std::snprintf(line, sizeof line, "  %s, %s s: non-adaptive / adaptive RMS = %.1fx\n",
+                    windowRoleLabel(wa.role), wa.name.c_str(), wn.rms_m / wa.rms_m);
+      out << line;
+    }
+  }
+}
+
+}  // namespace
+
+void printResults(std::ostream& out, const TracesByController& traces,
+                  const DisturbanceSchedule& disturbances, double duration_s) {
+  char line[256];
+  std::map<std::string, RunMetrics> metrics;
+  for (const auto& [name, trace] : traces)
+    metrics[name] = computeMetrics(trace, duration_s, disturbances);
+  if (metrics.empty()) return;
+  const RunMetrics& first = metrics.begin()->second;
+  out << "\nTracking error ||p_r - p|| (RMS / max, m and rad combined)";
+  if (first.disturbance_s)
+    out << ", first disturbance at t = " << formatNumber(*first.disturbance_s) << " s";
+  else
+    out << ", no scheduled disturbance";
+  out << ":\n";
   std::snprintf(line, sizeof line, "  %-12s", "window [s]");
   out << line;
   for (const auto& [name, _] : traces) {
@@ -22,26 +56,31 @@ void printResults(std::ostream& out, const TracesByController& traces, double du
     out << line;
   }
   out << '\n';
-  std::map<std::string, RunMetrics> metrics;
-  for (const auto& [name, trace] : traces) metrics[name] = computeMetrics(trace, duration_s);
-  const auto& first = metrics.begin()->second;
-  for (std::size_t w = 0; w < first.windows.size(); ++w) {
-    std::snprintf(line, sizeof line, "  %-12s", first.windows[w].name.c_str());
+  // Every window that any run has samples in, in time order (the runs have the same windows;
+  // a run cut short may lack the later ones: "-" there).
+  std::vector<ErrorWindow> rows;
+  for (const auto& [name, m] : metrics)
+    for (const ErrorWindow& w : m.windows)
+      if (std::none_of(rows.begin(), rows.end(),
+                       [&](const ErrorWindow& r) { return r.name == w.name; }))
+        rows.push_back(w);
+  std::sort(rows.begin(), rows.end(),
+            [](const ErrorWindow& x, const ErrorWindow& y) { return x.t_begin_s < y.t_begin_s; });
+  for (const ErrorWindow& row : rows) {
+    std::snprintf(line, sizeof line, "  %-12s", row.name.c_str());
     out << line;
     for (const auto& [name, m] : metrics) {
-      std::snprintf(line, sizeof line, "   %10.5f / %9.5f", m.windows[w].rms_m, m.windows[w].max_m);
+      const auto w = std::find_if(m.windows.begin(), m.windows.end(),
+                                  [&](const ErrorWindow& x) { return x.name == row.name; });
+      if (w == m.windows.end())
+        std::snprintf(line, sizeof line, " %24s", "-");
+      else
+        std::snprintf(line, sizeof line, "   %10.5f / %9.5f", w->rms_m, w->max_m);
       out << line;
     }
-    out << '\n';
+    out << "   " << windowRoleLabel(row.role) << '\n';
   }
-  if (metrics.count("adaptive") && metrics.count("nonadaptive")) {
-    const double a = metrics["adaptive"].windows.back().rms_m;
-    const double n = metrics["nonadaptive"].windows.back().rms_m;
-    std::snprintf(line, sizeof line,
-                  "  after the disturbance, %s: non-adaptive / adaptive RMS = %.1fx\n",
-                  first.windows.back().name.c_str(), a > 0 ? n / a : 0.0);
-    out << line;
-  }
+  printRatios(out, metrics);
   for (const auto& [name, m] : metrics) {
     std::snprintf(line, sizeof line, "  %-12s saturated samples %.1f %%", name.c_str(),
                   100.0 * m.saturation_fraction);
@@ -58,6 +97,18 @@ void printResults(std::ostream& out, const TracesByController& traces, double du
   }
 }
 
+void printResults(std::ostream& out, const TracesByController& traces, const Scenario& scenario) {
+  printResults(out, traces, scenario.disturbances, scenario.timing.duration_s);
+}
+
+void printResults(std::ostream& out, const TracesByController& traces, double duration_s) {
+  DisturbanceSchedule paper;  // transitional: the paper's schedule's first disturbance time
+  paper.payload_enabled = true;
+  paper.payload_time_s = kPaperDisturbanceTime_s;
+  paper.fault_enabled = false;
+  printResults(out, traces, paper, duration_s);
+}
+
 void writeRunOutputs(const std::string& dir, const TracesByController& traces,
                      const Scenario& scenario) {
   std::filesystem::create_directories(dir);
@@ -70,7 +121,8 @@ void writeRunOutputs(const std::string& dir, const TracesByController& traces,
     const std::string path = (std::filesystem::path(dir) / ("trace_" + name + ".csv")).string();
     writeTraceCsv(path, trace);
     (name == "adaptive" ? adaptive_csv : nonadaptive_csv) = path;
-    json["runs"][name] = metricsToJson(computeMetrics(trace, scenario.timing.duration_s));
+    json["runs"][name] =
+        metricsToJson(computeMetrics(trace, scenario.timing.duration_s, scenario.disturbances));
   }
   {
     std::ofstream out(std::filesystem::path(dir) / "metrics.json");

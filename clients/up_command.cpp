@@ -10,6 +10,7 @@
 #include <iostream>
 #include <optional>
 #include <thread>
+#include <vector>
 
 #include "child_processes.hpp"
 #include "commands.hpp"
@@ -201,13 +202,23 @@ void addUpCommand(CLI::App& app, Action& action) {
         std::filesystem::create_directories(log_dir);
       }
       std::map<std::uint32_t, TracesByController> by_robot;
-      for (ControllerKind kind : o->scenario.controllers()) {
+      const std::vector<ControllerKind> kinds = o->scenario.controllers();
+      for (std::size_t i = 0; i < kinds.size(); ++i) {
+        const ControllerKind kind = kinds[i];
+        if (kinds.size() > 1 && !o->quiet) {
+          // One controller service runs one law: each law gets a system of its own, one after
+          // the other (same scenario, same seed), so a realtime `both` takes twice the time.
+          std::cout << "run " << i + 1 << " of " << kinds.size() << ": starting the whole system ("
+                    << o->robots << " robot(s)) with the " << controllerName(kind) << " controller"
+                    << (i > 0 ? " (the previous system was stopped)" : "") << '\n'
+                    << std::flush;
+        }
         RunResult r = runSystem(*o, scenario, kind, log_dir);
-        const double sim_s = scenario.timing.duration_s * o->robots;
+        // The robots run side by side: the simulated time per wall second is that of one robot.
         std::cout << "ran " << scenario.timing.duration_s << " s x " << o->robots
                   << " robot(s) with the " << controllerName(kind) << " controller over DDS ("
-                  << o->mode << ") in " << r.wall_s << " s wall (" << sim_s / r.wall_s
-                  << "x real time)\n";
+                  << o->mode << ") in " << r.wall_s << " s wall ("
+                  << scenario.timing.duration_s / r.wall_s << "x real time)\n";
         if (!r.latency.round_trip_us.empty()) {
           std::cout << "state -> torque round trip: p50 "
                     << percentile(r.latency.round_trip_us, 0.5) << " us, p99 "
@@ -218,7 +229,7 @@ void addUpCommand(CLI::App& app, Action& action) {
       }
       for (const auto& [id, traces] : by_robot) {
         if (o->robots > 1) std::cout << "robot " << id << ":\n";
-        printResults(std::cout, traces, scenario.timing.duration_s);
+        printResults(std::cout, traces, scenario);
         if (o->scenario.out_dir.empty()) continue;
         const std::string dir = o->robots > 1 ? o->scenario.out_dir + "/robot_" + std::to_string(id)
                                               : o->scenario.out_dir;

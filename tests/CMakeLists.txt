@@ -46,6 +46,9 @@ nadc_unit_test(fp_traps_test SOURCES unit/fp_traps_test.cpp)
 nadc_unit_test(trace_assembler_test SOURCES unit/trace_assembler_test.cpp
                ${PROJECT_SOURCE_DIR}/clients/trace_assembler.cpp LIBS nadc_outputs)
 target_include_directories(trace_assembler_test PRIVATE ${PROJECT_SOURCE_DIR}/clients)
+nadc_unit_test(metrics_windows_test SOURCES unit/metrics_windows_test.cpp)
+nadc_unit_test(fig4_trace_check_test SOURCES unit/fig4_trace_check_test.cpp ${PROJECT_SOURCE_DIR}/clients/fig4_plot.cpp LIBS nadc_outputs)
+nadc_unit_test(run_outputs_test SOURCES unit/run_outputs_test.cpp ${PROJECT_SOURCE_DIR}/clients/run_outputs.cpp ${PROJECT_SOURCE_DIR}/clients/fig4_plot.cpp LIBS nadc_outputs nadc_config)
 add_subdirectory(unit/health)
 # The middle tier: the services' logic with fake I/O (ctest label "app"; no DDS, no processes).
 add_subdirectory(app)

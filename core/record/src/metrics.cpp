@@ -2,44 +2,94 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
+
+#include "nadc/base/format_number.hpp"
 
 namespace nadc {
 namespace {
 
-ErrorWindow window(std::string name, double t0, double t1, bool inclusive) {
+// Sample times are k·T; this absorbs their rounding at the window edges [s].
+constexpr double kEdge_s = 1e-9;
+
+ErrorWindow window(WindowRole role, double t0, double t1, double duration_s) {
   ErrorWindow w;
-  w.name = std::move(name);
+  w.role = role;
   w.t_begin_s = t0;
-  w.t_end_s = t1;
-  w.end_inclusive = inclusive;
+  w.t_end_s = std::min(t1, duration_s);
+  w.end_inclusive = t1 >= duration_s - kEdge_s;  // the last window includes t = end
+  w.name = "[" + formatNumber(w.t_begin_s) + "," + formatNumber(w.t_end_s) +
+           (w.end_inclusive ? "]" : ")");
   return w;
 }
 
 bool inWindow(const ErrorWindow& w, double t) {
-  // Sample times are k·T; 1e-9 absorbs their rounding at the window edges.
-  return t >= w.t_begin_s - 1e-9 &&
-         (w.end_inclusive ? t <= w.t_end_s + 1e-9 : t < w.t_end_s - 1e-9);
+  return t >= w.t_begin_s - kEdge_s &&
+         (w.end_inclusive ? t <= w.t_end_s + kEdge_s : t < w.t_end_s - kEdge_s);
 }
 
 }  // namespace
 
-RunMetrics computeMetrics(const std::vector<TraceRow>& trace, double duration_s) {
+const char* windowRoleLabel(WindowRole role) {
+  switch (role) {
+    case WindowRole::kBefore:
+      return "before the disturbance";
+    case WindowRole::kAfter:
+      return "just after the disturbance";
+    case WindowRole::kSettled:
+      return "after the recovery time";
+    case WindowRole::kUndisturbed:
+      return "no disturbance";
+    case WindowRole::kWhole:
+      return "whole run";
+  }
+  return "?";
+}
+
+std::optional<double> firstDisturbanceS(const DisturbanceSchedule& schedule, double duration_s) {
+  std::optional<double> first;
+  const auto consider = [&](bool enabled, double t_s) {
+    // A disturbance at or after the end never acts within the run.
+    if (!enabled || !(t_s >= 0) || t_s >= duration_s) return;
+    if (!first || t_s < *first) first = t_s;
+  };
+  consider(schedule.payload_enabled, schedule.payload_time_s);
+  consider(schedule.fault_enabled, schedule.fault_time_s);
+  return first;
+}
+
+std::vector<ErrorWindow> errorWindows(double duration_s, std::optional<double> disturbance_s) {
+  std::vector<ErrorWindow> windows;
+  const auto add = [&](WindowRole role, double t0, double t1) {
+    if (std::min(t1, duration_s) > t0 + kEdge_s)
+      windows.push_back(window(role, t0, t1, duration_s));
+  };
+  const double inf = std::numeric_limits<double>::infinity();
+  if (disturbance_s) {
+    const double t_d = *disturbance_s;
+    add(WindowRole::kBefore, kConvergedAfter_s, t_d);
+    add(WindowRole::kAfter, t_d, t_d + kRecoveryAfter_s);
+    add(WindowRole::kSettled, t_d + kRecoveryAfter_s, inf);
+  } else {
+    add(WindowRole::kUndisturbed, kConvergedAfter_s, inf);
+  }
+  if (windows.empty()) windows.push_back(window(WindowRole::kWhole, 0, inf, duration_s));
+  return windows;
+}
+
+RunMetrics computeMetrics(const std::vector<TraceRow>& trace, double duration_s,
+                          std::optional<double> disturbance_s) {
   RunMetrics m;
-  const std::string end = [&] {
-    std::string s = std::to_string(duration_s);
-    s.erase(s.find_last_not_of('0') + 1);
-    if (!s.empty() && s.back() == '.') s.pop_back();
-    return s;
-  }();
-  m.windows = {window("[0,10)", 0, 10, false), window("[5,10)", 5, 10, false),
-               window("[10,40)", 10, 40, false), window("[40," + end + "]", 40, duration_s, true)};
-  std::vector<double> sum2(m.windows.size(), 0.0);
-  double innov_sum = 0, nis_sum = 0, innov_after2 = 0;
-  long innov_n = 0, innov_after_n = 0, saturated = 0;
+  m.disturbance_s = disturbance_s;
+  std::vector<ErrorWindow> windows = errorWindows(duration_s, disturbance_s);
+  std::vector<double> sum2(windows.size(), 0.0);
+  double innov_sum = 0, nis_sum = 0, innov_settled2 = 0;
+  long innov_n = 0, innov_settled_n = 0, saturated = 0;
+  const ErrorWindow& last = windows.back();
   for (const TraceRow& r : trace) {
-    for (std::size_t i = 0; i < m.windows.size(); ++i) {
-      ErrorWindow& w = m.windows[i];
+    for (std::size_t i = 0; i < windows.size(); ++i) {
+      ErrorWindow& w = windows[i];
       if (!inWindow(w, r.t)) continue;
       sum2[i] += r.err_norm * r.err_norm;
       w.max_m = std::max(w.max_m, r.err_norm);
@@ -54,25 +104,39 @@ RunMetrics computeMetrics(const std::vector<TraceRow>& trace, double duration_s)
       nis_sum += r.nis;
       m.innovation_norm_max_Nm = std::max(m.innovation_norm_max_Nm, n);
       ++innov_n;
-      if (r.t >= 40.0 - 1e-9) {
-        innov_after2 += n * n;
-        ++innov_after_n;
+      if (inWindow(last, r.t)) {
+        innov_settled2 += n * n;
+        ++innov_settled_n;
       }
     }
   }
-  for (std::size_t i = 0; i < m.windows.size(); ++i)
-    if (m.windows[i].samples > 0) m.windows[i].rms_m = std::sqrt(sum2[i] / m.windows[i].samples);
+  for (std::size_t i = 0; i < windows.size(); ++i) {
+    if (windows[i].samples == 0) continue;  // e.g. a trace cut short: nothing to report
+    windows[i].rms_m = std::sqrt(sum2[i] / static_cast<double>(windows[i].samples));
+    m.windows.push_back(windows[i]);
+  }
   m.samples = static_cast<long>(trace.size());
   if (innov_n > 0) {
-    m.innovation_norm_mean_Nm = innov_sum / innov_n;
-    m.nis_mean = nis_sum / innov_n;
+    m.innovation_norm_mean_Nm = innov_sum / static_cast<double>(innov_n);
+    m.nis_mean = nis_sum / static_cast<double>(innov_n);
   }
-  if (innov_after_n > 0)
-    m.innovation_norm_rms_after_fault_Nm = std::sqrt(innov_after2 / innov_after_n);
+  if (innov_settled_n > 0)
+    m.innovation_norm_rms_settled_Nm =
+        std::sqrt(innov_settled2 / static_cast<double>(innov_settled_n));
   if (trace.size() > 1) m.p_diag_mean_first = trace[1].p_diag_mean;
   if (!trace.empty()) m.p_diag_mean_last = trace.back().p_diag_mean;
-  if (!trace.empty()) m.saturation_fraction = static_cast<double>(saturated) / trace.size();
+  if (!trace.empty())
+    m.saturation_fraction = static_cast<double>(saturated) / static_cast<double>(trace.size());
   return m;
+}
+
+RunMetrics computeMetrics(const std::vector<TraceRow>& trace, double duration_s,
+                          const DisturbanceSchedule& schedule) {
+  return computeMetrics(trace, duration_s, firstDisturbanceS(schedule, duration_s));
+}
+
+RunMetrics computeMetrics(const std::vector<TraceRow>& trace, double duration_s) {
+  return computeMetrics(trace, duration_s, std::optional<double>(kPaperDisturbanceTime_s));
 }
 
 }  // namespace nadc
