@@ -68,6 +68,11 @@ work=""
 domain=""
 domain_fds=()
 stopped=""
+kept_dir="" # what a failed test keeps (default: $work/logs)
+# Hooks: functions a part of the harness (lib_compose.sh) or a script adds. on_exit: run first
+# by cleanup with the exit status; on_fail: run by fail before it exits.
+on_exit=()
+on_fail=()
 
 # enter_private_netns "$@": continue this script (with its arguments) inside
 # tests/support/netns_run.sh: a private network namespace with only loopback up, and a private
@@ -150,9 +155,10 @@ setup_work() {
 # DDS shared-memory files of the test's private /dev/shm, keeps the logs of a failed test,
 # removes the work folder. The domain locks go with the shell.
 cleanup() {
-  local status=$? p
+  local status=$? p h
   trap - EXIT INT TERM
   set +e
+  for h in "${on_exit[@]}"; do "$h" "$status"; done
   for p in "${pid[@]}"; do kill -CONT "$p" 2>/dev/null; done
   for p in "${children[@]}"; do kill -TERM "$p" 2>/dev/null; done
   for p in "${children[@]}"; do wait "$p" 2>/dev/null; done
@@ -162,7 +168,7 @@ cleanup() {
   if [ -n "$work" ] && [ -d "$work" ]; then
     if [ "$failures" -ne 0 ] || [ "$status" -ne 0 ] || [ -n "${NADC_TEST_KEEP:-}" ]; then
       local kept="/tmp/nadc_test_logs.$test_name.$$"
-      cp -r "$work/logs" "$kept" 2>/dev/null && echo "$test_name: logs kept in $kept"
+      cp -r "${kept_dir:-$work/logs}" "$kept" 2>/dev/null && echo "$test_name: logs kept in $kept"
     fi
     rm -rf --one-file-system "$work"
   fi
@@ -208,17 +214,31 @@ start_service() {
 # $(...) subshell that exits at once: a PID taken then would be wrong (the service would never
 # get its signals and a stop would wait forever). Waits up to 5 s.
 exec_pid() {
-  local w=$1 exe=$2 i child cmd
-  for i in $(seq 250); do
-    child=$(cat "/proc/$w/task/$w/children" 2>/dev/null || true)
-    child=${child%% *}
+  local w=$1 exe=$2 i child arg0 arg1
+  for ((i = 0; i < 250; i++)); do
+    child="" arg0="" arg1=""
+    read -r child _ 2>/dev/null <"/proc/$w/task/$w/children" || true
     if [ -n "$child" ]; then
-      cmd=$(tr '\0' '\n' <"/proc/$child/cmdline" 2>/dev/null | head -1 || true)
-      [ "$cmd" = "$exe" ] && { echo "$child"; return 0; }
+      # (bash builtins only: a poll loop that forks is slow on a loaded machine)
+      { IFS= read -r -d '' arg0 && IFS= read -r -d '' arg1; } 2>/dev/null <"/proc/$child/cmdline" || true
+      # arg1: an interpreted EXECUTABLE (a script) runs as "INTERPRETER EXECUTABLE ..."
+      if [ "$arg0" = "$exe" ] || [ "$arg1" = "$exe" ]; then
+        echo "$child"
+        return 0
+      fi
     fi
-    sleep 0.02
+    nap 0.02
   done
   return 1
+}
+
+# now_us: the wall clock [us] (no fork).
+now_us() { echo "${EPOCHREALTIME/[.,]/}"; }
+
+# nap SECONDS: sleep without a fork (a read that times out on a pipe nobody writes).
+nap() {
+  [ -n "${nap_fd:-}" ] || exec {nap_fd}<> <(:)
+  read -r -t "$1" -u "$nap_fd" _ || true
 }
 
 # start_services: controller, planner, monitor of robot 1 (fault tests); start_plant [ARGS...]
@@ -300,12 +320,13 @@ probe_field() { sed -n "s/^nadc-test-probe:.* $2=\([0-9]*\) .*/\1/p" "$work/logs
 # wait_until SECONDS COMMAND...: true as soon as COMMAND succeeds (polled every 50 ms), false
 # after SECONDS. Bounds are upper bounds: a wait ends at the event, not at the bound.
 wait_until() {
-  local end=$((SECONDS + $1))
+  local end
+  end=$(($(now_us) + $1 * 1000000))
   shift
   while :; do
     "$@" >/dev/null 2>&1 && return 0
-    [ "$SECONDS" -lt "$end" ] || return 1
-    sleep 0.05
+    [ "$(now_us)" -lt "$end" ] || return 1
+    nap 0.05
   done
 }
 
@@ -330,10 +351,10 @@ rss_kb() { awk '/^VmRSS:/ { print $2 }' "/proc/$1/status"; }
 
 # alive PID: the process exists and is not a zombie.
 alive() {
-  [ -e "/proc/$1/stat" ] || return 1
-  local state
-  state=$(sed 's/^.*) \(.\).*/\1/' "/proc/$1/stat" 2>/dev/null) || return 1
-  [ -n "$state" ] && [ "$state" != Z ]
+  local stat
+  read -r stat 2>/dev/null <"/proc/$1/stat" || return 1
+  stat=${stat##*) } # the state follows the command name in parentheses
+  [ -n "$stat" ] && [ "${stat:0:1}" != Z ]
 }
 
 # pass DESCRIPTION / failed DESCRIPTION: count one check (failed ones are listed by finish).
@@ -385,8 +406,8 @@ stop_service() {
   t0=$(date +%s%N)
   kill -CONT "${pid[$name]}" 2>/dev/null || true
   kill -TERM "${pid[$name]}" 2>/dev/null || true
-  end=$((SECONDS + stop_timeout_s))
-  while alive "${wrapper[$name]}" && [ "$SECONDS" -lt "$end" ]; do sleep 0.02; done
+  end=$((${EPOCHREALTIME/[.,]/} + stop_timeout_s * 1000000))
+  while alive "${wrapper[$name]}" && [ "${EPOCHREALTIME/[.,]/}" -lt "$end" ]; do nap 0.02; done
   if alive "${wrapper[$name]}"; then
     echo "$name did not stop within $stop_timeout_s s of SIGTERM: SIGKILL" >&2
     kill -KILL "${pid[$name]}" 2>/dev/null || true
@@ -421,7 +442,8 @@ finish() {
 # of every log of the test, exit 1.
 fail() {
   failed "$*"
-  local f
+  local f h
+  for h in "${on_fail[@]}"; do "$h"; done
   for f in "$work"/logs/*.log; do
     [ -f "$f" ] || continue
     echo "== $f (end)" >&2
@@ -447,6 +469,15 @@ with open(sys.argv[1]) as f:
     for row in csv.DictReader(f):
         print(row[sys.argv[2]])
 PY
+}
+
+# compose_init NAME BUDGET_S: a compose test (tests/compose): loads the compose part of the
+# harness (tests/support/lib_compose.sh: steps and budget, private dockerd, offline images,
+# client containers, `down`) and sets up the run (work folder, domain, exit hooks).
+compose_init() {
+  # shellcheck source=tests/support/lib_compose.sh
+  source "$NADC_SOURCE_DIR/tests/support/lib_compose.sh"
+  compose_setup "$@"
 }
 
 # --- DDS-Security ----------------------------------------------------------------------------
