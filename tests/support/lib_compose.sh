@@ -1,0 +1,334 @@
+# shellcheck shell=bash disable=SC2034,SC2120 # (variables for the test scripts; optional arguments)
+# The compose part of the harness (tests/support/lib.sh loads it in compose_init; sourced, not
+# run): steps with timings and a time budget, failures that name the step (with the
+# containers' states and logs), the stages every compose test goes through before `up`
+# (tools, build context, cached base image, private engine, offline image build), the clients
+# (`nadc` in a one-off container on the compose network), the monitor's HTTP (inside the
+# engine's namespace) and `down`. Work folder, DDS domain, cleanup traps and fail/ok come from
+# lib.sh; the engine is stopped by an exit hook of lib.sh's cleanup on every exit path.
+#
+# A test script:
+#   source "$(dirname "${BASH_SOURCE[0]}")/../support/lib.sh"
+#   compose_init NAME BUDGET_S
+#   compose_files+=(-f OVERRIDE)        # optional: more compose files
+#   install_tools [PACKAGE...]; prepare_images; step "up"; …; compose_down_and_stop
+# Environment (optional):
+#   NADC_COMPOSE_CACHE   base image cache folder (default /var/cache/nadc-compose, else
+#                        /tmp/nadc-compose-cache)
+#   NADC_DEBIAN_MIRROR   debootstrap mirror (default http://deb.debian.org/debian)
+
+# compose_setup NAME BUDGET_S: the work folder (setup_work), the environment of
+# docker-compose, the exit and failure hooks.
+compose_setup() {
+  compose_test_name=$1
+  budget_s=$2 # the whole run, below the ctest TIMEOUT, so that the script cleans up itself
+  repo=$NADC_SOURCE_DIR
+  bin_dir=$(cd "$NADC_BIN_DIR" && pwd)
+  compose_file=$repo/deploy/docker-compose.yml
+  compose_files=(-f "$compose_file")
+  packages_file=$repo/deploy/docker/runtime-packages.txt
+  check_samples=$repo/tests/compose/check_samples.py
+  env_helper=$repo/scripts/compose_env.sh
+  mirror=${NADC_DEBIAN_MIRROR:-http://deb.debian.org/debian}
+
+  setup_work
+  kept_dir=$work # a failed run keeps its logs and samples (the engine is gone by then)
+  engine=$work/engine
+  echo $$ >"$work/owner.pid"
+  export COMPOSE_PROJECT_NAME=nadctest
+  export NADC_DOCKER_CONTEXT=$work/context NADC_DOMAIN=$domain NADC_TAG=test
+  export NADC_HTTP_PUBLISH=127.0.0.1:9464
+  export DOCKER_HOST=unix://$engine/docker.sock
+  # The services' containers weigh like 8 ordinary processes on the CPU: the realtime loop
+  # (T = 50 ms) holds its period while other jobs (builds, tests) load this shared machine.
+  export NADC_ENGINE_CPU_SHARES=${NADC_ENGINE_CPU_SHARES:-8192}
+  export COMPOSE_DOCKER_CLI_BUILD=0 DOCKER_BUILDKIT=0 # the classic builder: no registry lookups
+  health_url=http://127.0.0.1:9464
+  profile_in_container=/etc/nadc/profiles/compose.xml
+  dds_options="--profile $profile_in_container --domain $domain"
+
+  t_start=$(date +%s.%N)
+  step_name=""
+  step_t0=""
+  timings=()
+  engine_up=false
+  background_pids=()
+  on_fail+=(compose_fail_context)
+  on_exit+=(compose_cleanup)
+}
+
+# --- steps, timing, failure -----------------------------------------------------------------
+elapsed() { awk -v a="$1" -v b="$(date +%s.%N)" 'BEGIN {printf "%.1f", b - a}'; }
+
+step() {
+  step_end
+  step_name=$1
+  step_t0=$(date +%s.%N)
+  echo "== $compose_test_name: $step_name"
+  local total
+  total=$(elapsed "$t_start")
+  if awk -v t="$total" -v b="$budget_s" 'BEGIN {exit !(t > b)}'; then
+    fail "the run took longer than its budget of $budget_s s"
+  fi
+}
+
+step_end() {
+  [ -n "$step_name" ] || return 0
+  local s
+  s=$(elapsed "$step_t0")
+  timings+=("$(printf '%-40s %6s s' "$step_name" "$s")")
+  echo "-- $step_name: $s s"
+  step_name=""
+}
+
+# compose_fail_context: (a failure hook of lib.sh's fail) the step that broke, the containers'
+# states and their last log lines.
+compose_fail_context() {
+  echo "$compose_test_name FAILED at step '${step_name:-setup}'" >&2
+  if $engine_up; then
+    echo "---- container states ----" >&2
+    compose ps >&2 2>&1 || true
+    echo "---- last container logs ----" >&2
+    timeout 20 docker-compose "${compose_files[@]}" logs --no-color --tail=25 >&2 2>&1 || true
+  fi
+}
+
+# background PID: ended by cleanup unless waited for with wait_background.
+background() { background_pids+=("$1"); }
+wait_background() {
+  local pid=$1 kept=() p
+  for p in "${background_pids[@]}"; do [ "$p" = "$pid" ] || kept+=("$p"); done
+  background_pids=("${kept[@]}")
+  wait "$pid"
+}
+
+# --- clients ----------------------------------------------------------------------------------
+# Runs the compose CLI (the Debian client, v1) against the private engine.
+compose() { timeout 120 docker-compose "${compose_files[@]}" "$@"; }
+# The nadc command in a one-off client container on the compose network.
+nadc_client() {
+  local seconds=$1
+  shift
+  # shellcheck disable=SC2086 # two options and their values
+  timeout "$seconds" docker-compose "${compose_files[@]}" run --rm -T cli "$@" $dds_options
+}
+# HealthStatus of SECONDS seconds from a client container into FILE. The topic is durable: a
+# late joiner first gets the kept history, then the live states (published at least every
+# second), so the newest sample of each service in the window is its current state.
+health_window() {
+  local seconds=$1 out=$2
+  timeout $((seconds + 60)) docker-compose "${compose_files[@]}" run --rm -T \
+    --entrypoint /bin/sh cli -c \
+    "timeout -s INT $seconds nadc echo HealthStatus --json $dds_options; test \$? -eq 124" \
+    >"$out" 2>"$work/health.err" \
+    || { tail -20 "$work/health.err" >&2; fail "nadc echo HealthStatus failed"; }
+}
+# A command inside the private namespace (where the published ports are).
+in_netns() { nsenter --net="$engine/netns" "$@"; }
+
+# GET a path of the monitor: prints the HTTP status code; the body goes to FILE.
+http_get() {
+  local path=$1 out=$2
+  in_netns curl -s -m 3 -o "$out" -w '%{http_code}' "$health_url$path" || echo 000
+}
+
+# Polls /healthz until its status code is CODE (and, if given, the body matches REGEX).
+wait_healthz() {
+  local code=$1 seconds=$2 regex=${3:-} got t0
+  t0=$(date +%s.%N)
+  while :; do
+    got=$(http_get /healthz "$work/healthz.json")
+    if [ "$got" = "$code" ] && { [ -z "$regex" ] || grep -Eq "$regex" "$work/healthz.json"; }; then
+      echo "/healthz $got after $(elapsed "$t0") s: $(head -c 400 "$work/healthz.json")"
+      return 0
+    fi
+    if awk -v t="$(elapsed "$t0")" -v s="$seconds" 'BEGIN {exit !(t > s)}'; then
+      echo "/healthz still $got after $seconds s (wanted $code${regex:+ matching $regex}):" \
+        "$(head -c 400 "$work/healthz.json" 2>/dev/null)" >&2
+      return 1
+    fi
+    sleep 0.5
+  done
+}
+
+# up_and_subscribe N: `up`, and at once a client container reading N EstimatorDiagnostics into
+# $work/diagnostics.jsonl, so the window starts while the estimator still learns (P falls).
+up_and_subscribe() {
+  compose up -d >"$work/up.log" 2>&1 || { cat "$work/up.log" >&2; fail "docker-compose up failed"; }
+  nadc_client 120 echo EstimatorDiagnostics --count "$1" --json --timeout 60 \
+    >"$work/diagnostics.jsonl" 2>"$work/diagnostics.err" &
+  diag_pid=$!
+  background "$diag_pid"
+}
+
+# check_diagnostics N: the reader of up_and_subscribe delivered N samples that pass the check.
+check_diagnostics() {
+  if ! wait_background "$diag_pid"; then
+    tail -20 "$work/diagnostics.err" >&2
+    fail "nadc echo EstimatorDiagnostics did not deliver $1 samples"
+  fi
+  "$check_samples" diagnostics "$work/diagnostics.jsonl" --min "$1" || fail "EstimatorDiagnostics check"
+}
+
+# /metrics answers 200 with a typed series of robot 1 for each name given.
+check_metrics() {
+  local code series
+  code=$(http_get /metrics "$work/metrics.txt")
+  [ "$code" = 200 ] || fail "/metrics answered $code"
+  for series in "$@"; do
+    grep -Eq "^$series\{[^}]*robot=\"1\"" "$work/metrics.txt" \
+      || fail "/metrics has no series $series for robot 1"
+    grep -q "^# TYPE $series " "$work/metrics.txt" || fail "/metrics has no TYPE line for $series"
+  done
+}
+
+# compose_cleanup: (an exit hook of lib.sh's cleanup) background clients ended, `down`, the
+# engine stopped and its state removed, the timings of the steps, PASSED/FAILED.
+compose_cleanup() {
+  local status=$1 pid
+  step_end
+  for pid in "${background_pids[@]}"; do kill "$pid" 2>/dev/null; done
+  if $engine_up; then
+    echo "== $compose_test_name: cleanup (down, engine stop)"
+    timeout 60 docker-compose "${compose_files[@]}" --profile tools --profile recorder \
+      down -v -t 1 --remove-orphans >/dev/null 2>&1
+  fi
+  if [ -e "$engine" ]; then
+    "$env_helper" stop "$engine" || echo "$compose_test_name: could not remove $engine" >&2
+  fi
+  rm -rf --one-file-system "$work/rootfs" "$work/context"
+  echo "== $compose_test_name timings"
+  printf '  %s\n' "${timings[@]}"
+  printf '  %-40s %6s s\n' total "$(elapsed "$t_start")"
+  if [ "$status" -eq 0 ] && [ "$failures" -eq 0 ]; then
+    echo "$compose_test_name PASSED"
+  else
+    echo "$compose_test_name FAILED"
+  fi
+}
+
+# --- stages before `up` -----------------------------------------------------------------------
+# install_tools [PACKAGE...]: docker.io, docker-compose, debootstrap (and the packages given)
+# when missing; removes the engines of earlier runs that were killed before their cleanup.
+install_tools() {
+  step "install docker.io, docker-compose, debootstrap"
+  [ "$(id -u)" -eq 0 ] || fail "needs root (dockerd, network namespaces, debootstrap)"
+  local missing=() p tool old
+  for p in docker.io docker-compose debootstrap curl iproute2 util-linux python3 "$@"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if [ ${#missing[@]} -gt 0 ]; then
+    echo "installing ${missing[*]}"
+    apt-get -o DPkg::Lock::Timeout=300 update -qq || fail "apt-get update failed"
+    DEBIAN_FRONTEND=noninteractive apt-get -o DPkg::Lock::Timeout=300 install -y -qq \
+      --no-install-recommends "${missing[@]}" \
+      >"$work/apt.log" 2>&1 || { tail -20 "$work/apt.log" >&2; fail "cannot install ${missing[*]}"; }
+  fi
+  for tool in /usr/sbin/dockerd /usr/bin/docker docker-compose debootstrap nsenter unshare ip curl; do
+    command -v "$tool" >/dev/null || fail "$tool is not installed"
+  done
+  # The Debian client (20.10) and compose v1; a newer `docker` first in PATH lacks compose v1.
+  hash -p /usr/bin/docker docker
+
+  # Earlier runs killed before their cleanup (ctest timeout, SIGKILL) left engines: stop them.
+  for old in /tmp/nadc_test.compose*.*/ /tmp/nadc-compose.*/; do
+    old=${old%/}
+    if [ "$old" = "$work" ] || [ ! -f "$old/owner.pid" ]; then continue; fi
+    kill -0 "$(cat "$old/owner.pid")" 2>/dev/null && continue
+    echo "removing the engine of an earlier run that did not clean up: $old"
+    "$env_helper" stop "$old/engine" && rm -rf --one-file-system "$old"
+  done
+}
+
+# prepare_images: build context and test scenario, base image (cached), the private engine,
+# the images built offline. The compose files are validated with `config` first.
+prepare_images() {
+  step "stage build context"
+  "$repo/deploy/docker/stage-context.sh" "$bin_dir" "$work/context" || fail "cannot stage $bin_dir"
+  # compose.xml carries the QoS profiles of localhost.xml (services run unchanged with it).
+  "$repo/deploy/docker/compose-profile.py" --check || fail "deploy/profiles/compose.xml is stale"
+  # The deployment's scenario, with the health rules of the monitor's own DDS test: the
+  # innovation rule alone decides DEGRADED/OK. (With the default NIS-rate rule the paper's
+  # estimator needs about 10 minutes after the disturbance before its NIS exceedance rate is
+  # nominal again: a realtime run cannot wait for that here; tests/unit/health_rules_test.cpp
+  # covers it on simulated time.)
+  export NADC_SCENARIO=$work/scenario.yaml
+  {
+    cat "$repo/deploy/docker/scenario.yaml"
+    printf '%s\n' "# compose test: the innovation rule decides DEGRADED/OK" "health:" \
+      "  nis_rate_degraded: 1" "  nis_rate_clear: 0.9"
+  } >"$NADC_SCENARIO"
+  "$bin_dir/nadc" scenario --scenario "$NADC_SCENARIO" >/dev/null \
+    || fail "the test scenario $NADC_SCENARIO is not valid"
+  docker-compose "${compose_files[@]}" --profile tools --profile recorder config -q \
+    || fail "docker-compose config rejects ${compose_files[*]}"
+
+  step "base rootfs (debootstrap or cache)"
+  local cache runtime_packages include key base_tar rootfs links
+  cache=${NADC_COMPOSE_CACHE:-/var/cache/nadc-compose}
+  mkdir -p "$cache" 2>/dev/null && [ -w "$cache" ] || cache=/tmp/nadc-compose-cache
+  mkdir -p "$cache/debs"
+  mapfile -t runtime_packages < <(grep -v '^[[:space:]]*#' "$packages_file" | grep -v '^[[:space:]]*$')
+  include=$(IFS=,; echo "${runtime_packages[*]}")
+  key=$(printf 'bookworm minbase amd64 trim-v1 %s\n' "$include" | sha256sum | cut -c1-16)
+  base_tar=$cache/base-bookworm-$key.tar
+  if [ -s "$base_tar" ]; then
+    echo "cached base: $base_tar"
+  else
+    echo "debootstrap bookworm (minbase + ${#runtime_packages[@]} runtime packages) from $mirror"
+    rootfs=$work/rootfs
+    if ! debootstrap --variant=minbase --include="$include" --cache-dir="$cache/debs" \
+      bookworm "$rootfs" "$mirror" >"$work/debootstrap.log" 2>&1; then
+      tail -20 "$work/debootstrap.log" >&2
+      fail "debootstrap failed (log above)"
+    fi
+    # Slim like debian:bookworm-slim: no package lists, caches, docs, man pages or locales.
+    rm -rf "$rootfs"/var/lib/apt/lists/* "$rootfs"/var/cache/apt/*.bin \
+      "$rootfs"/var/cache/apt/archives/*.deb "$rootfs"/usr/share/doc/* "$rootfs"/usr/share/man/* \
+      "$rootfs"/usr/share/info/*
+    find "$rootfs/usr/share/locale" -mindepth 1 -maxdepth 1 ! -name locale.alias -exec rm -rf {} +
+    tar --numeric-owner -C "$rootfs" -cf "$base_tar.partial" . || fail "cannot write $base_tar"
+    mv "$base_tar.partial" "$base_tar"
+    rm -rf --one-file-system "$rootfs"
+    # Older bases (other package lists) are no longer needed.
+    find "$cache" -maxdepth 1 -name 'base-bookworm-*.tar' ! -path "$base_tar" -delete
+    echo "base cached: $base_tar ($(du -h "$base_tar" | cut -f1))"
+  fi
+
+  step "start dockerd in a private netns"
+  "$env_helper" start "$engine" >/dev/null || fail "dockerd does not run on this machine"
+  engine_up=true # (cleanup stops a half-started engine too)
+  links=$(in_netns ip -o link show | awk -F': ' '{print $2}' | grep -v -e '^lo$' -e '^docker0' \
+    -e '^br-' -e '^veth' || true)
+  [ -z "$links" ] || fail "the engine's namespace has unexpected links: $links"
+  if in_netns ip route get 1.1.1.1 >/dev/null 2>&1; then
+    fail "the engine's namespace has a route off the machine"
+  fi
+
+  step "import base image"
+  docker import - debian:bookworm-slim <"$base_tar" >/dev/null || fail "docker import failed"
+
+  step "build images (offline)"
+  compose --profile tools --profile recorder build >"$work/build.log" 2>&1 \
+    || { tail -30 "$work/build.log" >&2; fail "docker-compose build failed (log above)"; }
+  if grep -q '^installing:' "$work/build.log"; then fail "the base lacked runtime packages (apt ran)"; fi
+  docker images --format '{{.Repository}}:{{.Tag}} {{.Size}}' | grep '^nadc/' | sed 's/^/  /'
+}
+
+# compose_down_and_stop: `down` (no container left), dockerd stopped, its state removed.
+compose_down_and_stop() {
+  step "down"
+  compose --profile tools --profile recorder down -v -t 1 >"$work/down.log" 2>&1 \
+    || { cat "$work/down.log" >&2; fail "docker-compose down failed"; }
+  local left dockerd_pid
+  left=$(docker ps -aq)
+  [ -z "$left" ] || fail "containers remain after down: $left"
+
+  step "stop dockerd, remove its state"
+  engine_up=false
+  dockerd_pid=$(cat "$engine/dockerd.pid")
+  "$env_helper" stop "$engine" || fail "cannot stop the engine"
+  ! kill -0 "$dockerd_pid" 2>/dev/null || fail "dockerd $dockerd_pid still runs"
+  [ ! -e "$engine" ] || fail "$engine remains"
+  step_end
+}
