@@ -24,6 +24,11 @@ target_compile_options(nadc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                                                -Wnon-virtual-dtor -Wcast-align)
 if(NADC_WERROR)
   target_compile_options(nadc_warnings INTERFACE -Werror)
+  # GCC 12's -Wrestrict fires on "[" + std::string at -O2/-O3 inside libstdc++ (GCC bug
+  # 105329; core/record/src/metrics.cpp): still shown, but not an error.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(nadc_warnings INTERFACE -Wno-error=restrict)
+  endif()
 endif()
 if(NADC_NATIVE)
   target_compile_options(nadc_warnings INTERFACE -march=native)
