@@ -11,9 +11,13 @@ target_link_libraries(nadc_dds PUBLIC nadc_idl nadc_config nadc_core fastrtps fa
                       spdlog::spdlog CLI11::CLI11 PRIVATE nadc_warnings)
 target_compile_definitions(nadc_dds PRIVATE NADC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-add_executable(nadc-controller controller/main.cpp controller/controller_app.cpp
-                               controller/checkpoint_store.cpp)
-target_link_libraries(nadc-controller PRIVATE nadc_dds nadc_warnings)
+# The controller's logic and checkpoints (no DDS: tests/app links it), and its DDS service.
+add_library(nadc_controller_core STATIC controller/controller_core.cpp
+                                        controller/checkpoint_store.cpp)
+target_include_directories(nadc_controller_core PUBLIC controller)
+target_link_libraries(nadc_controller_core PUBLIC nadc_core spdlog::spdlog PRIVATE nadc_warnings)
+add_executable(nadc-controller controller/main.cpp controller/controller_app.cpp)
+target_link_libraries(nadc-controller PRIVATE nadc_controller_core nadc_dds nadc_warnings)
 
 add_executable(nadc-planner planner/main.cpp planner/planner_app.cpp)
 target_link_libraries(nadc-planner PRIVATE nadc_dds nadc_warnings)

@@ -9,19 +9,40 @@
 
 namespace nadc::controller {
 
+namespace {
+
+StateSample toSample(const msg::RobotState& s) {
+  StateSample out;
+  out.robot_id = s.robot_id();
+  out.k = static_cast<long>(s.k());
+  out.pose = Pose{s.pose()[0], s.pose()[1], s.pose()[2]};
+  out.nu_radps = Vec2{s.nu_radps()[0], s.nu_radps()[1]};
+  out.tau_applied_Nm = Vec2{s.tau_applied_Nm()[0], s.tau_applied_Nm()[1]};
+  out.sent_ns = s.sent_ns();
+  return out;
+}
+
+ReferenceSample toSample(const msg::Reference& r) {
+  return ReferenceSample{r.robot_id(), static_cast<long>(r.k()), dds::toCore(r.ref_now()),
+                         dds::toCore(r.ref_next())};
+}
+
+}  // namespace
+
 ControllerApp::ControllerApp(const dds::ServiceOptions& options, ControllerKind kind,
                              int torque_observers, const CheckpointOptions& checkpoints)
     : scenario_(options.loadScenario()),
       options_(options),
       realtime_(scenario_.timing.mode == TimingMode::kRealtime),
       torque_observers_(torque_observers),
-      controller_(controllerConfig(scenario_, kind)),
       started_ns_(dds::steadyNowNs()) {
   if (!checkpoints.dir.empty()) {
-    checkpoints_ = std::make_unique<CheckpointStore>(checkpoints.dir, controller_.config());
-    checkpoint_every_steps_ =
-        std::max(1L, std::lround(checkpoints.period_s / scenario_.timing.T_s));
+    checkpoints_ =
+        std::make_unique<CheckpointStore>(checkpoints.dir, controllerConfig(scenario_, kind));
   }
+  core_ =
+      std::make_unique<ControllerCore>(scenario_, kind, checkpoints_.get(), checkpoints.period_s,
+                                       [this](std::uint32_t id) { waitForReaders(id); });
   state_listener_ = std::make_unique<dds::TakeListener<msg::RobotState>>(
       [this](const msg::RobotState& s, const dds::fdds::SampleInfo& info) {
         if (!dds::isValid(s)) {
@@ -64,7 +85,7 @@ ControllerApp::ControllerApp(const dds::ServiceOptions& options, ControllerKind 
                kind == ControllerKind::kAdaptive ? "adaptive" : "non-adaptive",
                realtime_ ? "realtime" : "lockstep", options.domain,
                checkpoints_ ? fmt::format(", checkpoints every {} steps in {}",
-                                          checkpoint_every_steps_, checkpoints.dir)
+                                          core_->checkpointEverySteps(), checkpoints.dir)
                             : std::string());
 }
 
@@ -75,97 +96,40 @@ void ControllerApp::stop() {
   inbox_.interrupt();
 }
 
-ControllerApp::Robot& ControllerApp::robot(std::uint32_t id) {
-  auto it = robots_.find(id);
-  if (it != robots_.end()) return it->second;
-  Robot& r = robots_[id];
-  r.state = std::make_unique<ControllerState>();
-  controller_.initialise(*r.state, weightSeed(scenario_, id));
-  spdlog::info("serving robot {}", id);
-  if (checkpoints_) r.resume = checkpoints_->load(id);
+void ControllerApp::waitForReaders(std::uint32_t id) {
   // Lockstep: nothing may be lost, so the first answer to a new robot waits until the torque
   // writer has matched one reader per robot (plus the observers) and the diagnostics writer every
   // recorder.
-  if (!realtime_) {
-    const auto keep = [this] { return !stopping_.load(); };
-    const auto timeout = std::chrono::seconds(10);
-    if (!dds::waitForReaders(torque_writer_, static_cast<int>(robots_.size()) + torque_observers_,
-                             timeout, keep) ||
-        !dds::waitForReaders(diagnostics_writer_, options_.wait_readers, timeout, keep)) {
-      spdlog::warn("robot {}: not every reader matched within 10 s", id);
-    }
+  if (realtime_) return;
+  const auto keep = [this] { return !stopping_.load(); };
+  const auto timeout = std::chrono::seconds(10);
+  if (!dds::waitForReaders(torque_writer_, static_cast<int>(core_->robots()) + torque_observers_,
+                           timeout, keep) ||
+      !dds::waitForReaders(diagnostics_writer_, options_.wait_readers, timeout, keep)) {
+    spdlog::warn("robot {}: not every reader matched within 10 s", id);
   }
-  return r;
 }
 
 void ControllerApp::accept(const Event& event) {
   if (const auto* n = std::get_if<dds::NewPlantRun>(&event)) {
-    // A restarted plant: the same robot from step n->k again. What the estimator learned of
-    // it (ŵ, P) still holds; the sample before the next one is not ν_{k−1}, τ_{k−1} of (25).
-    Robot& r = robot(n->robot_id);
-    forgetHistory(*r.state);
-    r.pending.clear();
-    r.last_k = n->k - 1;
-    r.latest_reference.reset();
-    // The old run's references ahead of its last step; the new run's first ones stay.
-    r.references.erase(r.references.upper_bound(n->k + 2), r.references.end());
-    spdlog::info("robot {}: new plant run from k = {}, estimator kept", n->robot_id, n->k);
-    return;
-  }
-  if (const auto* s = std::get_if<msg::RobotState>(&event)) {
-    Robot& r = robot(s->robot_id());
-    if (s->k() <= r.last_k) return;  // a duplicate or an old sample
-    r.pending[static_cast<long>(s->k())] = *s;
-    return;
-  }
-  const auto& ref = std::get<msg::Reference>(event);
-  Robot& r = robot(ref.robot_id());
-  // Kept even if not newer than the last step: a restarted plant's first references can come
-  // before its first state. The next step erases every older one.
-  r.references[static_cast<long>(ref.k())] = ref;
-  if (!r.latest_reference || ref.k() >= r.latest_reference->k()) r.latest_reference = ref;
-}
-
-void ControllerApp::stepWhileReady(std::uint32_t id, Robot& r) {
-  while (!r.pending.empty() && stepOnce(id, r)) {
-  }
-}
-
-bool ControllerApp::stepOnce(std::uint32_t id, Robot& r) {
-  const msg::RobotState& s = r.pending.begin()->second;
-  const long k = static_cast<long>(s.k());
-  const msg::Reference* ref = nullptr;
-  if (auto it = r.references.find(k); it != r.references.end()) {
-    ref = &it->second;
-  } else if (realtime_ && r.latest_reference) {
-    // Realtime: a late reference must not stall the loop; the newest one is used (counted).
-    ref = &*r.latest_reference;
-    ++r.missing_reference;
+    core_->onNewRun(n->robot_id, n->k);
+  } else if (const auto* s = std::get_if<msg::RobotState>(&event)) {
+    core_->onState(toSample(*s));
   } else {
-    return false;  // lockstep: wait for Reference k
+    core_->onReference(toSample(std::get<msg::Reference>(event)));
   }
-  if (r.resume) {
-    importCheckpoint(*r.resume, k, *r.state);
-    spdlog::info("robot {}: first step k = {}, checkpoint k = {}{}", id, k, r.resume->k,
-                 k != r.resume->k + 1 ? ": samples missed, history restarted" : "");
-    r.resume.reset();
-  } else if (r.last_k < 0) {
-    spdlog::info("robot {}: first step k = {}", id, k);
-  }
-  const ControllerOutput out = controller_.step(*r.state, dds::makeControllerInput(s, *ref));
-  msg::WheelTorque torque = dds::makeWheelTorque(id, k, out);
-  torque.state_sent_ns(s.sent_ns());
+}
+
+void ControllerApp::publish(const StepResult& step) {
+  msg::WheelTorque torque = dds::makeWheelTorque(step.robot_id, step.k, *step.out);
+  torque.state_sent_ns(step.state_sent_ns);
   torque.sent_ns(dds::steadyNowNs());
   torque_writer_->write(&torque);
-  msg::EstimatorDiagnostics diag = dds::makeDiagnostics(id, k, out, *r.state);
+  msg::EstimatorDiagnostics diag =
+      dds::makeDiagnostics(step.robot_id, step.k, *step.out, *step.state);
   diag.dropped_samples(refused_.load() + dds::malformedSampleCount().load());
-  diag.missing_reference(r.missing_reference);
+  diag.missing_reference(step.missing_reference);
   diagnostics_writer_->write(&diag);
-  r.last_k = k;
-  if (checkpoints_ && (k + 1) % checkpoint_every_steps_ == 0) checkpoints_->offer(id, k, *r.state);
-  r.references.erase(r.references.begin(), r.references.upper_bound(k));
-  r.pending.erase(r.pending.begin());
-  return true;
 }
 
 void ControllerApp::run() {
@@ -173,15 +137,9 @@ void ControllerApp::run() {
   while (!stopping_.load()) {
     inbox_.drain(events, std::chrono::steady_clock::now() + std::chrono::milliseconds(200));
     for (const Event& e : events) accept(e);
-    for (auto& [id, r] : robots_) stepWhileReady(id, r);
+    core_->stepReady([this](const StepResult& step) { publish(step); });
   }
-  for (const auto& [id, r] : robots_) {
-    spdlog::info("robot {}: {} steps, {} rejected inputs, {} without their reference", id,
-                 r.last_k + 1, r.state->rejected, r.missing_reference);
-    // A robot never stepped keeps its loaded checkpoint (or has none worth writing).
-    if (checkpoints_ && !r.resume && r.last_k >= 0) checkpoints_->save(id, r.last_k, *r.state);
-  }
-  if (checkpoints_) spdlog::info("{}", checkpoints_->summary());
+  core_->finish();
   if (history_skipped_.load() > 0)
     spdlog::info("{} RobotState samples from before this controller started skipped",
                  history_skipped_.load());

@@ -1,6 +1,6 @@
 # The middle tier (ctest label "app"): the services' application logic in-process with fake
 # I/O — no DDS, no processes. The logic libraries exist when the services are built.
-if(NOT TARGET nadc_plant_loop)
+if(NOT TARGET nadc_plant_loop OR NOT TARGET nadc_controller_core)
   return()
 endif()
 find_package(GTest REQUIRED)
@@ -15,3 +15,5 @@ function(nadc_app_test name)
 endfunction()
 
 nadc_app_test(plant_loop_test SOURCES plant_loop_test.cpp LIBS nadc_plant_loop)
+nadc_app_test(controller_core_test SOURCES controller_core_test.cpp LIBS nadc_controller_core
+              nadc_plant_loop)

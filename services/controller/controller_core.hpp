@@ -1,0 +1,101 @@
+#pragma once
+// The controller's application logic, without DDS: for every robot_id it sees, one estimator
+// state; on RobotState k and Reference k it runs one DynamicController step and returns what
+// to publish (WheelTorque k and EstimatorDiagnostics k). The DDS shell (controller_app.*)
+// converts samples in and results out; tests/app drives it with fake samples.
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+
+#include "checkpoint_store.hpp"
+#include "nadc/control/dynamic_controller.hpp"
+#include "nadc/scenario/scenario.hpp"
+
+namespace nadc::controller {
+
+/// A RobotState as the controller uses it.
+struct StateSample {
+  std::uint32_t robot_id{0};
+  long k{0};
+  Pose pose{0, 0, 0};         ///< sampled p_k
+  Vec2 nu_radps{0, 0};        ///< sampled ν_k
+  Vec2 tau_applied_Nm{0, 0};  ///< [N m] applied on [t_{k−1}, t_k)
+  std::int64_t sent_ns{0};    ///< the plant's stamp, echoed by the answer
+};
+
+/// A Reference as the controller uses it.
+struct ReferenceSample {
+  std::uint32_t robot_id{0};
+  long k{0};
+  ReferencePoint ref_now{};   ///< at t_k
+  ReferencePoint ref_next{};  ///< at t_{k+1}
+};
+
+/// One step's result: the shell publishes WheelTorque k and EstimatorDiagnostics k from it.
+struct StepResult {
+  std::uint32_t robot_id{0};
+  long k{0};
+  std::int64_t state_sent_ns{0};
+  const ControllerOutput* out{nullptr};
+  const ControllerState* state{nullptr};  ///< after the step
+  std::uint64_t missing_reference{0};     ///< realtime: steps run on the newest reference
+};
+
+class ControllerCore {
+ public:
+  /// Called when a robot is first seen, before anything of it is stepped (the shell waits for
+  /// its readers there).
+  using NewRobotHook = std::function<void(std::uint32_t robot_id)>;
+  using Publish = std::function<void(const StepResult&)>;
+
+  /// `checkpoints` may be null (no checkpoints); `checkpoint_period_s`: [s] of sim time.
+  ControllerCore(const Scenario& scenario, ControllerKind kind, CheckpointStore* checkpoints,
+                 double checkpoint_period_s, NewRobotHook on_new_robot = {});
+
+  void onState(const StateSample& s);
+  void onReference(const ReferenceSample& r);
+  /// A restarted plant of `robot_id` (a new RobotState writer), from step k.
+  void onNewRun(std::uint32_t robot_id, long k);
+  /// Steps every robot while its oldest unanswered state has its reference (realtime: or a
+  /// newest one); `publish` is called once per step. Returns the steps taken.
+  std::size_t stepReady(const Publish& publish);
+  /// Clean stop: logs each robot's counts and checkpoints it.
+  void finish();
+
+  const DynamicController& controller() const { return controller_; }
+  long checkpointEverySteps() const { return checkpoint_every_steps_; }
+  std::size_t robots() const { return robots_.size(); }
+  /// Robot `id`'s estimator state, or nullptr if never seen.
+  const ControllerState* estimator(std::uint32_t id) const;
+  /// The last step answered for robot `id` (−1: none).
+  long lastStep(std::uint32_t id) const;
+
+ private:
+  struct Robot {
+    std::unique_ptr<ControllerState> state;        ///< ~80 kB: on the heap
+    std::unique_ptr<ControllerCheckpoint> resume;  ///< loaded, imported at the first step
+    std::map<long, ReferenceSample> references;    ///< by k, received ahead of the state
+    std::optional<ReferenceSample> latest_reference;
+    /// States not yet answered, by k. Every one is stepped, in order, even when late: each
+    /// Kalman update needs the sample right before it (ν_{k−1}, τ_{k−1} of (25)).
+    std::map<long, StateSample> pending;
+    long last_k{-1};
+    std::uint64_t missing_reference{0};
+  };
+
+  Robot& robot(std::uint32_t id);
+  bool stepOnce(std::uint32_t id, Robot& r, const Publish& publish);
+
+  Scenario scenario_;
+  bool realtime_;
+  DynamicController controller_;
+  CheckpointStore* checkpoints_;
+  long checkpoint_every_steps_{0};
+  NewRobotHook on_new_robot_;
+  std::map<std::uint32_t, Robot> robots_;
+  ControllerOutput last_out_{};
+};
+
+}  // namespace nadc::controller

@@ -1,0 +1,204 @@
+// The controller's logic (services/controller/controller_core.hpp) in-process with fake I/O:
+// the plant's logic (plant_sim/plant_loop.hpp) stands in for the plant, the scenario's
+// trajectory for the planner. No DDS, no threads.
+#include "controller_core.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <limits>
+#include <vector>
+
+#include "plant_loop.hpp"
+
+namespace nadc::controller {
+namespace {
+
+Scenario lockstepScenario() {
+  Scenario s;
+  s.timing.mode = TimingMode::kLockstep;
+  s.timing.duration_s = 2.0;
+  return s;
+}
+
+ReferenceSample referenceOf(const Scenario& scenario, std::uint32_t id, long k) {
+  const TrajectoryConfig path = trajectoryForRobot(scenario, id);
+  const double T = scenario.timing.T_s;
+  return ReferenceSample{id, k, sampleTrajectory(path, static_cast<double>(k) * T),
+                         sampleTrajectory(path, static_cast<double>(k + 1) * T)};
+}
+
+StateSample stateOf(const plant::StateSample& s) {
+  return StateSample{s.robot_id,       s.k,      s.measured.pose, s.measured.nu_radps,
+                     s.tau_applied_Nm, s.sent_ns};
+}
+
+// One robot's closed loop: the plant's logic answered by the controller's, step by step.
+struct Loop {
+  Loop(const Scenario& scenario_in, std::uint32_t robot_id)
+      : scenario(scenario_in), id(robot_id), plant(scenario_in, robot_id) {}
+
+  // Publishes the next state and its reference to `core`; returns what the core published.
+  std::vector<StepResult> step(ControllerCore& core) {
+    const plant::StateSample s = plant.sample(0.0, ++sent_ns);
+    core.onReference(referenceOf(scenario, id, s.k));
+    core.onState(stateOf(s));
+    std::vector<StepResult> published;
+    core.stepReady([&](const StepResult& r) {
+      published.push_back(r);
+      torques.push_back(r.out->tau_Nm);
+    });
+    if (!published.empty())
+      plant.integrateAnswer(plant::TorqueSample{
+          id, published.back().k, published.back().state_sent_ns, published.back().out->tau_Nm});
+    return published;
+  }
+  void run(ControllerCore& core, long steps) {
+    for (long i = 0; i < steps; ++i) ASSERT_EQ(step(core).size(), 1u) << "step " << i;
+  }
+
+  Scenario scenario;
+  std::uint32_t id;
+  plant::PlantLoop plant;
+  std::int64_t sent_ns{0};
+  std::vector<Vec2> torques;
+};
+
+bool sameEstimator(const ControllerState& a, const ControllerState& b) {
+  return a.kalman.w == b.kalman.w && a.kalman.P == b.kalman.P;
+}
+
+TEST(ControllerCore, answers_each_state_once_and_drops_a_duplicate) {
+  const Scenario scenario = lockstepScenario();
+  ControllerCore core(scenario, ControllerKind::kAdaptive, nullptr, 1.0);
+  Loop loop(scenario, 1);
+  loop.run(core, 5);
+  // GIVEN state 4 answered  WHEN it arrives again (a plant's repeat)  THEN no second answer
+  const ControllerState before = *core.estimator(1);
+  core.onState(StateSample{1, 4, Pose{0, 0, 0}, Vec2{0, 0}, Vec2{0, 0}, 99});
+  EXPECT_EQ(core.stepReady([](const StepResult&) { FAIL() << "a duplicate was answered"; }), 0u);
+  EXPECT_EQ(core.lastStep(1), 4);
+  EXPECT_TRUE(sameEstimator(before, *core.estimator(1)));
+}
+
+TEST(ControllerCore, lockstep_waits_for_the_reference_of_the_state) {
+  const Scenario scenario = lockstepScenario();
+  ControllerCore core(scenario, ControllerKind::kAdaptive, nullptr, 1.0);
+  plant::PlantLoop plant(scenario, 1);
+  const plant::StateSample s0 = plant.sample(0.0, 1);
+  // GIVEN state 0 without Reference 0  THEN nothing is stepped…
+  core.onState(stateOf(s0));
+  EXPECT_EQ(core.stepReady([](const StepResult&) {}), 0u);
+  // …WHEN Reference 0 comes  THEN state 0 is answered, echoing its stamp
+  core.onReference(referenceOf(scenario, 1, 0));
+  std::vector<StepResult> out;
+  EXPECT_EQ(core.stepReady([&](const StepResult& r) { out.push_back(r); }), 1u);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].k, 0);
+  EXPECT_EQ(out[0].state_sent_ns, s0.sent_ns);
+}
+
+TEST(ControllerCore, keeps_one_estimator_per_robot) {
+  // GIVEN one core serving robots 1 and 2, interleaved
+  const Scenario scenario = lockstepScenario();
+  ControllerCore shared(scenario, ControllerKind::kAdaptive, nullptr, 1.0);
+  Loop one(scenario, 1), two(scenario, 2);
+  std::vector<std::uint32_t> seen;
+  ControllerCore alone(scenario, ControllerKind::kAdaptive, nullptr, 1.0,
+                       [&](std::uint32_t id) { seen.push_back(id); });
+  Loop two_alone(scenario, 2);
+  for (int i = 0; i < 30; ++i) {
+    one.step(shared);
+    two.step(shared);
+    two_alone.step(alone);
+  }
+  // THEN robot 2's estimator and torques are exactly those of a core serving robot 2 alone
+  ASSERT_EQ(shared.robots(), 2u);
+  EXPECT_NE(shared.estimator(1), shared.estimator(2));
+  EXPECT_TRUE(sameEstimator(*shared.estimator(2), *alone.estimator(2)));
+  EXPECT_EQ(two.torques, two_alone.torques);
+  // …and robot 1's differs (another path, another seed): the two are not one estimator
+  EXPECT_FALSE(sameEstimator(*shared.estimator(1), *shared.estimator(2)));
+  EXPECT_EQ(seen, std::vector<std::uint32_t>{2});  // the new-robot hook, once
+}
+
+TEST(ControllerCore, rejects_a_bad_state_without_changing_its_estimator) {
+  const Scenario scenario = lockstepScenario();
+  ControllerCore core(scenario, ControllerKind::kAdaptive, nullptr, 1.0);
+  Loop loop(scenario, 1);
+  loop.run(core, 9);
+  const ControllerState at_9 = *core.estimator(1);
+  loop.run(core, 1);
+  const ControllerState before = *core.estimator(1);
+  ASSERT_FALSE(sameEstimator(at_9, before));  // positive control: a good state changes it
+  // GIVEN a state with a NaN position  WHEN it is stepped
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  core.onReference(referenceOf(scenario, 1, 10));
+  core.onState(StateSample{1, 10, Pose{nan, 0, 0}, Vec2{1, 1}, Vec2{0, 0}, 1234});
+  std::vector<StepResult> out;
+  core.stepReady([&](const StepResult& r) {
+    out.push_back(r);
+    EXPECT_EQ(r.out->status, StepStatus::kRejectedInput);
+  });
+  // THEN it is answered as rejected, the estimator unchanged, the rejection counted
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_TRUE(sameEstimator(before, *core.estimator(1)));
+  EXPECT_EQ(core.estimator(1)->rejected, before.rejected + 1);
+}
+
+TEST(ControllerCore, a_new_plant_run_is_answered_from_its_first_step_with_the_estimator_kept) {
+  const Scenario scenario = lockstepScenario();
+  ControllerCore core(scenario, ControllerKind::kAdaptive, nullptr, 1.0);
+  Loop first(scenario, 1);
+  first.run(core, 20);
+  const ControllerState learned = *core.estimator(1);
+  // GIVEN a restarted plant (k = 0 again)  WHEN its run is announced
+  core.onNewRun(1, 0);
+  EXPECT_TRUE(sameEstimator(learned, *core.estimator(1)));
+  EXPECT_FALSE(core.estimator(1)->has_history);
+  // THEN its k = 0 is answered although 0 < the last step of the old run
+  Loop second(scenario, 1);
+  EXPECT_EQ(second.step(core).size(), 1u);
+  EXPECT_EQ(core.lastStep(1), 0);
+}
+
+class ControllerCoreCheckpoint : public ::testing::Test {
+ protected:
+  std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("nadc_app_ckpt_" + std::to_string(::getpid()));
+  void TearDown() override { std::filesystem::remove_all(dir); }
+};
+
+TEST_F(ControllerCoreCheckpoint, a_restarted_controller_resumes_where_the_checkpoint_left_off) {
+  const Scenario scenario = lockstepScenario();
+  const ControllerConfig config = controllerConfig(scenario, ControllerKind::kAdaptive);
+  // GIVEN an uninterrupted run of 30 steps
+  ControllerCore uninterrupted(scenario, ControllerKind::kAdaptive, nullptr, 1.0);
+  Loop reference(scenario, 1);
+  reference.run(uninterrupted, 30);
+  // WHEN another run stops cleanly after 20 steps and a new controller takes over
+  Loop loop(scenario, 1);
+  {
+    CheckpointStore store(dir, config);
+    ControllerCore before(scenario, ControllerKind::kAdaptive, &store, 1.0);
+    loop.run(before, 20);
+    before.finish();  // writes robot_1.ckpt (state after step 19)
+  }
+  CheckpointStore store(dir, config);
+  ControllerCore after(scenario, ControllerKind::kAdaptive, &store, 1.0);
+  loop.run(after, 10);
+  // THEN the torques and the estimator are bit for bit those of the uninterrupted run
+  EXPECT_EQ(loop.torques, reference.torques);
+  EXPECT_TRUE(sameEstimator(*after.estimator(1), *uninterrupted.estimator(1)));
+  // Positive control: a cold controller taking over at step 20 does not match.
+  Loop cold_loop(scenario, 1);
+  ControllerCore warm(scenario, ControllerKind::kAdaptive, nullptr, 1.0);
+  cold_loop.run(warm, 20);
+  ControllerCore cold(scenario, ControllerKind::kAdaptive, nullptr, 1.0);
+  cold_loop.run(cold, 10);
+  EXPECT_NE(cold_loop.torques, reference.torques);
+}
+
+}  // namespace
+}  // namespace nadc::controller
