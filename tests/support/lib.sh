@@ -59,6 +59,10 @@ negative_wait_s=${NADC_SECURITY_WAIT_S:-6}
 service_nice=${NADC_TEST_SERVICE_NICE:--10}
 [ "$(id -u)" -eq 0 ] || service_nice=0
 
+# The system's python3 (Debian's; the scripts need its standard library only): a python3 first
+# in PATH may be a version manager's shim that takes seconds to start on a loaded machine.
+if [ -x /usr/bin/python3 ]; then python3() { /usr/bin/python3 "$@"; }; fi
+
 failures=0
 checks=0
 failed_checks=()
@@ -147,6 +151,7 @@ setup_work() {
   trap 'echo "$test_name: terminated" >&2; exit 143' TERM
   mkdir -p "$work/logs"
   allocate_domain domain
+  mono_ns >/dev/null # measures the clock offset once, in this shell
   echo "$test_name: domain $domain, work $work"
 }
 
@@ -455,8 +460,16 @@ fail() {
 # ok MESSAGE: a passed step of a script that asserts with `... || fail`.
 ok() { pass "$*"; }
 
-# mono_ns: now on the steady clock of the probes and of the plant's sent_ns.
-mono_ns() { python3 -c 'import time; print(time.monotonic_ns())'; }
+# mono_ns: now on the steady clock of the probes and of the plant's sent_ns [ns], without a
+# fork: the wall clock (EPOCHREALTIME, us) minus the offset between the two clocks, measured
+# once by setup_work (a python3 start per call took 0.3 s and more on a loaded machine, and
+# the instant it reports is the end of that start-up).
+mono_offset_ns=""
+mono_ns() {
+  [ -n "$mono_offset_ns" ] ||
+    mono_offset_ns=$(python3 -c 'import time; print(time.time_ns() - time.monotonic_ns())')
+  echo $((${EPOCHREALTIME/[.,]/}000 - mono_offset_ns))
+}
 
 # field NAME TEXT: the value of NAME=VALUE in TEXT.
 field() { sed -n "s/.*\\b$1=\\([-0-9.e]*\\).*/\\1/p" <<<"$2"; }
