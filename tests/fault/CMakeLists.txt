@@ -1,22 +1,20 @@
 # Services under faults (ctest labels "fault" and "dds"): the real nadc-plant, nadc-controller,
 # nadc-planner and nadc-monitor in realtime mode, killed, stopped, fed malformed and absurd
-# samples, flooded, restarted, behind a lossy link; a probe participant (fault_probe) observes
-# and injects. Every test runs inside a private network namespace (tests/support/netns_run.sh)
-# with a private /dev/shm (lib.sh), its own domain id, and each child under `timeout`.
+# samples, flooded, restarted, behind a lossy link; a probe participant observes
+# and injects (nadc-test-probe). Every test runs on the one harness, tests/support/lib.sh: a
+# private network namespace with a private /dev/shm, its own domain id, each child under
+# `timeout`.
 #   cmake --build build --target fault_tests && (cd build && ctest -L fault --output-on-failure)
 if(NOT NADC_WITH_DDS)
   return()
 endif()
 
-add_executable(fault_probe fault_probe.cpp)
-target_link_libraries(fault_probe PRIVATE nadc_dds nadc_warnings)
-
 # Everything the fault tests start.
-add_custom_target(fault_tests DEPENDS fault_probe nadc-plant nadc-controller nadc-planner
+add_custom_target(fault_tests DEPENDS nadc-test-probe nadc-plant nadc-controller nadc-planner
                                       nadc-monitor nadc)
 
 # nadc_fault_test(NAME SCRIPT TIMEOUT [ARGS...]): one script run by bash; it re-executes itself inside a
-# private network namespace before it starts any participant (lib.sh).
+# private network namespace before it starts any participant (tests/support/lib.sh).
 function(nadc_fault_test name script timeout)
   add_test(NAME ${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script} ${ARGN})
   set_tests_properties(

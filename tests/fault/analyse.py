@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Reads the log of `fault_probe watch` (tests/fault/fault_probe.cpp) and measures what a fault
+"""Reads the log of `nadc-test-probe watch` (tests/support/probe/watch.cpp) and measures what a fault
 test asserts. Every time is on the steady clock shared by the plant's sent_ns and the probe.
 Prints the figures; exits 1 when an assertion fails (the message says which), 2 on bad input.
 
@@ -11,6 +11,7 @@ Prints the figures; exits 1 when an assertion fails (the message says which), 2 
   counters LOG --marks PROBE-LOG ...           drop counters across an injection
   finite LOG                                   every applied torque is finite
   converge LOG --from-ns T --threshold-m E     when |e| came below E to stay (for --hold-s)
+  rematch LOG --from-ns T --hold-s H           when missing_reference stopped growing (for H)
 """
 import argparse
 import math
@@ -388,11 +389,29 @@ def cmd_converge(a):
     return 1
 
 
+def cmd_rematch(a):
+    """The first diagnostics after --from-ns from which missing_reference stays flat for
+    --hold-s: from there every step has its reference again (a planner re-matched)."""
+    _, _, diags, _, _ = load(a.log)
+    w = [d for d in diags if d["recv"] >= a.from_ns]
+    hold = a.hold_s * 1e9
+    for i, d in enumerate(w):
+        if w[-1]["recv"] - d["recv"] < hold:
+            break
+        rest = [x for x in w[i:] if x["recv"] <= d["recv"] + hold]
+        if all(x["missing"] == d["missing"] for x in rest):
+            print(f"rematch_ns={d['recv']} rematch_s={(d['recv'] - a.from_ns) / 1e9:.2f} "
+                  f"(missing_reference flat at {d['missing']} for {a.hold_s} s from step {d['k']})")
+            return 0
+    print(f"no re-match yet: missing_reference {w[-1]['missing'] if w else '-'} and growing")
+    return 1
+
+
 def main():
     ap = argparse.ArgumentParser()
     sub = ap.add_subparsers(dest="cmd", required=True)
     for name in ("safe_stop", "health", "resume", "period", "progress", "finite", "counters", "diag",
-                 "converge"):
+                 "converge", "rematch"):
         p = sub.add_parser(name)
         p.add_argument("log")
         p.add_argument("--deadline-s", type=float, default=0.1)

@@ -12,7 +12,7 @@
 # dropped_samples, monitor: HealthStatus.dropped_samples, plant: its exit log line), and
 # nothing refused reaches the controller's core (rejected_inputs unchanged).
 # Usage: bad_input_test.sh malformed|absurd
-source "$(dirname "$0")/lib.sh"
+source "$(dirname "$0")/../support/lib.sh"
 enter_private_netns "$@"
 kind=${1:?usage: $0 malformed|absurd}
 setup_work
@@ -54,8 +54,7 @@ check "the drops are counted and the loop kept its commands" \
 check "every torque the plant applied was finite" python3 "$analyse" finite "$work/logs/watch.log"
 
 for s in plant planner controller monitor; do
-  stop_service "$s"; r=$stopped
-  check "$s stops on SIGTERM after the $kind samples: $r" grep -q 'exit=0' <<<"$r"
+  stop_and_check "$s"
 done
 echo "what each service logged about the drops:"
 for s in plant planner controller; do

@@ -15,7 +15,7 @@
 #     tests/fault/checkpoint_windows.py).
 #   cold (the positive control): the same with an empty dir. It relearns from scratch and must
 #     fail that very check, so the warm check can fail.
-source "$(dirname "$0")/lib.sh"
+source "$(dirname "$0")/../support/lib.sh"
 enter_private_netns "$@"
 setup_work
 
@@ -81,7 +81,7 @@ check "warm: the run equals the uninterrupted in-process run up to the restart (
 check "warm: RMS error after the restart $(field after "$warm") m <= before the kill $(field before "$warm") m x tolerance $(field tolerance "$warm")" \
   awk -v a="$(field after "$warm")" -v l="$(field limit "$warm")" 'BEGIN { exit !(a <= l) }'
 
-domain=$((domain + 1))  # the first run's leftovers never meet the second
+allocate_domain domain  # a second domain: the first run's leftovers never meet the second
 run_case cold "$work/cold.empty"
 cold=$result
 echo "cold restart: $cold"

@@ -10,7 +10,7 @@
 #   - SIGCONT: the loop resumes and no command answering a state older than the deadline is
 #     applied.
 # Usage: command_timeout_test.sh kill|stop
-source "$(dirname "$0")/lib.sh"
+source "$(dirname "$0")/../support/lib.sh"
 enter_private_netns "$@"
 kind=${1:?usage: $0 kill|stop}
 setup_work
@@ -37,8 +37,7 @@ check "every torque the plant applied was finite" python3 "$analyse" finite "$wo
 
 # The survivors stop cleanly.
 for s in plant planner monitor $([ "$kind" = stop ] && echo controller); do
-  stop_service "$s"; r=$stopped
-  check "$s stops on SIGTERM: $r" grep -q 'exit=0' <<<"$r"
+  stop_and_check "$s"
 done
 [ "$kind" = kill ] && { wait "${wrapper[controller]}" 2>/dev/null || true; }
 check "the plant logged its stale intervals" log_has plant 'stale intervals [1-9]'

@@ -4,7 +4,7 @@
 # realtime loop runs. Asserted: the plant's period jitter during the flood stays bounded
 # (p99 of |period - T| under 10 ms, or 3x the baseline), the loop keeps its commands
 # (stale intervals), and every service's resident memory is flat (VmRSS growth < 8 MiB).
-source "$(dirname "$0")/lib.sh"
+source "$(dirname "$0")/../support/lib.sh"
 enter_private_netns "$@"
 setup_work
 

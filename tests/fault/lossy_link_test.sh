@@ -8,7 +8,8 @@
 # ACKNACK of the topics; discovery is left alone). No loss for the first 8 s (baseline).
 # Asserted: the drop really happens (iptables counters: 10-30 % of >= 500 packets), the plant
 # keeps its period, the loop keeps most commands fresh, the tracking error stays bounded.
-source "$(dirname "$0")/lib.sh"
+source "$(dirname "$0")/../support/lib.sh"
+ensure_packages iptables
 enter_private_netns "$@"
 setup_work
 
@@ -57,7 +58,6 @@ check "tracking error bounded under loss (max $(field error_max "$dl") m <= 0.5,
   awk -v e="$(field error_max "$dl")" 'BEGIN { exit !(e != "" && e <= 0.5) }'
 check "every torque the plant applied was finite" python3 "$analyse" finite "$work/logs/watch.log"
 for s in plant controller planner monitor; do
-  stop_service "$s"; r=$stopped
-  check "$s stops on SIGTERM: $r" grep -q 'exit=0' <<<"$r"
+  stop_and_check "$s"
 done
 finish

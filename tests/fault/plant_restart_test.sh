@@ -8,7 +8,7 @@
 # flat), tracking converges to what it was before the kill, and the new plant never applies a
 # command older than the deadline — from its own log (it measures the age of every command it
 # applies) and from the wire (the newest command it had at each late step).
-source "$(dirname "$0")/lib.sh"
+source "$(dirname "$0")/../support/lib.sh"
 enter_private_netns "$@"
 setup_work
 deadline_s=0.1
@@ -26,8 +26,7 @@ t_restart=$(mono_ns)
 start_service plant2 nadc-plant --robot-id 1 --wait-readers 4
 sleep 10
 t_end=$(mono_ns)
-stop_service plant2; r=$stopped
-check "the restarted plant stops on SIGTERM: $r" grep -q 'exit=0' <<<"$r"
+stop_and_check plant2
 
 log="$work/logs/watch.log"
 # Re-match: from the restart to the first command answering a state of the new run.
@@ -66,7 +65,6 @@ check "the new plant's own count: every applied command younger than the deadlin
     for (i = 1; i <= n; i++) { if (w[i] == "commands") c = w[i + 1] + 0; if (w[i] == "max") m = w[i + 1] + 0 }
     exit !(c >= 150 && m <= 1e3 * '"$deadline_s"') }'
 for s in controller planner monitor; do
-  stop_service "$s"; r=$stopped
-  check "$s stops on SIGTERM: $r" grep -q 'exit=0' <<<"$r"
+  stop_and_check "$s"
 done
 finish

@@ -6,7 +6,7 @@
 # control: the files exist while the services run). The default profile has no SHM transport
 # (localhost.xml says why); the services run here on a derived profile that adds it back, as
 # a user may on a host without crashing processes, so the clean stop of SHM is tested too.
-source "$(dirname "$0")/lib.sh"
+source "$(dirname "$0")/../support/lib.sh"
 enter_private_netns "$@"
 setup_work
 fault_profile="$work/with_shm.xml"
