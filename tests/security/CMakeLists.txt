@@ -1,20 +1,18 @@
 # DDS-Security tests (ctest label "security"): the secure deployment mode of deploy/security/
-# with the real service executables and a probe participant, each test inside a private
-# network namespace (tests/support/netns_run.sh; needs unshare, i.e. root or user namespaces).
+# with the real service executables and a probe participant (nadc-test-probe match), each test
+# on the harness tests/support/lib.sh: inside a private network namespace (needs unshare, i.e.
+# root or user namespaces).
 #   cmake --build build --target security_tests && (cd build && ctest -L security)
 if(NOT NADC_WITH_DDS)
   return()
 endif()
 
-add_executable(security_probe security_probe.cpp)
-target_link_libraries(security_probe PRIVATE nadc_dds nadc_warnings)
-
 # Everything the security tests start.
-add_custom_target(security_tests DEPENDS security_probe nadc-plant nadc-controller nadc-planner
+add_custom_target(security_tests DEPENDS nadc-test-probe nadc-plant nadc-controller nadc-planner
                                          nadc-monitor)
 
 # nadc_security_test(NAME SCRIPT TIMEOUT): one script, run by bash; a script that starts DDS
-# participants re-executes itself in a private network namespace first (lib.sh).
+# participants re-executes itself in a private network namespace first (tests/support/lib.sh).
 function(nadc_security_test name script timeout)
   add_test(NAME ${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script})
   set_tests_properties(

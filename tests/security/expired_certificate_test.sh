@@ -5,9 +5,11 @@
 # command). A fourth case keeps the genuine certificate but presents permissions whose grant
 # validity ended in 2020 (signed by the genuine permissions CA; its control: the same grant
 # with current dates). A genuine plant-identity reader accepts exactly the two controls.
-source "$(dirname "$0")/lib.sh"
+source "$(dirname "$0")/../support/lib.sh"
+ensure_packages openssl
 enter_private_netns "$@"
 setup_work
+setup_pki
 
 ca="$work/ca"
 mkdir -p "$ca/newcerts"
@@ -69,15 +71,15 @@ grant_dated current_grant "$(date -u -d '-1 hour' +%Y-%m-%dT%H:%M:%S)" \
   "$(date -u -d '+1 day' +%Y-%m-%dT%H:%M:%S)"
 
 w=$negative_wait_s
-start_probe peer_torque_reader --profile "$(profile_of plant)" --subscribe \
+start_probe peer_torque_reader match --profile "$(profile_of plant)" --subscribe \
   --topic nadc/WheelTorque --full-duration --max-matched 2 --duration-s $((w + 4))
 sleep 1
-start_probe current --profile "$work/current.xml" --publish --topic nadc/WheelTorque \
+start_probe current match --profile "$work/current.xml" --publish --topic nadc/WheelTorque \
   --duration-s "$w"
-start_probe current_grant --profile "$work/current_grant.xml" --publish \
+start_probe current_grant match --profile "$work/current_grant.xml" --publish \
   --topic nadc/WheelTorque --duration-s "$w"
 verify_cert() { openssl verify -CAfile "$pki/identity_ca.pem" "$work/$1/cert.pem"; }
-run_probe expired 3 "expired certificate (2020-01-01..02, genuine CA): participant refused" \
+expect_probe expired 3 "expired certificate (2020-01-01..02, genuine CA): participant refused" match \
   --profile "$work/expired.xml" --publish --topic nadc/WheelTorque --duration-s 1
 check_log expired "Function validate_local_identity" "... by PKI-DH's local identity validation"
 verify_says() { # NAME TEXT: openssl's verdict on that certificate contains TEXT
@@ -85,12 +87,12 @@ verify_says() { # NAME TEXT: openssl's verdict on that certificate contains TEXT
   grep -q "$2" "$work/logs/verify_$1.log"
 }
 check "cause: openssl also rejects it, as expired" verify_says expired "certificate has expired"
-run_probe not_yet_valid 3 "certificate valid only from 2099 (genuine CA): participant refused" \
+expect_probe not_yet_valid 3 "certificate valid only from 2099 (genuine CA): participant refused" match \
   --profile "$work/not_yet_valid.xml" --publish --topic nadc/WheelTorque --duration-s 1
 check_log not_yet_valid "Function validate_local_identity" "... by PKI-DH's local identity validation"
 check "cause: openssl also rejects it, as not yet valid" \
   verify_says not_yet_valid "certificate is not yet valid"
-run_probe expired_grant 3 "permissions whose grant expired in 2020: participant refused" \
+expect_probe expired_grant 3 "permissions whose grant expired in 2020: participant refused" match \
   --profile "$work/expired_grant.xml" --publish --topic nadc/WheelTorque --duration-s 1
 check "... by access control, not authentication (the certificate is the genuine one)" \
   fails grep -q validate_local_identity "$work/logs/expired_grant.log"

@@ -1,40 +1,34 @@
 #!/usr/bin/env bash
 # The Fast DDS library nadc links was built with DDS-Security: the builtin PKI-DH,
 # Access-Permissions and AES-GCM-GMAC plugins are in it and it links OpenSSL. (No DDS here.)
-source "$(dirname "$0")/lib.sh"
+source "$(dirname "$0")/../support/lib.sh"
 
 lib=$(ldd "$probe" | awk '/libfastrtps\.so/ {print $3}')
-echo "security_probe links $lib"
+echo "nadc-test-probe links $lib"
 [ -f "$lib" ] || { echo "FAIL  libfastrtps not found via ldd $probe"; exit 1; }
 symbols=$(nm -D --defined-only "$lib" | c++filt)
 check_symbol() { # PATTERN DESCRIPTION
-  checks=$((checks + 1))
   if grep -q -E "$1" <<<"$symbols"; then
-    echo "PASS  $2"
+    pass "$2"
     echo "      $(grep -E -m1 "$1" <<<"$symbols" | cut -c1-160)"
   else
-    echo "FAIL  $2: no symbol /$1/ in $lib"
-    failures=$((failures + 1))
+    failed "$2: no symbol /$1/ in $lib"
   fi
 }
 check_symbol 'security::PKIDH::validate_local_identity' "authentication plugin builtin.PKI-DH is compiled in"
 check_symbol 'security::Permissions::validate_local_permissions' \
   "access control plugin builtin.Access-Permissions is compiled in"
 check_symbol 'security::AESGCMGMAC::AESGCMGMAC\(\)' "crypto plugin builtin.AES-GCM-GMAC is compiled in"
-checks=$((checks + 1))
 deps=$(ldd "$lib") # captured first: `ldd | grep -q` can fail by SIGPIPE under pipefail
 if grep -q 'libssl\.so' <<<"$deps" && grep -q 'libcrypto\.so' <<<"$deps"; then
-  echo "PASS  $lib links OpenSSL: $(awk '/libssl\.so/ {print $1}' <<<"$deps")"
+  pass "$lib links OpenSSL: $(awk '/libssl\.so/ {print $1}' <<<"$deps")"
 else
-  echo "FAIL  $lib does not link OpenSSL"
-  failures=$((failures + 1))
+  failed "$lib does not link OpenSSL"
 fi
-checks=$((checks + 1))
 config=$(find /usr/include /usr/local/include -path '*fastrtps/config.h' 2>/dev/null | head -1)
 if [ -n "$config" ] && grep -q -E '^#define HAVE_SECURITY 1' "$config"; then
-  echo "PASS  headers were configured with HAVE_SECURITY 1 ($config)"
+  pass "headers were configured with HAVE_SECURITY 1 ($config)"
 else
-  echo "FAIL  HAVE_SECURITY is not 1 in ${config:-fastrtps/config.h (not found)}"
-  failures=$((failures + 1))
+  failed "HAVE_SECURITY is not 1 in ${config:-fastrtps/config.h (not found)}"
 fi
 finish

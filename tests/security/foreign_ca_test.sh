@@ -9,9 +9,11 @@
 #   hybrid a foreign identity, but our genuine signed permissions and governance: no match
 #   local  a foreign certificate presented under our identity CA: refused at creation
 # Positive controls: the genuine controller publishes torques, the genuine client reads state.
-source "$(dirname "$0")/lib.sh"
+source "$(dirname "$0")/../support/lib.sh"
+ensure_packages openssl
 enter_private_netns "$@"
 setup_work
+setup_pki
 
 rogue="$work/rogue"
 "$make_pki" --out "$rogue" >"$work/logs/make_rogue_pki.log"
@@ -30,24 +32,24 @@ echo "rogue identity CA: $(openssl x509 -in "$rogue/identity_ca.pem" -noout -sub
 
 w=$negative_wait_s
 peer=$((w + 4))
-start_probe peer_torque_reader --profile "$(profile_of plant)" --subscribe \
+start_probe peer_torque_reader match --profile "$(profile_of plant)" --subscribe \
   --topic nadc/WheelTorque --full-duration --max-matched 1 --duration-s "$peer"
-start_probe peer_state_writer --profile "$(profile_of plant)" --publish --topic nadc/RobotState \
+start_probe peer_state_writer match --profile "$(profile_of plant)" --publish --topic nadc/RobotState \
   --max-matched 1 --duration-s "$peer"
 sleep 1
-start_probe full_publishes_torque --profile "$rogue/profiles/secure-controller.xml" --publish \
+start_probe full_publishes_torque match --profile "$rogue/profiles/secure-controller.xml" --publish \
   --topic nadc/WheelTorque --duration-s "$w"
-start_probe full_reads_state --profile "$rogue/profiles/secure-client.xml" --subscribe \
+start_probe full_reads_state match --profile "$rogue/profiles/secure-client.xml" --subscribe \
   --topic nadc/RobotState --duration-s "$w"
-start_probe hybrid_publishes_torque --profile "$hybrid_controller" --publish \
+start_probe hybrid_publishes_torque match --profile "$hybrid_controller" --publish \
   --topic nadc/WheelTorque --duration-s "$w"
-start_probe hybrid_reads_state --profile "$hybrid_client" --subscribe --topic nadc/RobotState \
+start_probe hybrid_reads_state match --profile "$hybrid_client" --subscribe --topic nadc/RobotState \
   --duration-s "$w"
-start_probe control_publishes_torque --profile "$(profile_of controller)" --publish \
+start_probe control_publishes_torque match --profile "$(profile_of controller)" --publish \
   --topic nadc/WheelTorque --duration-s "$w"
-start_probe control_reads_state --profile "$(profile_of client)" --subscribe \
+start_probe control_reads_state match --profile "$(profile_of client)" --subscribe \
   --topic nadc/RobotState --duration-s "$w"
-run_probe local_foreign_cert 3 "foreign certificate under our identity CA: participant refused" \
+expect_probe local_foreign_cert 3 "foreign certificate under our identity CA: participant refused" match \
   --profile "$work/local-controller.xml" --publish --topic nadc/WheelTorque --duration-s 1
 
 finish_probe full_publishes_torque 5 "controller from another CA: its WheelTorque writer matched no reader"

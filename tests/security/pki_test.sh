@@ -7,9 +7,10 @@
 #   WheelTorque; the governance protects every topic nadc uses;
 # - the profiles keep localhost.xml's profile names and point at the right files;
 # - no private key is tracked by git, and generated private keys are owner-only.
-source "$(dirname "$0")/lib.sh"
-ensure_openssl
+source "$(dirname "$0")/../support/lib.sh"
+ensure_packages openssl
 setup_work
+setup_pki
 
 fingerprint() { openssl x509 -in "$1" -noout -fingerprint -sha256; }
 pubkey() { openssl x509 -in "$1" -noout -pubkey; }
@@ -119,8 +120,7 @@ cp "$pki/identity_ca.pem" "$same/permissions_ca.pem"
 cp "$pki/ca-private/identity_ca.key" "$same/ca-private/identity_ca.key"
 cp "$pki/ca-private/identity_ca.key" "$same/ca-private/permissions_ca.key"
 check "make_pki.sh refuses a PKI whose identity and permissions CA are one" \
-  fails "$make_pki" --out "$same" --identity plant
-grep -h "make_pki.sh:" "$work/logs/check.log" | sed 's/^/      /' || true
+  fails "$make_pki" --out "$same" --identity plant # (check shows make_pki.sh's reason)
 
 # No private key, certificate or signed document is tracked by git.
 if git -C "$NADC_SOURCE_DIR" rev-parse --git-dir >/dev/null 2>&1; then

@@ -10,9 +10,11 @@
 #   borrowed  it presents the controller's genuine signed permissions: they name another
 #             subject, the participant is refused at creation
 # Genuine peers (plant identity) accept exactly one match each: the positive control's.
-source "$(dirname "$0")/lib.sh"
+source "$(dirname "$0")/../support/lib.sh"
+ensure_packages openssl
 enter_private_netns "$@"
 setup_work
+setup_pki
 
 planner="$pki/planner"
 edited="$work/edited-permissions"
@@ -37,26 +39,26 @@ derive_profile "$(profile_of planner)" "$work/borrowed.xml" \
 
 w=$negative_wait_s
 peer=$((w + 4))
-start_probe peer_torque_reader --profile "$(profile_of plant)" --subscribe \
+start_probe peer_torque_reader match --profile "$(profile_of plant)" --subscribe \
   --topic nadc/WheelTorque --full-duration --max-matched 1 --duration-s "$peer"
-start_probe peer_state_writer --profile "$(profile_of plant)" --publish --topic nadc/RobotState \
+start_probe peer_state_writer match --profile "$(profile_of plant)" --publish --topic nadc/RobotState \
   --max-matched 1 --duration-s "$peer"
 sleep 1
-start_probe forged_publishes_torque --profile "$work/forged.xml" --publish \
+start_probe forged_publishes_torque match --profile "$work/forged.xml" --publish \
   --topic nadc/WheelTorque --duration-s "$w"
-start_probe forged_reads_state --profile "$work/forged.xml" --subscribe --topic nadc/RobotState \
+start_probe forged_reads_state match --profile "$work/forged.xml" --subscribe --topic nadc/RobotState \
   --duration-s "$w"
-start_probe control_publishes_torque --profile "$(profile_of controller)" --publish \
+start_probe control_publishes_torque match --profile "$(profile_of controller)" --publish \
   --topic nadc/WheelTorque --duration-s "$w"
-start_probe control_reads_state --profile "$(profile_of planner)" --subscribe \
+start_probe control_reads_state match --profile "$(profile_of planner)" --subscribe \
   --topic nadc/RobotState --duration-s "$w"
-run_probe tampered 3 "tampered permissions file: participant refused" \
+expect_probe tampered 3 "tampered permissions file: participant refused" match \
   --profile "$work/tampered.xml" --publish --topic nadc/WheelTorque --duration-s 1
 verify_doc() { openssl smime -verify -in "$1" -CAfile "$pki/permissions_ca.pem" -text -out /dev/null; }
 check "cause: openssl finds the tampered file's signature invalid" fails verify_doc "$edited/tampered.p7s"
 check "cause: ... and the original file's signature valid (the edit is the only difference)" \
   verify_doc "$planner/permissions.p7s"
-run_probe borrowed 3 "the controller's permissions presented by the planner: participant refused" \
+expect_probe borrowed 3 "the controller's permissions presented by the planner: participant refused" match \
   --profile "$work/borrowed.xml" --publish --topic nadc/WheelTorque --duration-s 1
 check "neither refusal came from authentication (the planner's identity is valid)" \
   fails grep -q validate_local_identity "$work/logs/tampered.log" "$work/logs/borrowed.log"

@@ -8,10 +8,11 @@
 #           name appears anywhere in the capture, and the topic name only inside the signed
 #           permissions documents that the authentication handshake carries in the clear
 #           (DDS-Security sends permissions signed, not encrypted); discovery data is encrypted
-source "$(dirname "$0")/lib.sh"
+source "$(dirname "$0")/../support/lib.sh"
+ensure_packages openssl tcpdump
 enter_private_netns "$@"
 setup_work
-command -v tcpdump >/dev/null || { echo "FATAL: tcpdump is not installed"; exit 1; }
+setup_pki
 
 marker_id=1589698114     # 0x5EC0DE42
 marker_bytes=" 42 de c0 5e" # little-endian CDR, as od prints it
@@ -31,9 +32,9 @@ capture() {
   local dump=$!
   children+=($dump)
   wait_for_log "tcpdump_$1" "listening on" 10 || { echo "FATAL: tcpdump did not start"; exit 1; }
-  start_probe "$1_writer" --profile "$2" --publish --topic nadc/WheelTorque \
+  start_probe "$1_writer" match --profile "$2" --publish --topic nadc/WheelTorque \
     --robot-id "$marker_id" --duration-s 4
-  run_probe "$1_reader" 0 "$1: the reader received 20 torques over UDP" --profile "$3" \
+  expect_probe "$1_reader" 0 "$1: the reader received 20 torques over UDP" match --profile "$3" \
     --subscribe --topic nadc/WheelTorque --min-received 20 --duration-s 10
   finish_probe "$1_writer" 0 "$1: the writer matched the reader"
   sleep 0.5
@@ -46,13 +47,7 @@ seen() { # DESCRIPTION EXPECTED(yes|no) COMMAND...
   local what=$1 expected=$2 got=no
   shift 2
   "$@" && got=yes
-  checks=$((checks + 1))
-  if [ "$got" = "$expected" ]; then
-    echo "PASS  $what"
-  else
-    echo "FAIL  $what"
-    failures=$((failures + 1))
-  fi
+  if [ "$got" = "$expected" ]; then pass "$what"; else failed "$what"; fi
 }
 has_marker() { hex_of "$1" | grep -c -F "$marker_bytes" >/dev/null; } # -c: reads all (pipefail)
 has_text() { grep -q -a -F "$2" "$1"; }

@@ -5,26 +5,28 @@
 # even read torques; the plant may not publish references, the controller may not forge state.
 # Genuine peers accept exactly one match each, the positive control's: the controller's torque
 # writer and the planner's reference writer.
-source "$(dirname "$0")/lib.sh"
+source "$(dirname "$0")/../support/lib.sh"
+ensure_packages openssl
 enter_private_netns "$@"
 setup_work
+setup_pki
 
 w=$negative_wait_s
-start_probe peer_torque_reader --profile "$(profile_of plant)" --subscribe \
+start_probe peer_torque_reader match --profile "$(profile_of plant)" --subscribe \
   --topic nadc/WheelTorque --full-duration --max-matched 1 --duration-s $((w + 4))
-start_probe peer_reference_reader --profile "$(profile_of controller)" --subscribe \
+start_probe peer_reference_reader match --profile "$(profile_of controller)" --subscribe \
   --topic nadc/Reference --full-duration --max-matched 1 --duration-s $((w + 4))
-start_probe peer_state_reader --profile "$(profile_of controller)" --subscribe \
+start_probe peer_state_reader match --profile "$(profile_of controller)" --subscribe \
   --topic nadc/RobotState --full-duration --min-matched 0 --min-received 0 --max-matched 0 \
   --duration-s $((w + 4))
 sleep 1
-start_probe control_torque --profile "$(profile_of controller)" --publish \
+start_probe control_torque match --profile "$(profile_of controller)" --publish \
   --topic nadc/WheelTorque --duration-s "$w"
-start_probe control_reference --profile "$(profile_of planner)" --publish \
+start_probe control_reference match --profile "$(profile_of planner)" --publish \
   --topic nadc/Reference --duration-s "$w"
 
 refused() { # IDENTITY ROLE TOPIC DESCRIPTION
-  run_probe "$1_$2_${3#nadc/}" 4 "$4" --profile "$(profile_of "$1")" "--$2" --topic "$3" \
+  expect_probe "$1_$2_${3#nadc/}" 4 "$4" match --profile "$(profile_of "$1")" "--$2" --topic "$3" \
     --duration-s 1
 }
 refused planner publish nadc/WheelTorque "the planner may not publish WheelTorque: writer refused"
