@@ -38,7 +38,26 @@ const char* levelName(msg::HealthLevel l) {
   return l == msg::HEALTH_OK ? "OK" : l == msg::HEALTH_DEGRADED ? "DEGRADED" : "FAULT";
 }
 
-std::string render(std::map<std::uint32_t, RobotView>& robots, bool color) {
+/// A number in `format`, or "-" when there is none (no diagnostics, or a stopped controller).
+std::string cell(const char* format, std::optional<double> v) {
+  if (!v || !std::isfinite(*v)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, *v);
+  return buf;
+}
+
+/// Whether the monitor reports the robot's controller gone or not alive (stopped, killed).
+bool controllerStopped(const RobotView& r) {
+  const auto c = r.status.find("controller");
+  if (c == r.status.end()) return false;
+  for (const auto& reason : c->second.reasons()) {
+    const std::string code = reason.code().to_string();
+    if (code == "service_gone" || code == "not_alive") return true;
+  }
+  return false;
+}
+
+std::string renderHealthTable(const std::map<std::uint32_t, RobotView>& robots, bool color) {
   const auto paint = [&](msg::HealthLevel l) {
     if (!color) return std::string(levelName(l));
     const char* c = l == msg::HEALTH_OK         ? "\033[32m"
@@ -51,26 +70,30 @@ std::string render(std::map<std::uint32_t, RobotView>& robots, bool color) {
   std::snprintf(line, sizeof line, "%-6s %-9s %8s %11s %9s %10s %12s %11s %9s\n", "robot", "state",
                 "k", "innov[N m]", "NIS", "trace(P)", "P trend[/s]", "err", "deadline");
   out += line;
-  for (auto& [id, r] : robots) {
+  for (const auto& [id, r] : robots) {
     const auto sys = r.status.find("system");
     const std::string state = sys == r.status.end() ? "?" : paint(sys->second.level());
     const int pad =
         static_cast<int>(state.size()) -
         static_cast<int>(std::strlen(sys == r.status.end() ? "?" : levelName(sys->second.level())));
-    double innov = NAN, nis = NAN, ptrace = NAN, err = NAN;
-    long long k = -1;
-    if (r.diag) {
+    // A stopped controller's last diagnostics are history, not its state: none is shown.
+    const bool stopped = controllerStopped(r);
+    std::optional<double> innov, nis, ptrace, err, trend;
+    std::string k = stopped ? "stopped" : "-";
+    if (r.diag && !stopped) {
       innov = std::hypot(r.diag->innovation_Nm()[0], r.diag->innovation_Nm()[1]);
       nis = r.diag->nis();
       ptrace = r.diag->p_trace();
       const auto& e = r.diag->tracking_error();
       err = std::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
-      k = r.diag->k();
+      k = std::to_string(r.diag->k());
+      trend = r.p_trend_per_s;
     }
     const unsigned long long deadline = sys == r.status.end() ? 0 : sys->second.deadline_missed();
-    std::snprintf(line, sizeof line, "%-6u %-*s %8lld %11.3f %9.3g %10.1f %12.4g %11.4f %9llu\n",
-                  id, 9 + pad, state.c_str(), k, innov, nis, ptrace, r.p_trend_per_s, err,
-                  deadline);
+    std::snprintf(line, sizeof line, "%-6u %-*s %8s %11s %9s %10s %12s %11s %9llu\n", id, 9 + pad,
+                  state.c_str(), k.c_str(), cell("%.3f", innov).c_str(), cell("%.3g", nis).c_str(),
+                  cell("%.1f", ptrace).c_str(), cell("%.4g", trend).c_str(),
+                  cell("%.4f", err).c_str(), deadline);
     out += line;
     if (sys != r.status.end()) {
       for (const auto& reason : sys->second.reasons())
@@ -129,7 +152,7 @@ int runHealth(const HealthOptions& o) {
     bool have_status = false;
     {
       std::lock_guard lock(mutex);
-      text = render(robots, false);
+      text = renderHealthTable(robots, false);
       for (const auto& [id, r] : robots) have_status = have_status || r.status.count("system");
     }
     participant.reset();
@@ -146,7 +169,7 @@ int runHealth(const HealthOptions& o) {
     std::string text;
     {
       std::lock_guard lock(mutex);
-      text = render(robots, tty);
+      text = renderHealthTable(robots, tty);
     }
     if (tty) {
       std::cout << "\033[H\033[2J"

@@ -32,10 +32,21 @@ int runHz(const HzOptions& o) {
   const auto seconds = [&](std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double>(t - start).count();
   };
+  // Only live samples count: a durable writer sends its history to a new reader in one burst
+  // at connect, samples written (source timestamp, same host clock) before this reader
+  // existed. 10 ms of margin for the clock reads (a live sample at 1 kHz is 1 ms apart).
+  const double opened_s =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count() -
+      0.01;
+  std::uint64_t history = 0;
   auto participant = o.dds.participant("hz");
   TopicTap tap(*participant, topic, [&](const TopicInfo&, TapSample&& s) {
     if (o.robot >= 0 && s.robot_id != static_cast<std::uint32_t>(o.robot)) return;
     std::lock_guard lock(mutex);
+    if (!isLiveSample(s.source_s, opened_s)) {
+      ++history;
+      return;
+    }
     robots[s.robot_id].add(seconds(s.received));
   });
   std::cerr << "rate of " << topic.name << " every " << o.window_s << " s; Ctrl-C to stop\n";
@@ -43,6 +54,11 @@ int runHz(const HzOptions& o) {
   bool any = false;
   while (sleepUnlessInterrupted(std::chrono::milliseconds(static_cast<long>(o.window_s * 1000)))) {
     std::lock_guard lock(mutex);
+    if (history > 0) {
+      std::cout << topic.short_name << ": " << history
+                << " sample(s) of the writers' history (written before this reader) not counted\n";
+      history = 0;
+    }
     if (robots.empty()) {
       if (o.timeout_s > 0 && seconds(std::chrono::steady_clock::now()) > o.timeout_s) {
         participant.reset();

@@ -76,8 +76,12 @@ class JsonListener : public dds::fdds::DataReaderListener {
     dds::fdds::SampleInfo info;
     while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      callback_(topic_,
-                TapSample{sample_.robot_id(), toJson(sample_), std::chrono::steady_clock::now()});
+      const auto& ts = info.source_timestamp;  // RTPS time: seconds since the epoch
+      const double source_s = ts.seconds() < 0 ? std::nan("")
+                                               : static_cast<double>(ts.seconds()) +
+                                                     1e-9 * static_cast<double>(ts.nanosec());
+      callback_(topic_, TapSample{sample_.robot_id(), toJson(sample_),
+                                  std::chrono::steady_clock::now(), source_s});
     }
   }
 
@@ -258,6 +262,10 @@ std::string humanText(const json& sample) {
     out += '\n';
   }
   return out;
+}
+
+bool isLiveSample(double source_s, double opened_s) {
+  return !(source_s < opened_s);  // NaN (no source timestamp): nothing tells; count it
 }
 
 TopicTap::TopicTap(dds::Participant& participant, const TopicInfo& topic, Callback callback)

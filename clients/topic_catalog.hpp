@@ -49,7 +49,14 @@ struct TapSample {
   std::uint32_t robot_id{0};
   nlohmann::ordered_json value;
   std::chrono::steady_clock::time_point received;
+  /// The writer's source timestamp [s since the epoch, system clock]; NaN when it has none.
+  /// A durable writer's history sent to a new reader carries the time it was first written.
+  double source_s{0};
 };
+
+/// `nadc hz`: whether a sample written at source_s [s since the epoch] is live for a reader
+/// opened at opened_s, not history of a durable writer (a sample without a timestamp is live).
+bool isLiveSample(double source_s, double opened_s);
 
 /// A reader of one topic whose samples are handed, as JSON, to a callback (from a DDS thread).
 class TopicTap {

@@ -1,6 +1,7 @@
 #include "http_endpoint.hpp"
 
 #include <httplib.h>
+#include <sys/socket.h>
 
 #include <charconv>
 #include <stdexcept>
@@ -36,13 +37,22 @@ HttpEndpoint::HttpEndpoint(const std::string& host, int port,
   server_->Get("/", [](const httplib::Request&, httplib::Response& res) {
     res.set_content("nadc-monitor: GET /healthz, GET /metrics\n", "text/plain");
   });
+  // cpp-httplib's default socket options add SO_REUSEPORT (0.11): a second server on the same
+  // port then binds too and the kernel hands it every other connection. SO_REUSEADDR alone
+  // still allows a restart while old connections are in TIME_WAIT, but not two listeners.
+  server_->set_socket_options([](socket_t sock) {
+    int yes = 1;
+    ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
   if (port == 0) {
     port_ = server_->bind_to_any_port(host);
     if (port_ <= 0) throw std::runtime_error("cannot bind HTTP to " + host + " (any port)");
   } else {
     if (!server_->bind_to_port(host, port)) {
       throw std::runtime_error("cannot bind HTTP to " + host + ":" + std::to_string(port) +
-                               " (in use, or not an address of this host?)");
+                               ": port " + std::to_string(port) +
+                               " is in use (another nadc-monitor? use --http HOST:0 for any "
+                               "free port, or --http off) or not an address of this host");
     }
     port_ = port;
   }

@@ -30,7 +30,7 @@ std::uint64_t deadlineOf(const WriterStatus& s, std::uint32_t id) {
 }
 
 ServiceObservation observe(const WriterStatus& s, std::uint32_t id, double last_sample_s,
-                           double now_s, bool realtime) {
+                           double now_s, bool realtime, bool loop_closed) {
   ServiceObservation o;
   o.matched_writers = s.matched;
   o.alive_writers = s.alive;
@@ -39,6 +39,7 @@ ServiceObservation observe(const WriterStatus& s, std::uint32_t id, double last_
   o.liveliness_lost = s.liveliness_lost;
   o.since_last_sample_s = last_sample_s < 0 ? 0.0 : now_s - last_sample_s;
   o.realtime = realtime;
+  o.loop_closed = loop_closed;
   return o;
 }
 
@@ -151,7 +152,9 @@ void MonitorApp::handle(const Arrival& a) {
   } else if (const auto* ref = std::get_if<msg::Reference>(&a.sample)) {
     robot(ref->robot_id()).last_reference_s = a.received_s;
   } else if (const auto* w = std::get_if<msg::WheelTorque>(&a.sample)) {
-    robot(w->robot_id()).last_control_s = a.received_s;
+    Robot& r = robot(w->robot_id());
+    r.last_control_s = a.received_s;
+    r.loop_closed = true;
   } else if (const auto* d = std::get_if<msg::EstimatorDiagnostics>(&a.sample)) {
     Robot& r = robot(d->robot_id());
     EstimatorSample e;
@@ -169,6 +172,7 @@ void MonitorApp::handle(const Arrival& a) {
     e.kalman_result = d->kalman_result();
     r.rules.addEstimatorSample(e);
     r.last_control_s = a.received_s;
+    r.loop_closed = true;
     r.k = std::max(r.k, e.k);
     r.t_s = std::max(r.t_s, e.t_s);
   }
@@ -190,7 +194,7 @@ RobotSnapshot MonitorApp::snapshotOf(std::uint32_t id, const Robot& r) const {
     svc.name = name;
     svc.report = h.report(now);
     svc.observation = h.observation();
-    svc.deadline_missed = h.observation().deadline_missed;
+    svc.deadline_missed = h.deadlineMissed();
     return svc;
   };
   s.services = {service("plant", r.plant), service("controller", r.controller),
@@ -230,10 +234,9 @@ void MonitorApp::publish(std::uint32_t id, const Robot& r, const std::string& se
   const ServiceHealth& svc = service == "plant"        ? r.plant
                              : service == "controller" ? r.controller
                                                        : r.planner;
-  h.deadline_missed(service == "system" ? r.plant.observation().deadline_missed +
-                                              r.controller.observation().deadline_missed +
-                                              r.planner.observation().deadline_missed
-                                        : svc.observation().deadline_missed);
+  h.deadline_missed(service == "system" ? r.plant.deadlineMissed() + r.controller.deadlineMissed() +
+                                              r.planner.deadlineMissed()
+                                        : svc.deadlineMissed());
   h.liveliness_lost(service == "system" ? r.plant.observation().liveliness_lost +
                                               r.controller.observation().liveliness_lost +
                                               r.planner.observation().liveliness_lost
@@ -249,9 +252,11 @@ void MonitorApp::evaluate(double now_s, bool publish_all) {
   const WriterStatus planner = reference_listener_->status();
   const WriterStatus controller = torque_listener_->status();
   for (auto& [id, r] : robots_) {
-    r.plant.update(observe(plant, id, r.last_state_s, now_s, realtime_), now_s);
-    r.planner.update(observe(planner, id, r.last_reference_s, now_s, realtime_), now_s);
-    r.controller.update(observe(controller, id, r.last_control_s, now_s, realtime_), now_s);
+    r.plant.update(observe(plant, id, r.last_state_s, now_s, realtime_, r.loop_closed), now_s);
+    r.planner.update(observe(planner, id, r.last_reference_s, now_s, realtime_, r.loop_closed),
+                     now_s);
+    r.controller.update(observe(controller, id, r.last_control_s, now_s, realtime_, r.loop_closed),
+                        now_s);
     const RobotSnapshot snap = snapshotOf(id, r);
     const HealthReport all = combined(snap);
     const std::string key = changeKey(all);

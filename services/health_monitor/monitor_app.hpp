@@ -54,7 +54,8 @@ class MonitorApp : public dds::Service {
     double last_state_s{-1}, last_reference_s{-1}, last_control_s{-1};  ///< monitor clock
     double t_s{0};
     long k{-1};
-    long last_state_k{-1};  ///< k of the last RobotState counted
+    long last_state_k{-1};    ///< k of the last RobotState counted
+    bool loop_closed{false};  ///< a WheelTorque (or diagnostics) of this robot has arrived
     std::uint64_t state_samples{0};
     std::uint64_t stale_intervals{0};
     HealthLevel published_level{HealthLevel::kOk};

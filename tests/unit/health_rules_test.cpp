@@ -18,6 +18,9 @@ namespace {
 
 constexpr double kT = 0.05;  // [s] sampling interval of the synthetic streams
 
+/// The thresholds of the default scenario (the scenario keys' defaults, not HealthConfig{}).
+HealthConfig defaults() { return paperScenario().health; }
+
 EstimatorSample quiet(long k) {
   EstimatorSample s;
   s.k = k;
@@ -50,12 +53,12 @@ long feedUntilChange(RobotHealth& h, long from, long to, HealthLevel start_level
 TEST(HealthRules, chi_square_bound_is_the_99_percent_quantile_for_two_dof) {
   // χ²(2) survival function is exp(−x/2).
   EXPECT_NEAR(std::exp(-kChiSquare2Dof99 / 2.0), 0.01, 1e-4);
-  EXPECT_EQ(HealthConfig{}.nis_bound, kChiSquare2Dof99);
+  EXPECT_EQ(defaults().nis_bound, kChiSquare2Dof99);
 }
 
 TEST(HealthRules, quiet_estimator_is_ok_with_no_reason) {
   // GIVEN the default rules WHEN 60 s of nominal samples arrive
-  RobotHealth h(HealthConfig{});
+  RobotHealth h(defaults());
   for (long k = 0; k < 1200; ++k) h.addEstimatorSample(quiet(k));
   // THEN the robot is OK, and the figures are the samples'
   const HealthReport r = h.report(60.0);
@@ -70,7 +73,7 @@ TEST(HealthRules, quiet_estimator_is_ok_with_no_reason) {
 TEST(HealthRules, persistent_nis_exceedances_degrade_once_the_filtered_rate_crosses_its_threshold) {
   // GIVEN the default rules (rate window 30 s, threshold 0.25) and innovations small enough
   // that only the NIS rule can fire
-  HealthConfig c;
+  HealthConfig c = defaults();
   RobotHealth h(c);
   for (long k = 0; k < 200; ++k) h.addEstimatorSample(quiet(k));
   // WHEN every sample from t = 10 s exceeds the χ² bound
@@ -91,7 +94,7 @@ TEST(HealthRules, persistent_nis_exceedances_degrade_once_the_filtered_rate_cros
 }
 
 TEST(HealthRules, a_single_outlier_does_not_degrade) {
-  RobotHealth h(HealthConfig{});
+  RobotHealth h(defaults());
   for (long k = 0; k < 400; ++k) {
     EstimatorSample s = quiet(k);
     if (k == 300) {
@@ -105,7 +108,7 @@ TEST(HealthRules, a_single_outlier_does_not_degrade) {
 
 TEST(HealthRules, nis_rate_between_clear_and_degraded_levels_keeps_the_state) {
   // GIVEN a robot degraded by NIS exceedances
-  RobotHealth h(HealthConfig{});
+  RobotHealth h(defaults());
   long k = 0;
   for (; k < 1000; ++k) {
     EstimatorSample s = quiet(k);
@@ -125,7 +128,7 @@ TEST(HealthRules, nis_rate_between_clear_and_degraded_levels_keeps_the_state) {
 }
 
 TEST(HealthRules, degraded_clears_only_after_the_rate_stays_below_its_clear_level_for_the_hold) {
-  HealthConfig c;
+  HealthConfig c = defaults();
   c.clear_hold_s = 5.0;
   RobotHealth h(c);
   long k = 0;
@@ -155,7 +158,7 @@ TEST(HealthRules, degraded_clears_only_after_the_rate_stays_below_its_clear_leve
 }
 
 TEST(HealthRules, a_relapse_during_the_hold_restarts_it) {
-  HealthConfig c;
+  HealthConfig c = defaults();
   c.innovation_degraded_Nm = 5;
   c.innovation_clear_Nm = 2.5;
   c.innovation_window_s = 0.05;  // almost unfiltered, to steer the value sample by sample
@@ -180,7 +183,7 @@ TEST(HealthRules, a_relapse_during_the_hold_restarts_it) {
 }
 
 TEST(HealthRules, tracking_error_degrades_then_faults_and_clears_with_the_clear_ratio) {
-  HealthConfig c;  // degraded 0.5, fault 2.0, clear ratio 0.8, hold 5 s
+  HealthConfig c = defaults();  // degraded 0.5, fault 2.0, clear ratio 0.8, hold 5 s
   RobotHealth h(c);
   long k = 0;
   const auto feed = [&](double e, long n) {
@@ -210,7 +213,7 @@ TEST(HealthRules, tracking_error_degrades_then_faults_and_clears_with_the_clear_
 }
 
 TEST(HealthRules, saturation_ratio_is_filtered) {
-  RobotHealth h(HealthConfig{});  // window 5 s, threshold 0.5
+  RobotHealth h(defaults());  // window 5 s, threshold 0.5
   long k = 0;
   for (; k < 200; ++k) {
     EstimatorSample s = quiet(k);
@@ -229,7 +232,7 @@ TEST(HealthRules, saturation_ratio_is_filtered) {
 }
 
 TEST(HealthRules, non_finite_estimator_output_is_a_fault_that_stays) {
-  RobotHealth h(HealthConfig{});
+  RobotHealth h(defaults());
   for (long k = 0; k < 10; ++k) h.addEstimatorSample(quiet(k));
   EstimatorSample bad = quiet(10);
   bad.p_trace = std::nan("");
@@ -241,7 +244,7 @@ TEST(HealthRules, non_finite_estimator_output_is_a_fault_that_stays) {
 }
 
 TEST(HealthRules, counter_reasons_hold_for_the_event_hold_after_each_increase) {
-  HealthConfig c;
+  HealthConfig c = defaults();
   c.event_hold_s = 5.0;
   RobotHealth h(c);
   h.addPlantSample({0.0, 0});
@@ -267,7 +270,7 @@ TEST(HealthRules, counter_reasons_hold_for_the_event_hold_after_each_increase) {
 }
 
 TEST(HealthRules, service_gone_not_alive_silent_and_deadline_missed) {
-  HealthConfig c;
+  HealthConfig c = defaults();
   ServiceHealth svc(c);
   ServiceObservation o;
   svc.update(o, 0.0);
@@ -303,6 +306,43 @@ TEST(HealthRules, service_gone_not_alive_silent_and_deadline_missed) {
   EXPECT_TRUE(hasReason(svc.report(21.0), "silent"));
 }
 
+TEST(HealthRules, deadline_misses_before_the_loop_closed_are_start_up_not_a_degradation) {
+  // GIVEN a realtime plant whose first state waits for its first command: the monitor's
+  // 200 ms deadline on RobotState expires every 200 ms while the plant repeats state 0
+  HealthConfig c = defaults();
+  ServiceHealth svc(c);
+  ServiceObservation o;
+  o.ever_matched = true;
+  o.matched_writers = o.alive_writers = 1;
+  o.realtime = true;
+  o.loop_closed = false;
+  for (int i = 1; i <= 5; ++i) {  // WHEN 5 misses arrive before the first torque (t = 0…1 s)
+    o.deadline_missed = static_cast<std::uint64_t>(i);
+    svc.update(o, 0.2 * i);
+    // THEN none of them is a reason, and none is counted
+    EXPECT_EQ(svc.report(0.2 * i).level, HealthLevel::kOk) << "miss " << i;
+    EXPECT_EQ(svc.deadlineMissed(), 0u);
+  }
+  // WHEN the loop closes (first torque) with no further miss: still OK
+  o.loop_closed = true;
+  svc.update(o, 1.1);
+  EXPECT_EQ(svc.report(1.1).level, HealthLevel::kOk);
+  EXPECT_EQ(svc.deadlineMissed(), 0u);
+  // AND a miss after the loop closed is one: DEGRADED with value 1 (not 6)
+  o.deadline_missed = 6;
+  svc.update(o, 2.0);
+  const HealthReport r = svc.report(2.0);
+  ASSERT_TRUE(hasReason(r, "deadline_missed"));
+  EXPECT_EQ(r.level, HealthLevel::kDegraded);
+  EXPECT_EQ(r.reasons.front().value, 1.0);
+  EXPECT_EQ(svc.deadlineMissed(), 1u);
+  // AND the loop does not "open" again: a later loop_closed = false (not sent by the monitor)
+  // keeps counting from the same base
+  o.deadline_missed = 7;
+  svc.update(o, 3.0);
+  EXPECT_EQ(svc.deadlineMissed(), 2u);
+}
+
 TEST(HealthRules, thresholds_are_scenario_keys_validated_by_name) {
   Scenario s;
   EXPECT_FALSE(setScenarioValue(s, "health.nis_rate_degraded", "0.4").has_value());
@@ -325,7 +365,7 @@ TEST(HealthNis, chi_square_two_dof_samples_exceed_the_bound_one_percent_of_the_t
   // GIVEN NIS ~ χ²(2) (exponential, mean 2), as from a consistent filter
   std::mt19937_64 rng(7);
   std::exponential_distribution<double> chi2(0.5);
-  RobotHealth h(HealthConfig{});
+  RobotHealth h(defaults());
   const long n = 200000;
   double max_rate = 0;
   for (long k = 0; k < n; ++k) {
@@ -367,7 +407,7 @@ TEST(HealthNis, clean_closed_loop_run_is_consistent_with_chi_square_two_dof) {
   // GIVEN the paper's scenario without payload or fault (noise on)
   const std::vector<TraceRow> trace =
       simulate(shortScenario(120.0, false), ControllerKind::kAdaptive);
-  RobotHealth h(HealthConfig{});
+  RobotHealth h(defaults());
   long exceed = 0, n = 0;
   for (const TraceRow& row : trace) {
     const EstimatorSample s = fromRow(row);
@@ -387,7 +427,7 @@ TEST(HealthNis, paper_run_degrades_at_the_disturbance_and_recovers_after_the_est
   // GIVEN the paper's scenario (payload and right-wheel fault at 10 s), 900 s long
   const std::vector<TraceRow> trace =
       simulate(shortScenario(900.0, true), ControllerKind::kAdaptive);
-  RobotHealth h(HealthConfig{});
+  RobotHealth h(defaults());
   double degraded_at = -1, ok_again_at = -1;
   HealthLevel before = HealthLevel::kOk;
   int changes = 0;

@@ -224,7 +224,11 @@ ServiceHealth::ServiceHealth(const HealthConfig& c)
 
 void ServiceHealth::update(const ServiceObservation& o, double now_s) {
   last_ = o;
-  deadline_.update(o.deadline_missed, now_s);
+  // Until the loop closes every miss is start-up (a plant repeats its first state until it is
+  // answered): misses count from the total seen when the loop is first seen closed.
+  if (!closed_ || o.deadline_missed < deadline_at_close_) deadline_at_close_ = o.deadline_missed;
+  closed_ = closed_ || o.loop_closed;
+  deadline_.update(deadlineMissed(), now_s);
   liveliness_.update(o.liveliness_lost, now_s);
 }
 

@@ -20,3 +20,12 @@ endif()
 add_executable(health_metrics_check ../health_metrics_check.cpp)
 target_link_libraries(health_metrics_check PRIVATE nadc_warnings)
 
+
+if(TARGET nadc_monitor_http)  # built with the DDS services
+# The HTTP endpoint's binding (loopback only, port 0 or one it just bound: no DDS).
+add_executable(health_http_endpoint_test http_endpoint_test.cpp)
+target_link_libraries(health_http_endpoint_test PRIVATE nadc_monitor_http GTest::gtest_main
+                      nadc_warnings)
+gtest_discover_tests(health_http_endpoint_test DISCOVERY_MODE PRE_TEST PROPERTIES LABELS unit
+                     TIMEOUT 60)
+endif()

@@ -173,6 +173,9 @@ struct ServiceObservation {
   std::uint64_t liveliness_lost{0};  ///< total
   double since_last_sample_s{0};     ///< [s] since the newest sample arrived (or since start)
   bool realtime{false};              ///< silence and deadlines only matter in realtime
+  /// The loop has closed: the first torque command exists. Before it, gaps between samples
+  /// are the start-up (services waiting for each other), not missed deadlines.
+  bool loop_closed{true};
 };
 
 /// The rules of one service: liveliness, deadlines, silence.
@@ -182,11 +185,15 @@ class ServiceHealth {
   void update(const ServiceObservation& o, double now_s);
   HealthReport report(double now_s) const;
   const ServiceObservation& observation() const { return last_; }
+  /// Deadline misses since the loop closed (those before it are start-up, not counted).
+  std::uint64_t deadlineMissed() const { return last_.deadline_missed - deadline_at_close_; }
 
  private:
   HealthConfig config_;
   ServiceObservation last_;
   EventHold deadline_, liveliness_;
+  std::uint64_t deadline_at_close_{0};  ///< the total when the loop was first seen closed
+  bool closed_{false};
 };
 
 /// The worse of two levels.
