@@ -1,5 +1,6 @@
-// `nadc plan KIND`: publishes a PlanRequest to a robot's planner and waits until its
-// references carry the new plan id.
+// `nadc plan KIND`: checks the plan with the planner's own validation (validatePlan), then
+// publishes a PlanRequest to a robot's planner and waits until its references carry the new
+// plan id.
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -12,6 +13,7 @@
 #include "commands.hpp"
 #include "dds_client.hpp"
 #include "nadc/dds/types.hpp"
+#include "nadc/reference/plan_spec.hpp"
 
 namespace nadc::cli {
 
@@ -77,29 +79,55 @@ std::vector<msg::Waypoint> parseWaypoints(const std::string& text) {
 
 namespace {
 
+// The plan the options ask for, or std::invalid_argument with the planner's reason.
+PlanSpec planSpecOf(const PlanOptions& o, const std::vector<msg::Waypoint>& points) {
+  PlanSpec s;
+  if (o.kind == "figure8") s.kind = PlanKind::kFigureEight;
+  if (o.kind == "circle") s.kind = PlanKind::kCircle;
+  if (o.kind == "line") s.kind = PlanKind::kLine;
+  if (o.kind == "waypoints") s.kind = PlanKind::kWaypoints;
+  s.speed_mps = o.speed_mps;
+  s.accel_mps2 = o.accel_mps2;
+  s.amplitude_x_m = o.amplitude_x_m;
+  s.amplitude_y_m = o.amplitude_y_m;
+  s.radius_m = o.radius_m;
+  s.heading_rad = o.heading_rad;
+  s.origin_x_m = o.origin_x_m;
+  s.origin_y_m = o.origin_y_m;
+  for (const msg::Waypoint& w : points) s.waypoints_m.emplace_back(w.x_m(), w.y_m());
+  if (const std::string why = validatePlan(s); !why.empty()) {
+    throw std::invalid_argument("the planner would refuse this plan: " + why);
+  }
+  return s;
+}
+
 int runPlan(const PlanOptions& o) {
   installInterruptHandler();
   msg::PlanRequest r;
   r.robot_id(o.robot);
-  if (o.kind == "figure8") r.kind(msg::PLAN_FIGURE8);
-  if (o.kind == "circle") r.kind(msg::PLAN_CIRCLE);
-  if (o.kind == "line") r.kind(msg::PLAN_LINE);
+  std::vector<msg::Waypoint> points;
   if (o.kind == "waypoints") {
     if (o.points.empty())
       throw std::invalid_argument("waypoints: --points \"x,y;x,y;…\" is required");
-    r.kind(msg::PLAN_WAYPOINTS);
-    r.waypoints(parseWaypoints(o.points));
+    points = parseWaypoints(o.points);
   } else if (!o.points.empty()) {
     throw std::invalid_argument("--points is only for waypoints plans");
   }
-  r.speed_mps(o.speed_mps);
-  r.accel_mps2(o.accel_mps2);
-  r.amplitude_x_m(o.amplitude_x_m);
-  r.amplitude_y_m(o.amplitude_y_m);
-  r.radius_m(o.radius_m);
-  r.heading_rad(o.heading_rad);
-  r.origin_x_m(o.origin_x_m);
-  r.origin_y_m(o.origin_y_m);
+  // Refused at once, before any DDS traffic, with the planner's own reason.
+  const PlanSpec spec = planSpecOf(o, points);
+  if (spec.kind == PlanKind::kFigureEight) r.kind(msg::PLAN_FIGURE8);
+  if (spec.kind == PlanKind::kCircle) r.kind(msg::PLAN_CIRCLE);
+  if (spec.kind == PlanKind::kLine) r.kind(msg::PLAN_LINE);
+  if (spec.kind == PlanKind::kWaypoints) r.kind(msg::PLAN_WAYPOINTS);
+  r.waypoints(points);
+  r.speed_mps(spec.speed_mps);
+  r.accel_mps2(spec.accel_mps2);
+  r.amplitude_x_m(spec.amplitude_x_m);
+  r.amplitude_y_m(spec.amplitude_y_m);
+  r.radius_m(spec.radius_m);
+  r.heading_rad(spec.heading_rad);
+  r.origin_x_m(spec.origin_x_m);
+  r.origin_y_m(spec.origin_y_m);
 
   std::mutex mutex;
   std::map<std::uint32_t, msg::Reference> newest;
@@ -180,10 +208,9 @@ void addPlanCommand(CLI::App& app, Action& action) {
       ->capture_default_str();
   c->add_option("--speed", o->speed_mps,
                 "figure8: peak, circle/line: constant, waypoints: limit [m/s]")
-      ->check(CLI::Range(1e-6, 10.0))
       ->capture_default_str();
-  c->add_option("--accel", o->accel_mps2, "waypoints: acceleration limit [m/s^2]")
-      ->check(CLI::Range(1e-6, 100.0))
+  c->add_option("--accel", o->accel_mps2,
+                "acceleration limit of the join to the new path (and of a waypoint path) [m/s^2]")
       ->capture_default_str();
   c->add_option("--amplitude-x", o->amplitude_x_m, "figure8 x amplitude [m]")
       ->capture_default_str();
@@ -200,6 +227,8 @@ void addPlanCommand(CLI::App& app, Action& action) {
       ->capture_default_str();
   o->dds.addTo(*c);
   c->footer(
+      "The plan is in the robot's own area (the planner adds its fleet offset) and starts with\n"
+      "a smooth join from where the robot's reference is.\n"
       "Examples: nadc plan circle --radius 2 --speed 0.8 --robot 1\n"
       "          nadc plan waypoints --points \"0,0;2,0;2,2;0,2\" --speed 0.5");
   c->callback([o, &action] { action = [o] { return runPlan(*o); }; });

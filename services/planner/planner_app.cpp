@@ -8,19 +8,51 @@
 
 namespace nadc::planner {
 
-ReferencePoint Plan::at(double t_s) const {
-  if (const auto* c = std::get_if<TrajectoryConfig>(&curve)) {
-    // Plan 0 is the scenario's curve at the run's own time: exactly nadc sim's expression.
-    return sampleTrajectory(*c, id == 0 ? t_s : t_s - start_s);
+PlanSpec planSpecOf(const msg::PlanRequest& p) {
+  PlanSpec s;
+  switch (p.kind()) {
+    case msg::PLAN_FIGURE8:
+      s.kind = PlanKind::kFigureEight;
+      break;
+    case msg::PLAN_CIRCLE:
+      s.kind = PlanKind::kCircle;
+      break;
+    case msg::PLAN_LINE:
+      s.kind = PlanKind::kLine;
+      break;
+    default:
+      s.kind = PlanKind::kWaypoints;
+      break;
   }
-  return std::get<WaypointTrajectory>(curve).sample(t_s - start_s);
+  s.speed_mps = p.speed_mps();
+  s.accel_mps2 = p.accel_mps2();
+  s.amplitude_x_m = p.amplitude_x_m();
+  s.amplitude_y_m = p.amplitude_y_m();
+  s.radius_m = p.radius_m();
+  s.heading_rad = p.heading_rad();
+  s.origin_x_m = p.origin_x_m();
+  s.origin_y_m = p.origin_y_m();
+  for (const msg::Waypoint& w : p.waypoints()) s.waypoints_m.emplace_back(w.x_m(), w.y_m());
+  return s;
 }
+
+namespace {
+
+// The fleet offset of robot `id`: the translation trajectoryForRobot applies at start-up.
+Eigen::Vector2d fleetOffset(const Scenario& scenario, std::uint32_t id) {
+  const TrajectoryConfig own = trajectoryForRobot(scenario, id);
+  return {own.origin_x_m - scenario.trajectory.origin_x_m,
+          own.origin_y_m - scenario.trajectory.origin_y_m};
+}
+
+}  // namespace
 
 PlannerApp::PlannerApp(const dds::ServiceOptions& options)
     : scenario_(options.loadScenario()),
       options_(options),
-      realtime_(scenario_.timing.mode == TimingMode::kRealtime) {
-  plan_.curve = trajectoryForRobot(scenario_, options.robot_id);
+      realtime_(scenario_.timing.mode == TimingMode::kRealtime),
+      plan_(trajectoryForRobot(scenario_, options.robot_id)),
+      fleet_offset_m_(fleetOffset(scenario_, options.robot_id)) {
   const std::uint32_t id = options.robot_id;
   state_listener_ = std::make_unique<dds::TakeListener<msg::RobotState>>(
       [this, id](const msg::RobotState& s, const dds::fdds::SampleInfo& info) {
@@ -64,34 +96,33 @@ void PlannerApp::publish(long k) {
   // The same expressions as the in-process loop: t = k·T as a double product.
   r.ref_now(dds::toMsg(plan_.at(static_cast<double>(k) * T)));
   r.ref_next(dds::toMsg(plan_.at(static_cast<double>(k + 1) * T)));
-  r.plan_id(plan_.id);
+  r.plan_id(plan_.id());
   reference_writer_->write(&r);
 }
 
 void PlannerApp::acceptPlan(const msg::PlanRequest& p, long next_k) {
   const double start_s = static_cast<double>(next_k) * scenario_.timing.T_s;
   std::string why;
-  Plan plan;
-  plan.id = p.plan_id();
-  plan.start_s = start_s;
-  if (p.plan_id() == 0 || p.plan_id() <= plan_.id) {
+  std::optional<ActivePlan> plan;
+  if (p.plan_id() == 0 || p.plan_id() <= plan_.id()) {
     why = "plan_id must be > 0 and increasing";
-  } else if (p.kind() == msg::PLAN_WAYPOINTS) {
-    WaypointLimits limits{p.speed_mps(), p.accel_mps2()};
-    std::vector<Eigen::Vector2d> points;
-    for (const msg::Waypoint& w : p.waypoints()) points.emplace_back(w.x_m(), w.y_m());
-    auto path = WaypointTrajectory::make(points, limits, why);
-    if (path) plan.curve = std::move(*path);
-  } else if (auto c = dds::analyticTrajectory(p, why)) {
-    plan.curve = *c;
+  } else if (p.kind() != msg::PLAN_FIGURE8 && p.kind() != msg::PLAN_CIRCLE &&
+             p.kind() != msg::PLAN_LINE && p.kind() != msg::PLAN_WAYPOINTS) {
+    why = "unknown plan kind";
+  } else if (auto curve = makePlanCurve(planSpecOf(p), fleet_offset_m_, why)) {
+    // The join's limits: the plan's own speed and acceleration limits (ω_max: a constant
+    // until the scenario has a key for it).
+    const JoinLimits limits{p.speed_mps(), p.accel_mps2(), kJoinTurnRate_radps};
+    plan = ActivePlan::joined(plan_, start_s, p.plan_id(), std::move(*curve), limits, why);
   }
-  if (!why.empty()) {
+  if (!plan) {
     spdlog::warn("plan {} refused: {}", p.plan_id(), why);
     refused_.fetch_add(1);
     return;
   }
-  plan_ = std::move(plan);
-  spdlog::info("plan {} accepted, from reference {} (t = {} s)", plan_.id, next_k, start_s);
+  plan_ = std::move(*plan);
+  spdlog::info("plan {} accepted, from reference {} (t = {} s), joined in {:.2f} s", plan_.id(),
+               next_k, start_s, plan_.joinDuration_s());
 }
 
 void PlannerApp::run() {
@@ -114,9 +145,9 @@ void PlannerApp::run() {
       }
       if (const auto* n = std::get_if<dds::NewPlantRun>(&e)) {
         next_k_ = n->k;
-        if (plan_.id != 0) plan_.start_s = static_cast<double>(n->k) * scenario_.timing.T_s;
+        if (plan_.id() != 0) plan_.restartAt(static_cast<double>(n->k) * scenario_.timing.T_s);
         spdlog::info("new plant run from k = {}: references from there, plan {} from its start",
-                     n->k, plan_.id);
+                     n->k, plan_.id());
         continue;
       }
       const auto& s = std::get<msg::RobotState>(e);

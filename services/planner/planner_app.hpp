@@ -2,9 +2,10 @@
 // The planner service for one robot: Reference 0 and 1 at start, then Reference k+2 when it
 // sees RobotState k, so the controller always has the reference of its step (one ahead).
 // Reference j carries p_r, v_r, ω_r at t_j and at t_{j+1}. A PlanRequest replaces the plan
-// from the next reference it publishes; the new plan's time starts there. A restarted plant (a
-// new RobotState writer) is a new run from its first k: references from there, the active
-// plan from its beginning.
+// from the next reference it publishes: the new plan, translated by the robot's fleet offset,
+// starts there with a join from where the reference is (ActivePlan), so it never jumps. A
+// restarted plant (a new RobotState writer) is a new run from its first k: references from
+// there, the active plan from its beginning.
 #include <atomic>
 #include <memory>
 #include <variant>
@@ -14,20 +15,14 @@
 #include "nadc/dds/plant_runs.hpp"
 #include "nadc/dds/service.hpp"
 #include "nadc/dds/types.hpp"
-#include "nadc/reference/trajectory.hpp"
-#include "nadc/reference/waypoint_trajectory.hpp"
+#include "nadc/reference/active_plan.hpp"
+#include "nadc/reference/plan_spec.hpp"
 #include "nadc/scenario/scenario.hpp"
 
 namespace nadc::planner {
 
-/// The active plan: an analytic curve or a waypoint path, with the time it started.
-struct Plan {
-  std::uint32_t id{0};
-  std::variant<TrajectoryConfig, WaypointTrajectory> curve;
-  double start_s{0};  ///< [s] plan time 0 is this run time
-
-  ReferencePoint at(double t_s) const;
-};
+/// The plan a PlanRequest asks for (robot-area coordinates, before the fleet offset).
+PlanSpec planSpecOf(const msg::PlanRequest& request);
 
 class PlannerApp : public dds::Service {
  public:
@@ -44,8 +39,9 @@ class PlannerApp : public dds::Service {
   Scenario scenario_;
   dds::ServiceOptions options_;
   bool realtime_;
-  Plan plan_;
-  long next_k_{0};  ///< the next reference index to publish
+  ActivePlan plan_;
+  Eigen::Vector2d fleet_offset_m_;  ///< [m] this robot's translation (trajectoryForRobot)
+  long next_k_{0};                  ///< the next reference index to publish
   std::atomic<bool> stopping_{false};
   dds::Mailbox<Event> inbox_{4096};
   std::atomic<std::uint64_t> refused_{0};

@@ -28,3 +28,9 @@ nadc_dds_test(dds_no_packet_leaves_loopback no_packet_leaves_loopback.sh 240)
 nadc_dds_test(monitor_system_test monitor_system_test.sh 300)
 nadc_dds_test(clients_system_test clients_system_test.sh 300)
 nadc_dds_test(monitor_with_up_test monitor_with_up_test.sh 300)
+
+# Plans that do not jump: the README's plan examples against `nadc up` (2 robots, realtime);
+# bash on tests/support/lib.sh (its own network and mount namespace, domain lock).
+add_test(NAME dds_plan_join COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plan_join_test.sh)
+set_tests_properties(dds_plan_join PROPERTIES LABELS dds TIMEOUT 150 ENVIRONMENT
+  "NADC_BIN_DIR=${CMAKE_BINARY_DIR}/bin;NADC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
