@@ -26,6 +26,12 @@ window=200   # steps: 10 s
 margin=0.25
 windows="$NADC_SOURCE_DIR/tests/fault/checkpoint_windows.py"
 
+# checkpoint_reached FILE: the checkpoint in FILE (v1: k at byte 84) is of a step k >= kill_k.
+checkpoint_reached() {
+  [ "$(stat -c %s "$1" 2>/dev/null || echo 0)" -ge 92 ] || return 1
+  [ "$(od -An -t d8 -j 84 -N 8 "$1" | tr -d ' ')" -ge "$kill_k" ]
+}
+
 # run_case NAME RESTART_DIR: one run, the controller killed at kill_k and restarted on
 # RESTART_DIR; prints the analysis line; the logs stay in $work/logs/NAME.*.
 run_case() {
@@ -34,16 +40,16 @@ run_case() {
   start_service "$name.controller" nadc-controller --torque-observers 1 \
     --checkpoint-dir "$work/$name.first"
   start_service "$name.planner" nadc-planner --robot-id 1 --wait-readers 2
-  timeout --kill-after=5 "$child_timeout_s" "$NADC_BIN_DIR/nadc" record --profile "$profile" \
+  timeout --kill-after=5 "$child_timeout_s" $(weighted) "$NADC_BIN_DIR/nadc" record --profile "$profile" \
     --domain "$domain" --out "$work/$name.rec" >"$work/logs/$name.record.log" 2>&1 &
   local recorder=$!
   children+=($!)
   start_service "$name.plant" nadc-plant --robot-id 1 --wait-readers 3
-  # Progress from the checkpoint file itself (k: i64 at byte 84, checkpoint_windows.py).
-  for i in $(seq 600); do
-    [ "$(python3 "$windows" k "$work/$name.first/robot_1.ckpt")" -ge "$kill_k" ] && break
-    sleep 0.1
-  done
+  # Progress from the checkpoint file itself (k: i64 at byte 84, checkpoint_windows.py), read
+  # by od, not a python3 start per turn: the lockstep loop runs ~1000 steps/s and a checkpoint
+  # every 20 steps; a poll slower than the run (at load a python3 start takes ~1 s) killed
+  # the controller only after the run's end.
+  wait_until 60 checkpoint_reached "$work/$name.first/robot_1.ckpt" || true
   kill -KILL "${pid[$name.controller]}"
   wait "${wrapper[$name.controller]}" 2>/dev/null || true
   cp "$work/$name.first/robot_1.ckpt" "$work/logs/$name.ckpt" 2>/dev/null || true

@@ -9,7 +9,7 @@
 #     one before it, and its adaptation time depends on the machine's load.
 #   monitor: SIGTERM, a new monitor 2 s later (late join): it sees the robot and publishes
 #     HealthStatus for every service, OK.
-# RobotState k keeps increasing throughout, with no stale interval.
+# RobotState k keeps increasing throughout, with no stale interval but the machine's own.
 # Every wait is for an event in the watch log (bounded), not a fixed sleep: a loaded machine
 # stretches process start-up and discovery, not the assertions.
 source "$(dirname "$0")/../support/lib.sh"
@@ -90,8 +90,14 @@ check "the late-joining monitor reports every service OK" \
     END { for (s in n) printf "%s: %d reports, %d not OK\n", s, n[s], bad[s];
           exit !(n["plant"] > 3 && n["controller"] > 3 && n["planner"] > 3 && !bad["plant"] && !bad["controller"] && !bad["planner"]) }' \
   "$work/logs/watch.log"
-check "RobotState k kept increasing through both restarts, without a stale interval" \
-  python3 "$analyse" progress "$work/logs/watch.log" --after-s 0 --min-steps 380 --max-stale 0
+# Stale intervals: none caused by the restarts. A controller that waited for the dead planner
+# would run stale for the whole outage (60 and more intervals); the machine itself stalls
+# every process now and then: with 2 busy processes plus builds (load 15-25) on this 2-core VM
+# a nice -10 thread measured one wake-up > 100 ms (the command deadline) per ~15 s. Allowed:
+# one per 20 s of run (400 steps).
+allowed_stale=$(($(last_k) / 400))
+check "RobotState k kept increasing through both restarts, stale intervals <= $allowed_stale (machine stalls)" \
+  python3 "$analyse" progress "$work/logs/watch.log" --after-s 0 --min-steps 380 --max-stale "$allowed_stale"
 for s in plant controller planner2 monitor2; do
   stop_and_check "$s"
 done
