@@ -95,6 +95,8 @@ enter_private_netns() {
     exit 1
   fi
   mountpoint -q /dev/shm || { echo "FATAL: /dev/shm is not the test's own tmpfs" >&2; exit 1; }
+  # The script's own polls and timestamps (kill at a step, mono_ns) get the services' weight.
+  if [ "$service_nice" -ne 0 ]; then renice -n "$service_nice" -p $$ >/dev/null 2>&1 || true; fi
 }
 
 # ensure_packages PACKAGE...: installs the Debian packages that are missing (apt-get needs the
