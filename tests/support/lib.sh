@@ -95,8 +95,6 @@ enter_private_netns() {
     exit 1
   fi
   mountpoint -q /dev/shm || { echo "FATAL: /dev/shm is not the test's own tmpfs" >&2; exit 1; }
-  # The script's own polls and timestamps (kill at a step, mono_ns) get the services' weight.
-  if [ "$service_nice" -ne 0 ]; then renice -n "$service_nice" -p $$ >/dev/null 2>&1 || true; fi
 }
 
 # ensure_packages PACKAGE...: installs the Debian packages that are missing (apt-get needs the
@@ -152,6 +150,9 @@ setup_work() {
   trap 'echo "$test_name: interrupted" >&2; exit 130' INT
   trap 'echo "$test_name: terminated" >&2; exit 143' TERM
   mkdir -p "$work/logs"
+  # The script's own polls, timestamps (a kill at a step, mono_ns) and tools (openssl,
+  # analyses) get the services' weight.
+  if [ "$service_nice" -ne 0 ]; then renice -n "$service_nice" -p $$ >/dev/null 2>&1 || true; fi
   allocate_domain domain
   mono_ns >/dev/null # measures the clock offset once, in this shell
   echo "$test_name: domain $domain, work $work"
