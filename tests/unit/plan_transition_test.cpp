@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <ostream>
 #include <string>
 
 #include "nadc/reference/active_plan.hpp"
@@ -115,6 +116,7 @@ struct Case {
   const char* name;
   PlanSpec spec;
 };
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
 class JoinEachKind : public ::testing::TestWithParam<Case> {};
 
