@@ -1,24 +1,26 @@
-# Integration tests (label `dds`): the real executables over loopback DDS, each test inside a
-# private network namespace (tests/support/netns_run.sh), with a TIMEOUT, children under
-# `timeout`, a DDS domain id derived from its PID, and a positive control.
-# They share Fast DDS shared-memory files in /dev/shm, so they hold one resource lock.
+# Integration tests (label `dds`): the real executables over loopback DDS, each test on the
+# harness tests/support/lib.sh: inside a private network namespace with its own /dev/shm
+# (tests/support/netns_run.sh), with a TIMEOUT, children under `timeout`, a DDS domain that no
+# concurrent test holds, and a positive control.
 set(NADC_NETNS_RUN ${PROJECT_SOURCE_DIR}/tests/support/netns_run.sh)
 
-# nadc_dds_test(NAME SCRIPT TIMEOUT): runs `sh SCRIPT <build/bin>` in a private netns.
+# nadc_dds_test(NAME SCRIPT TIMEOUT): runs `bash SCRIPT <build/bin>` in a private netns
+# (NADC_TEST_IN_NETNS: lib.sh's enter_private_netns then only checks it).
 function(nadc_dds_test name script timeout)
   add_test(NAME ${name}
-           COMMAND ${NADC_NETNS_RUN} sh ${CMAKE_CURRENT_SOURCE_DIR}/${script}
+           COMMAND ${NADC_NETNS_RUN} bash ${CMAKE_CURRENT_SOURCE_DIR}/${script}
                    ${CMAKE_RUNTIME_OUTPUT_DIRECTORY})
-  set_tests_properties(${name} PROPERTIES LABELS dds TIMEOUT ${timeout}
-                       RESOURCE_LOCK nadc_dds_shm)
+  set_tests_properties(
+    ${name}
+    PROPERTIES LABELS dds
+               TIMEOUT ${timeout}
+               ENVIRONMENT
+               "NADC_BIN_DIR=${CMAKE_BINARY_DIR}/bin;NADC_SOURCE_DIR=${PROJECT_SOURCE_DIR};NADC_TEST_IN_NETNS=1")
 endfunction()
 
 nadc_dds_test(dds_lockstep_equals_sim lockstep_equals_sim.sh 180)
 nadc_dds_test(dds_robots_three robots_three.sh 180)
 nadc_dds_test(dds_realtime_tracking realtime_tracking.sh 90)
-
-add_executable(nadc_dds_send dds_send.cpp)
-target_link_libraries(nadc_dds_send PRIVATE nadc_dds nadc_warnings)
 
 nadc_dds_test(dds_inject_changes_run inject_changes_run.sh 120)
 nadc_dds_test(dds_no_packet_leaves_loopback no_packet_leaves_loopback.sh 240)
@@ -34,3 +36,4 @@ nadc_dds_test(monitor_with_up_test monitor_with_up_test.sh 300)
 add_test(NAME dds_plan_join COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plan_join_test.sh)
 set_tests_properties(dds_plan_join PROPERTIES LABELS dds TIMEOUT 150 ENVIRONMENT
   "NADC_BIN_DIR=${CMAKE_BINARY_DIR}/bin;NADC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+

@@ -1,22 +1,25 @@
-#!/bin/sh
+#!/usr/bin/env bash
 # GIVEN a realtime, deterministic run without scheduled disturbances
 # WHEN a payload Disturbance is sent at ~3 s and a waypoint PlanRequest at ~6 s
 # THEN up to the disturbance the trace equals the undisturbed in-process one, the plant
 #      changes after it (the torque needed changes), and the reference changes after the plan.
-. "$(dirname "$0")/common.sh"
+source "$(dirname "$0")/../support/lib.sh"
+enter_private_netns "$@"
+setup_work
 SET="--set disturbance.payload_enabled=false --set disturbance.fault_enabled=false"
-"$BIN/nadc" sim --deterministic --duration 10 --controller adaptive $SET --out "$WORK/sim" >/dev/null
-timeout 60 "$BIN/nadc" up --mode realtime --deterministic --duration 10 --controller adaptive \
-  $SET --domain "$DOMAIN" --quiet --out "$WORK/up" > "$WORK/up.txt" 2>&1 &
+"$NADC_BIN_DIR/nadc" sim --deterministic --duration 10 --controller adaptive $SET --out "$work/sim" >/dev/null
+timeout 60 $(weighted) "$NADC_BIN_DIR/nadc" up --mode realtime --deterministic --duration 10 --controller adaptive \
+  $SET --domain "$domain" --quiet --out "$work/up" > "$work/up.txt" 2>&1 &
 UP=$!
+children+=($UP)
 sleep 4
-timeout 20 "$BIN/nadc_dds_send" --domain "$DOMAIN" --hold 1 payload || fail "send payload"
+run_probe send_payload send --hold 1 payload || fail "send payload"
 sleep 1
-timeout 20 "$BIN/nadc_dds_send" --domain "$DOMAIN" --hold 1 waypoints || fail "send plan"
-wait $UP || { cat "$WORK/up.txt"; tail -n 20 "$WORK"/up/logs/*.log; fail "nadc up failed"; }
-grep -q "disturbance 1 (payload) queued" "$WORK/up/logs/nadc-plant-1.log" || fail "plant did not take the disturbance"
-grep -q "plan 1 accepted" "$WORK/up/logs/nadc-planner-1.log" || fail "planner did not take the plan"
-python3 - "$WORK/sim/trace_adaptive.csv" "$WORK/up/trace_adaptive.csv" <<'PY' || fail "the changes did not show"
+run_probe send_plan send --hold 1 waypoints || fail "send plan"
+wait $UP || { cat "$work/up.txt"; tail -n 20 "$work"/up/logs/*.log; fail "nadc up failed"; }
+grep -q "disturbance 1 (payload) queued" "$work/up/logs/nadc-plant-1.log" || fail "plant did not take the disturbance"
+grep -q "plan 1 accepted" "$work/up/logs/nadc-planner-1.log" || fail "planner did not take the plan"
+python3 - "$work/sim/trace_adaptive.csv" "$work/up/trace_adaptive.csv" <<'PY' || fail "the changes did not show"
 import csv, sys
 sim = {r["k"]: r for r in csv.DictReader(open(sys.argv[1]))}
 up = list(csv.DictReader(open(sys.argv[2])))
@@ -37,3 +40,4 @@ assert t_plant is not None and 1.0 < t_plant < 9.0, t_plant
 assert t_ref is not None and t_plant < t_ref < 9.9, t_ref
 PY
 ok "disturbance changed the plant, plan request changed the reference"
+finish

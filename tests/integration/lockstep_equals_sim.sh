@@ -1,26 +1,29 @@
-#!/bin/sh
+#!/usr/bin/env bash
 # GIVEN the paper scenario in deterministic mode for 20 s
 # WHEN it runs in one process (nadc sim) and over DDS in lockstep (nadc up)
 # THEN both traces are identical text, every column, for both controllers.
-. "$(dirname "$0")/common.sh"
-"$BIN/nadc" sim --deterministic --duration 20 --controller both --out "$WORK/sim" > "$WORK/sim.txt"
-timeout 120 "$BIN/nadc" up --deterministic --duration 20 --controller both --domain "$DOMAIN" \
-  --quiet --out "$WORK/up" > "$WORK/up.txt" || { cat "$WORK/up.txt"; cat "$WORK"/up/logs/*.log; fail "nadc up failed"; }
-cat "$WORK/up.txt"
+source "$(dirname "$0")/../support/lib.sh"
+enter_private_netns "$@"
+setup_work
+"$NADC_BIN_DIR/nadc" sim --deterministic --duration 20 --controller both --out "$work/sim" > "$work/sim.txt"
+timeout 120 $(weighted) "$NADC_BIN_DIR/nadc" up --deterministic --duration 20 --controller both --domain "$domain" \
+  --quiet --out "$work/up" > "$work/up.txt" || { cat "$work/up.txt"; cat "$work"/up/logs/*.log; fail "nadc up failed"; }
+cat "$work/up.txt"
 for c in adaptive nonadaptive; do
-  rows=$(wc -l < "$WORK/up/trace_$c.csv")
+  rows=$(wc -l < "$work/up/trace_$c.csv")
   # Positive control: a real trace (header + k = 0 … 400), not two empty files.
   [ "$rows" -eq 402 ] || fail "$c: nadc up trace has $rows lines, expected 402"
-  cmp "$WORK/sim/trace_$c.csv" "$WORK/up/trace_$c.csv" || {
-    diff "$WORK/sim/trace_$c.csv" "$WORK/up/trace_$c.csv" | head -5
+  cmp "$work/sim/trace_$c.csv" "$work/up/trace_$c.csv" || {
+    diff "$work/sim/trace_$c.csv" "$work/up/trace_$c.csv" | head -5
     fail "$c: DDS lockstep trace differs from nadc sim"; }
   ok "$c trace identical to nadc sim ($rows lines)"
 done
 # Negative control of the comparison itself: a different seed-free change must differ.
-"$BIN/nadc" sim --deterministic --duration 20 --controller adaptive --set controller.kd=0.4 \
-  --out "$WORK/sim_kd" > /dev/null
-if cmp -s "$WORK/sim/trace_adaptive.csv" "$WORK/sim_kd/trace_adaptive.csv"; then
+"$NADC_BIN_DIR/nadc" sim --deterministic --duration 20 --controller adaptive --set controller.kd=0.4 \
+  --out "$work/sim_kd" > /dev/null
+if cmp -s "$work/sim/trace_adaptive.csv" "$work/sim_kd/trace_adaptive.csv"; then
   fail "comparison cannot tell two different runs apart"
 fi
-[ -s "$WORK/up/metrics.json" ] || fail "no metrics.json"
+[ -s "$work/up/metrics.json" ] || fail "no metrics.json"
 ok "metrics.json written"
+finish

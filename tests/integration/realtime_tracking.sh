@@ -1,22 +1,24 @@
-#!/bin/sh
+#!/usr/bin/env bash
 # GIVEN the paper scenario in realtime mode, T = 50 ms, for 10 s
 # WHEN nadc up --mode realtime runs on an idle machine
 # THEN the robot keeps tracking (error bounded) and no interval ran on a stale command.
-. "$(dirname "$0")/common.sh"
-timeout 60 "$BIN/nadc" up --mode realtime --duration 10 --controller adaptive --seed 3 \
-  --domain "$DOMAIN" --quiet --out "$WORK/up" > "$WORK/up.txt" || {
-  cat "$WORK/up.txt"; tail -n 20 "$WORK"/up/logs/*.log; fail "nadc up failed"; }
-cat "$WORK/up.txt"
+source "$(dirname "$0")/../support/lib.sh"
+enter_private_netns "$@"
+setup_work
+timeout 60 $(weighted) "$NADC_BIN_DIR/nadc" up --mode realtime --duration 10 --controller adaptive --seed 3 \
+  --domain "$domain" --quiet --out "$work/up" > "$work/up.txt" || {
+  cat "$work/up.txt"; tail -n 20 "$work"/up/logs/*.log; fail "nadc up failed"; }
+cat "$work/up.txt"
 # No missed deadline on an idle machine. On a loaded one (load average above the core count,
 # e.g. a parallel build) a few late intervals are scheduling, not nadc: tolerate up to 2 %.
-stale=$(sed -n 's/^robot 1: \([0-9]*\) stale intervals.*/\1/p' "$WORK/up.txt")
+stale=$(sed -n 's/^robot 1: \([0-9]*\) stale intervals.*/\1/p' "$work/up.txt")
 stale=${stale:-0}
 load=$(cut -d' ' -f1 /proc/loadavg)
 if python3 -c "import os,sys; sys.exit(0 if $load < os.cpu_count() else 1)"; then allowed=0; else allowed=4; fi
 [ "$stale" -le "$allowed" ] || fail "missed deadlines: $stale stale intervals (allowed $allowed at load $load)"
 echo "stale intervals: $stale (allowed $allowed at load average $load)"
-grep -q "x real time" "$WORK/up.txt" || fail "no run summary"
-python3 - "$WORK/up/trace_adaptive.csv" <<'PY' || fail "tracking not bounded"
+grep -q "x real time" "$work/up.txt" || fail "no run summary"
+python3 - "$work/up/trace_adaptive.csv" <<'PY' || fail "tracking not bounded"
 import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
 # Realtime: a row whose samples did not all reach the recorder is left out (nadc up reports
@@ -31,3 +33,4 @@ assert start > 0.2, "positive control: the robot starts off the reference"
 assert max(late) < 0.1, "error over [5, 10] s should stay small"
 PY
 ok "realtime tracking bounded, stale intervals within the limit"
+finish

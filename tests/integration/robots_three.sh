@@ -1,21 +1,23 @@
-#!/bin/sh
+#!/usr/bin/env bash
 # GIVEN three robots in lockstep, deterministic mode
 # WHEN nadc up --robots 3 runs
 # THEN there are three traces, robot 1's equals nadc sim's, robots 2 and 3 are the same
 #      motion translated by the fleet spacing (independent estimator states, no crosstalk).
-. "$(dirname "$0")/common.sh"
-"$BIN/nadc" sim --deterministic --duration 10 --controller adaptive --out "$WORK/sim" > /dev/null
-timeout 120 "$BIN/nadc" up --deterministic --duration 10 --controller adaptive --robots 3 \
-  --domain "$DOMAIN" --quiet --out "$WORK/up" > "$WORK/up.txt" || {
-  cat "$WORK/up.txt"; tail -n 20 "$WORK"/up/logs/*.log; fail "nadc up failed"; }
+source "$(dirname "$0")/../support/lib.sh"
+enter_private_netns "$@"
+setup_work
+"$NADC_BIN_DIR/nadc" sim --deterministic --duration 10 --controller adaptive --out "$work/sim" > /dev/null
+timeout 120 $(weighted) "$NADC_BIN_DIR/nadc" up --deterministic --duration 10 --controller adaptive --robots 3 \
+  --domain "$domain" --quiet --out "$work/up" > "$work/up.txt" || {
+  cat "$work/up.txt"; tail -n 20 "$work"/up/logs/*.log; fail "nadc up failed"; }
 for i in 1 2 3; do
-  f="$WORK/up/robot_$i/trace_adaptive.csv"
+  f="$work/up/robot_$i/trace_adaptive.csv"
   [ -f "$f" ] || fail "no trace for robot $i"
   [ "$(wc -l < "$f")" -eq 202 ] || fail "robot $i: $(wc -l < "$f") lines, expected 202"
 done
-cmp "$WORK/sim/trace_adaptive.csv" "$WORK/up/robot_1/trace_adaptive.csv" || fail "robot 1 differs from nadc sim"
+cmp "$work/sim/trace_adaptive.csv" "$work/up/robot_1/trace_adaptive.csv" || fail "robot 1 differs from nadc sim"
 ok "robot 1 identical to nadc sim"
-python3 - "$WORK/up" <<'PY' || fail "robots 2 and 3 are not robot 1 translated"
+python3 - "$work/up" <<'PY' || fail "robots 2 and 3 are not robot 1 translated"
 import csv, sys
 def load(i):
     with open(f"{sys.argv[1]}/robot_{i}/trace_adaptive.csv") as f:
@@ -30,3 +32,4 @@ for i in (2, 3):
     assert worst < 1e-6 and errs < 1e-6, f"robot {i}: motion differs by {worst}, error by {errs}"
     print(f"ok: robot {i} = robot 1 shifted by {dx} m (max deviation {worst:.2e} m)")
 PY
+finish
