@@ -12,21 +12,24 @@ void addScenarioCommand(CLI::App& app, Action& action) {
     std::string file;
     std::vector<std::string> overrides;
     bool keys{false};
+    bool markdown{false};
   };
   auto options = std::make_shared<Options>();
   CLI::App* c = app.add_subcommand(
       "scenario", "Print the effective scenario (defaults, file, --set) as YAML, validated");
   c->footer(
       "Example: nadc scenario --set controller.kd=0.3 > my.yaml\n"
-      "         nadc scenario --keys");
+      "         nadc scenario --keys\n"
+      "         nadc scenario --keys --markdown   (the README's key table)");
   c->add_option("--scenario", options->file, "scenario YAML file")->check(CLI::ExistingFile);
   c->add_option("--set", options->overrides, "override one key")->type_name("KEY=VALUE");
-  c->add_flag("--keys", options->keys, "list every key with its type and meaning");
+  c->add_flag("--keys", options->keys,
+              "list every key: type, default, unit, allowed range, meaning");
+  c->add_flag("--markdown", options->markdown, "with --keys: as a Markdown table")->needs("--keys");
   c->callback([options, &action] {
     action = [options] {
       if (options->keys) {
-        for (const auto& key : scenarioKeys())
-          std::cout << key.name << "  (" << key.type << ")  " << key.description << '\n';
+        std::cout << (options->markdown ? scenarioKeysMarkdown() : scenarioKeysText());
         return 0;
       }
       std::cout << "# nadc scenario (every key; see `nadc scenario --keys`)\n"

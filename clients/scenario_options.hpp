@@ -14,16 +14,26 @@ struct ScenarioOptions {
   std::string controller{"both"};
   std::string scenario_file;
   std::vector<std::string> overrides;
+  /// --seed and --duration are the keys seed and timing.duration_s: their text is set through
+  /// the schema by load(), so a bad one is refused exactly as `--set KEY=VALUE` would be.
+  std::optional<std::string> seed_text;
+  std::optional<std::string> duration_text;
+  /// The same values once they parse (what `nadc up` forwards to its services).
   std::optional<std::uint64_t> seed;
   std::optional<double> duration_s;
   bool deterministic{false};
   std::string out_dir;
 
   void addTo(CLI::App& command);
-  /// The scenario after file, --set, --seed, --duration, --deterministic; throws ConfigError.
+  /// The scenario after file, --set, --seed, --duration, --deterministic, validated; and a
+  /// writable --out folder (created if missing). Throws ConfigError before any work.
   Scenario load() const;
   std::vector<ControllerKind> controllers() const;
 };
+
+/// Creates `dir` if missing and checks that a file can be written in it; throws ConfigError
+/// naming `option` and the folder otherwise.
+void requireWritableFolder(const std::string& option, const std::string& dir);
 
 const char* controllerName(ControllerKind kind);
 

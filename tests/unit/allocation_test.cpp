@@ -128,6 +128,7 @@ TEST(Allocation, plant_advance_and_sample_do_not_allocate) {
   DisturbanceEvent extra;
   extra.kind = DisturbanceEvent::Kind::kFrictionFault;
   extra.time_s = 12.0;
+  extra.fault = scenario.disturbances.fault;  // the paper's factor 10
   extra.fault.wheel = Wheel::kLeft;
   AllocationCounts counts;
   Measurement last;

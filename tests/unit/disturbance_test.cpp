@@ -9,6 +9,7 @@
 
 #include "nadc/robot/plant.hpp"
 #include "nadc/robot/robot_simulator.hpp"
+#include "nadc/scenario/scenario.hpp"
 
 namespace nadc {
 namespace {
@@ -17,7 +18,7 @@ constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 TEST(Payload, parallel_axis_update_gives_the_paper_numbers) {
   // GIVEN the paper robot and its 15 kg payload 0.4 m ahead of P_o
-  const RobotParams before;
+  const RobotParams before = paperScenario().robot;
   // WHEN the payload is added
   const RobotParams after = withPayload(before, Payload{15.0, 0.4});
   // THEN m_c' = 45 kg, d' = (30·0.2 + 15·0.4)/45 = 12/45 m, and
@@ -46,13 +47,14 @@ TEST(Payload, inertia_about_the_axle_midpoint_is_the_same_computed_two_ways) {
     RobotParams robot;
     Payload payload;
   };
-  RobotParams offset_robot;
+  RobotParams offset_robot = paperScenario().robot;
   offset_robot.d_m = 0.05;
   offset_robot.m_c_kg = 12.0;
   offset_robot.I_c_kgm2 = 2.0;
   for (const Case& c :
-       {Case{RobotParams{}, Payload{15.0, 0.4}}, Case{RobotParams{}, Payload{3.0, -0.3}},
-        Case{offset_robot, Payload{40.0, 0.25}}, Case{offset_robot, Payload{0.0, 1.0}}}) {
+       {Case{paperScenario().robot, Payload{15.0, 0.4}},
+        Case{paperScenario().robot, Payload{3.0, -0.3}}, Case{offset_robot, Payload{40.0, 0.25}},
+        Case{offset_robot, Payload{0.0, 1.0}}}) {
     // WHEN the payload is added by the parallel-axis update
     const RobotParams after = withPayload(c.robot, c.payload);
     // THEN the platform's inertia about P_o, I_c' + m_c' d'², equals the old one plus the
@@ -76,7 +78,7 @@ TEST(Payload, inertia_about_the_axle_midpoint_is_the_same_computed_two_ways) {
 
 TEST(FrictionFault, multiplies_only_the_faulty_wheels_coefficient) {
   // GIVEN the paper robot (wheel coefficients 0.5 N·m·s)
-  const RobotParams before;
+  const RobotParams before = paperScenario().robot;
   // WHEN the right wheel, then the left wheel, gets a ×10 fault
   const RobotParams right = withFrictionFault(before, FrictionFault{Wheel::kRight, 10.0});
   const RobotParams left = withFrictionFault(before, FrictionFault{Wheel::kLeft, 10.0});
@@ -95,10 +97,10 @@ TEST(FrictionFault, multiplies_only_the_faulty_wheels_coefficient) {
 
 TEST(DisturbanceQueue, events_apply_from_the_first_interval_starting_at_their_time) {
   // GIVEN the paper schedule (payload and fault at 10 s) and T = 50 ms
-  DisturbanceQueue queue = scheduledEvents(DisturbanceSchedule{});
+  DisturbanceQueue queue = scheduledEvents(paperScenario().disturbances);
   ASSERT_EQ(queue.size(), 2u);
   // WHEN intervals are stepped
-  RobotParams params;
+  RobotParams params = paperScenario().robot;
   // THEN 10 s / 0.05 s is step 200 despite the rounding of the division, and both events
   // apply there, in order, once
   EXPECT_EQ(firstStepAtOrAfter(10.0, 0.05), 200);
@@ -119,8 +121,10 @@ TEST(DisturbanceQueue, keeps_time_order_and_refuses_events_beyond_capacity) {
   DisturbanceEvent late, early;
   late.kind = DisturbanceEvent::Kind::kFrictionFault;
   late.time_s = 2.0;
+  late.fault = paperScenario().disturbances.fault;
   early.kind = DisturbanceEvent::Kind::kPayload;
   early.time_s = 1.0;
+  early.payload = paperScenario().disturbances.payload;
   // WHEN it is filled out of order and beyond its capacity
   ASSERT_TRUE(queue.push(late));
   ASSERT_TRUE(queue.push(early));
@@ -128,7 +132,7 @@ TEST(DisturbanceQueue, keeps_time_order_and_refuses_events_beyond_capacity) {
   // THEN the extra push is refused and the earliest event comes out first
   EXPECT_FALSE(queue.push(late));
   EXPECT_EQ(queue.size(), DisturbanceQueue::kCapacity);
-  RobotParams params;
+  RobotParams params = paperScenario().robot;
   EXPECT_TRUE(queue.applyDue(20, 0.05, params));  // t = 1 s: only the payload
   EXPECT_EQ(params.m_c_kg, 45.0);
   EXPECT_EQ(params.friction[3], 0.5);
@@ -137,11 +141,13 @@ TEST(DisturbanceQueue, keeps_time_order_and_refuses_events_beyond_capacity) {
 
 TEST(RobotSimulator, switches_parameters_at_step_200_with_a_continuous_state) {
   // GIVEN a noiseless simulator of the paper robot and schedule
-  RobotSimulatorConfig config;
+  RobotSimulatorConfig config = simulatorConfig(paperScenario());
   config.noise.enabled = false;
   RobotSimulator robot(config, PlantState::Zero(), 1);
   const RobotParams nominal = config.params;
-  const RobotParams disturbed = withFrictionFault(withPayload(nominal, Payload{}), FrictionFault{});
+  const RobotParams disturbed =
+      withFrictionFault(withPayload(nominal, paperScenario().disturbances.payload),
+                        paperScenario().disturbances.fault);
   // WHEN 200 intervals are stepped under a constant torque
   for (int k = 0; k < 199; ++k) robot.advance({5.0, 5.0});
   const PlantState before_last = robot.state();

@@ -11,6 +11,7 @@
 #include <random>
 
 #include "nadc/base/random.hpp"
+#include "nadc/scenario/scenario.hpp"
 
 namespace nadc {
 namespace {
@@ -59,7 +60,7 @@ bool identical(const KalmanTunerState& a, const KalmanTunerState& b) {
 
 TEST(KalmanTuner, reset_sets_the_prior) {
   // GIVEN a configuration with P_0 = 100 I and some initial weights
-  const KalmanTunerConfig config;
+  const KalmanTunerConfig config = paperScenario().kalman;
   const WeightVector w0 = WeightVector::LinSpaced(-1.0, 1.0);
   KalmanTunerState state;
   state.updates = 7;
@@ -75,7 +76,7 @@ TEST(KalmanTuner, reset_sets_the_prior) {
 
 TEST(KalmanTuner, recovers_known_weights_and_is_statistically_consistent) {
   // GIVEN the paper's filter (P_0 = 100 I, R = 0.1 I) and a linear model it matches exactly
-  const KalmanTunerConfig config;
+  const KalmanTunerConfig config = paperScenario().kalman;
   SyntheticModel model(42, config.p0, config.r_Nm2);
   auto state = freshState(config);
   const double initial_error = (state->w - model.w_true).norm();
@@ -116,7 +117,7 @@ TEST(KalmanTuner, recovers_known_weights_and_is_statistically_consistent) {
 
 TEST(KalmanTuner, standard_and_joseph_forms_give_the_same_estimate_to_rounding) {
   // GIVEN two filters that differ only in the covariance form, and the same data
-  KalmanTunerConfig standard, joseph;
+  KalmanTunerConfig standard = paperScenario().kalman, joseph = standard;
   standard.form = CovarianceForm::kStandard;
   joseph.form = CovarianceForm::kJoseph;
   SyntheticModel model(7, standard.p0, standard.r_Nm2);
@@ -147,7 +148,7 @@ TEST(KalmanTuner, standard_and_joseph_forms_give_the_same_estimate_to_rounding) 
 TEST(KalmanTuner, covariance_stays_exactly_symmetric_and_positive_definite) {
   for (const CovarianceForm form : {CovarianceForm::kStandard, CovarianceForm::kJoseph}) {
     // GIVEN the default filter with either covariance form
-    KalmanTunerConfig config;
+    KalmanTunerConfig config = paperScenario().kalman;
     config.form = form;
     SyntheticModel model(99, config.p0, config.r_Nm2);
     auto state = freshState(config);
@@ -175,7 +176,7 @@ TEST(KalmanTuner, covariance_stays_exactly_symmetric_and_positive_definite) {
 
 TEST(KalmanTuner, non_finite_input_is_rejected_and_leaves_the_state_untouched) {
   // GIVEN a filter that has learnt for a while
-  const KalmanTunerConfig config;
+  const KalmanTunerConfig config = paperScenario().kalman;
   SyntheticModel model(5, config.p0, config.r_Nm2);
   auto state = freshState(config);
   for (int k = 0; k < 50; ++k) {
@@ -208,7 +209,7 @@ TEST(KalmanTuner, non_finite_input_is_rejected_and_leaves_the_state_untouched) {
 
 TEST(KalmanTuner, gating_counts_rejections_and_keeps_weights_and_covariance) {
   // GIVEN a filter gated at NIS 13.8 (the 99.9 % point of χ²(2), −2 ln 0.001), no reset
-  KalmanTunerConfig config;
+  KalmanTunerConfig config = paperScenario().kalman;
   config.gate_nis = 13.8;
   SyntheticModel model(12, config.p0, config.r_Nm2);
   auto state = freshState(config);
@@ -240,7 +241,7 @@ TEST(KalmanTuner, gating_counts_rejections_and_keeps_weights_and_covariance) {
 
 TEST(KalmanTuner, a_persistent_run_of_rejections_reopens_the_covariance_when_configured) {
   // GIVEN a gated filter that resets after 3 rejections in a row, and has learnt
-  KalmanTunerConfig config;
+  KalmanTunerConfig config = paperScenario().kalman;
   config.gate_nis = 13.8;
   config.reset_after_rejections = 3;
   SyntheticModel model(13, config.p0, config.r_Nm2);
@@ -271,7 +272,7 @@ TEST(KalmanTuner, a_persistent_run_of_rejections_reopens_the_covariance_when_con
 
 TEST(KalmanTuner, without_reset_configured_rejections_never_reset) {
   // GIVEN a gated filter with reset_after_rejections = 0
-  KalmanTunerConfig config;
+  KalmanTunerConfig config = paperScenario().kalman;
   config.gate_nis = 13.8;
   SyntheticModel model(14, config.p0, config.r_Nm2);
   auto state = freshState(config);
@@ -292,7 +293,7 @@ TEST(KalmanTuner, without_reset_configured_rejections_never_reset) {
 
 TEST(KalmanTuner, trace_ceiling_restarts_from_the_last_good_weights) {
   // GIVEN a filter whose reset_trace is below the trace any update can reach
-  KalmanTunerConfig config;
+  KalmanTunerConfig config = paperScenario().kalman;
   config.reset_trace = 1.0;
   SyntheticModel model(15, config.p0, config.r_Nm2);
   auto state = freshState(config);
@@ -307,7 +308,7 @@ TEST(KalmanTuner, trace_ceiling_restarts_from_the_last_good_weights) {
 
 TEST(KalmanTuner, variance_floor_keeps_the_covariance_from_collapsing) {
   // GIVEN a filter with a variance floor of 0.5
-  KalmanTunerConfig config;
+  KalmanTunerConfig config = paperScenario().kalman;
   config.variance_floor = 0.5;
   SyntheticModel model(16, config.p0, config.r_Nm2);
   auto state = freshState(config);
@@ -323,7 +324,7 @@ TEST(KalmanTuner, variance_floor_keeps_the_covariance_from_collapsing) {
 TEST(KalmanTuner, variance_ceiling_keeps_the_covariance_positive_definite) {
   // GIVEN a filter with a variance ceiling below P_0 (P never grows without process noise,
   // so a ceiling only acts below p0; 50 < 100 passes Scenario::validate())
-  KalmanTunerConfig config;
+  KalmanTunerConfig config = paperScenario().kalman;
   config.variance_ceiling = 50.0;
   SyntheticModel model(17, config.p0, config.r_Nm2);
   auto state = freshState(config);

@@ -11,6 +11,7 @@
 #include "nadc/base/random.hpp"
 #include "nadc/reference/trajectory.hpp"
 #include "nadc/robot/robot_model.hpp"
+#include "nadc/scenario/scenario.hpp"
 
 namespace nadc {
 namespace {
@@ -32,8 +33,8 @@ Pose moveUnicycle(const Pose& p, double v, double omega, double h) {
 /// Runs the sampled-data kinematic loop: at t_k, ν^c from (29)–(31); the robot moves with
 /// the v, ω of that ν^c (bodyVelocity) held over [t_k, t_k + T). Returns e at the end.
 Vec3 trackKinematically(const TrajectoryConfig& trajectory, const Pose& start, double duration_s) {
-  const RobotParams robot;
-  const KinematicGains gains;
+  const RobotParams robot = paperScenario().robot;
+  const KinematicGains gains = paperScenario().kinematic;
   const double T = 0.05;
   Pose p = start;
   const long steps = std::lround(duration_s / T);
@@ -91,13 +92,14 @@ TEST(TrackingError, wraps_the_heading_error_into_minus_pi_exclusive_to_pi_inclus
 
 TEST(KinematicCommand, on_the_reference_it_commands_the_reference_velocities) {
   // GIVEN a robot exactly on a reference moving at v_r = 1.1 m/s, ω_r = 0.4 rad/s
-  const RobotParams robot;
+  const RobotParams robot = paperScenario().robot;
   ReferencePoint ref;
   ref.pose = {2.0, -1.0, 0.7};
   ref.v_mps = 1.1;
   ref.omega_radps = 0.4;
   // WHEN the command is computed (30)–(31)
-  const Vec2 nu_c = kinematicCommand(KinematicGains{}, robot.r_m, robot.b_m, ref, ref.pose);
+  const Vec2 nu_c =
+      kinematicCommand(paperScenario().kinematic, robot.r_m, robot.b_m, ref, ref.pose);
   // THEN ν^c = [(v_r + b ω_r)/r, (v_r − b ω_r)/r], and bodyVelocity inverts it
   EXPECT_NEAR(nu_c(0), (1.1 + 0.5 * 0.4) / 0.15, 8 * kEps * 10);
   EXPECT_NEAR(nu_c(1), (1.1 - 0.5 * 0.4) / 0.15, 8 * kEps * 10);
@@ -124,7 +126,7 @@ TEST(KinematicCommand, off_the_reference_it_applies_the_kanayama_feedback) {
 
 TEST(KanayamaLoop, drives_a_kinematic_robot_onto_a_circle) {
   // GIVEN a circle of radius 2 m at 1 m/s and a robot starting 0.5 m off and turned 0.5 rad
-  TrajectoryConfig circle;
+  TrajectoryConfig circle = paperScenario().trajectory;
   circle.kind = TrajectoryKind::kCircle;
   circle.speed_mps = 1.0;
   circle.radius_m = 2.0;
@@ -140,7 +142,7 @@ TEST(KanayamaLoop, drives_a_kinematic_robot_onto_a_circle) {
 
 TEST(KanayamaLoop, drives_a_kinematic_robot_onto_a_line) {
   // GIVEN a line at 1.5 m/s heading 2 rad, and a robot 1 m off to the side, turned 1 rad
-  TrajectoryConfig line;
+  TrajectoryConfig line = paperScenario().trajectory;
   line.kind = TrajectoryKind::kLine;
   line.speed_mps = 1.5;
   line.heading_rad = 2.0;

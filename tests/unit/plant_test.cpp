@@ -10,6 +10,7 @@
 
 #include "nadc/robot/actuator.hpp"
 #include "nadc/robot/disturbance.hpp"
+#include "nadc/scenario/scenario.hpp"
 
 namespace nadc {
 namespace {
@@ -33,8 +34,9 @@ PlantState integrate(const RobotParams& params, const RobotDynamics& dyn, PlantS
 TEST(Plant, kinetic_energy_never_increases_without_torque) {
   // GIVEN the paper robot and the disturbed one (heavier, larger V̄, one sticky wheel), and
   // initial velocities that roll, spin, and mix both
-  const RobotParams paper;
-  const RobotParams disturbed = withFrictionFault(withPayload(paper, Payload{}), FrictionFault{});
+  const RobotParams paper = paperScenario().robot;
+  const RobotParams disturbed = withFrictionFault(
+      withPayload(paper, paperScenario().disturbances.payload), paperScenario().disturbances.fault);
   const std::vector<Vec2> initial_nu{{10, 10}, {10, -10}, {20, 3}, {-8, 2}, {0.5, -15}};
   for (const RobotParams& params : {paper, disturbed}) {
     const RobotDynamics dyn = RobotDynamics::from(params);
@@ -74,7 +76,8 @@ TEST(Plant, kinetic_energy_never_increases_without_torque) {
 TEST(Plant, rk4_converges_at_fourth_order) {
   // GIVEN the disturbed robot (all of V̄, F̄ and the kinematics active), a constant torque and
   // a turning initial state
-  const RobotParams params = withPayload(RobotParams{}, Payload{});
+  const RobotParams params =
+      withPayload(paperScenario().robot, paperScenario().disturbances.payload);
   const RobotDynamics dyn = RobotDynamics::from(params);
   const PlantState s0 = stateWith(0.3, {6.0, -2.0});
   const Vec2 tau{8.0, -5.0};
@@ -98,7 +101,7 @@ TEST(Plant, rk4_converges_at_fourth_order) {
 
 TEST(Plant, interval_is_split_into_equal_substeps_that_end_exactly_at_T) {
   // GIVEN a state and a held torque
-  const RobotParams params;
+  const RobotParams params = paperScenario().robot;
   const RobotDynamics dyn = RobotDynamics::from(params);
   const PlantState s0 = stateWith(-1.0, {3.0, 4.0});
   const Vec2 tau{2.0, 1.0};
@@ -115,7 +118,7 @@ TEST(Plant, interval_is_split_into_equal_substeps_that_end_exactly_at_T) {
 
 TEST(Plant, derivative_is_the_kinematics_and_the_solved_dynamics) {
   // GIVEN a moving robot and a torque
-  const RobotParams params;
+  const RobotParams params = paperScenario().robot;
   const RobotDynamics dyn = RobotDynamics::from(params);
   const PlantState s = stateWith(0.9, {4.0, 1.0});
   const Vec2 tau{3.0, -2.0};

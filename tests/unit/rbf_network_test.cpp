@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "nadc/base/random.hpp"
+#include "nadc/scenario/scenario.hpp"
 
 namespace nadc {
 namespace {
@@ -27,7 +28,7 @@ RbfVector randomActivations(GaussianRng& rng) {
 
 TEST(RbfNetwork, centres_form_the_7x7_grid_in_row_major_order) {
   // GIVEN the paper grid χ = [−4, 10]² (7 values per axis, ends included)
-  const RbfNetwork network;
+  const RbfNetwork network(paperScenario().rbf);
   const double step = 14.0 / 6.0;
   // WHEN the centres are read
   // THEN centre i = ir·7 + il sits at (−4 + ir·step, −4 + il·step), to the rounding of
@@ -50,7 +51,7 @@ TEST(RbfNetwork, activation_is_one_at_its_own_centre) {
   asymmetric.nu_l_min_radps = 5.0;
   asymmetric.nu_l_max_radps = 30.0;
   asymmetric.variance = 3.0;
-  for (const RbfGridConfig& config : {RbfGridConfig{}, asymmetric}) {
+  for (const RbfGridConfig& config : {paperScenario().rbf, asymmetric}) {
     const RbfNetwork network(config);
     for (int i = 0; i < kNumCentres; ++i) {
       // WHEN the input is centre i
@@ -67,7 +68,7 @@ TEST(RbfNetwork, activation_is_one_at_its_own_centre) {
 
 TEST(RbfNetwork, separable_product_equals_the_direct_two_dimensional_gaussian) {
   // GIVEN the paper network (σ² = 100) and random inputs in and well around χ
-  const RbfNetwork network;
+  const RbfNetwork network(paperScenario().rbf);
   const double variance = 100.0;
   GaussianRng rng(3);
   for (int n = 0; n < 1000; ++n) {
@@ -129,7 +130,7 @@ TEST(Regressor, dense_matrix_has_the_structure_of_equations_15_to_21) {
 TEST(Regressor, prediction_is_the_network_torque_plus_the_gain_times_the_increment) {
   // GIVEN weights w = [ŵ1; ŵ2; ĝ1; ĝ2] and a regressor at some ν_{k−1}
   GaussianRng rng(8);
-  const RbfNetwork network;
+  const RbfNetwork network(paperScenario().rbf);
   const WeightVector w = randomWeights(rng, 1.0);
   const Regressor H{network.activations({2.0, 5.0}), {0.3, -0.1}};
   // WHEN the model's torque τ̂ = H w (20) is formed

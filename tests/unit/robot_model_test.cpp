@@ -10,6 +10,7 @@
 
 #include "nadc/base/random.hpp"
 #include "nadc/robot/disturbance.hpp"
+#include "nadc/scenario/scenario.hpp"
 
 namespace nadc {
 namespace {
@@ -26,7 +27,7 @@ Eigen::Matrix<double, 5, 5> frictionMatrix(const RobotParams& params) {
 
 TEST(RobotKinematics, constraint_matrix_annihilates_the_velocity_map_at_every_heading) {
   // GIVEN the paper robot and headings covering several turns, including the axes
-  const RobotParams params;
+  const RobotParams params = paperScenario().robot;
   GaussianRng rng(11);
   for (int i = 0; i < 2000; ++i) {
     const double phi = i < 8 ? i * kPi / 4.0 : 20.0 * kPi * rng.standardNormal();
@@ -47,7 +48,7 @@ TEST(RobotKinematics, constraint_matrix_annihilates_the_velocity_map_at_every_he
 
 TEST(RobotKinematics, velocity_map_moves_the_axle_midpoint_along_the_heading) {
   // GIVEN a heading and wheel velocities
-  const RobotParams params;
+  const RobotParams params = paperScenario().robot;
   const double phi = 0.7;
   const Vec2 nu{3.0, -1.0};
   // WHEN q̇ = S(q) ν (4)
@@ -65,9 +66,10 @@ TEST(RobotKinematics, velocity_map_moves_the_axle_midpoint_along_the_heading) {
 
 TEST(RobotDynamics, reduced_mass_matrix_is_symmetric_positive_definite) {
   // GIVEN the paper robot, the robot after the payload and wheel fault, and a light robot
-  const RobotParams paper;
-  const RobotParams disturbed = withFrictionFault(withPayload(paper, Payload{}), FrictionFault{});
-  RobotParams light;
+  const RobotParams paper = paperScenario().robot;
+  const RobotParams disturbed = withFrictionFault(
+      withPayload(paper, paperScenario().disturbances.payload), paperScenario().disturbances.fault);
+  RobotParams light = paperScenario().robot;
   light.m_c_kg = 2.0;
   light.I_c_kgm2 = 0.05;
   light.d_m = 0.0;
@@ -92,7 +94,7 @@ TEST(RobotDynamics, reduced_mass_matrix_is_symmetric_positive_definite) {
 TEST(RobotDynamics, reduced_mass_matrix_matches_the_closed_form_for_the_paper_parameters) {
   // GIVEN the paper robot: m = 32 kg, I = 15.625 + 30·0.2² + 2(0.0025 + 0.5²) = 17.33 kg·m²,
   // r²/(4b²) = 0.0225
-  const RobotParams params;
+  const RobotParams params = paperScenario().robot;
   ASSERT_NEAR(params.totalMass(), 32.0, 0.0);
   ASSERT_NEAR(params.totalInertia(), 17.33, 4 * kEps * 17.33);
   // WHEN the dynamics are precomputed
@@ -123,11 +125,11 @@ TEST(RobotDynamics, reduced_mass_matrix_matches_the_closed_form_for_the_paper_pa
 
 TEST(RobotDynamics, non_inertial_torque_equals_the_dense_model_at_any_heading) {
   // GIVEN the paper robot, and one with F_x ≠ F_y (so F̄ = SᵀF_cS depends on φ)
-  RobotParams anisotropic;
+  RobotParams anisotropic = paperScenario().robot;
   anisotropic.friction = {2.0, 7.0, 5.0, 0.5, 3.0};
   anisotropic.d_m = 0.3;
   GaussianRng rng(5);
-  for (const RobotParams& params : {RobotParams{}, anisotropic}) {
+  for (const RobotParams& params : {paperScenario().robot, anisotropic}) {
     const RobotDynamics dyn = RobotDynamics::from(params);
     const Eigen::Matrix<double, 5, 5> Fc = frictionMatrix(params);
     for (int i = 0; i < 500; ++i) {
@@ -154,7 +156,8 @@ TEST(RobotDynamics, non_inertial_torque_equals_the_dense_model_at_any_heading) {
 
 TEST(RobotDynamics, coriolis_term_does_no_work_and_friction_dissipates) {
   // GIVEN the disturbed robot (largest V̄) and random velocities
-  const RobotParams params = withPayload(RobotParams{}, Payload{});
+  const RobotParams params =
+      withPayload(paperScenario().robot, paperScenario().disturbances.payload);
   const RobotDynamics dyn = RobotDynamics::from(params);
   GaussianRng rng(9);
   for (int i = 0; i < 200; ++i) {

@@ -3,10 +3,14 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "nadc/base/format_number.hpp"
 #include "nadc/common/scenario_file.hpp"
 #include "nadc/scenario/scenario_keys.hpp"
 
@@ -24,6 +28,17 @@ std::string joined(const std::vector<std::string>& messages) {
   for (const auto& m : messages) all += "\n  " + m;
   return all;
 }
+
+/// The whole file, or "" if it cannot be read.
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// The repository's root (tests/golden/../..).
+const std::string kSourceDir = std::string(NADC_GOLDEN_DIR) + "/../..";
 
 /// The message of the ConfigError thrown by applying `yaml`, or "" if none is thrown.
 std::string yamlError(const std::string& yaml) {
@@ -326,6 +341,187 @@ TEST(ScenarioYaml, overrides_apply_after_the_file_and_the_result_is_validated) {
     EXPECT_NE(std::string(e.what()).find("controller.kd"), std::string::npos) << e.what();
   }
   EXPECT_THROW(loadScenario("/nonexistent/scenario.yaml", {}), ConfigError);
+}
+
+TEST(ScenarioSchema, every_key_has_a_type_a_default_a_range_and_a_description) {
+  // GIVEN the schema WHEN its keys are listed
+  // THEN each has every column, names are unique, and the declared default is what a
+  // default-constructed Scenario holds
+  const Scenario defaults;
+  std::vector<std::string> names;
+  for (const ScenarioKey& key : scenarioKeys()) {
+    EXPECT_FALSE(key.type.empty()) << key.name;
+    EXPECT_FALSE(key.default_value.empty()) << key.name;
+    EXPECT_FALSE(key.range.empty()) << key.name;
+    EXPECT_FALSE(key.description.empty()) << key.name;
+    EXPECT_EQ(key.description.find('['), std::string::npos)
+        << key.name << ": the unit has its own column";
+    EXPECT_EQ(*getScenarioValue(defaults, key.name), key.default_value) << key.name;
+    EXPECT_EQ(findScenarioKey(key.name), &key);
+    for (const auto& n : names) EXPECT_NE(n, key.name);
+    names.push_back(key.name);
+  }
+  EXPECT_TRUE(isScenarioSection("robot"));
+  EXPECT_TRUE(isScenarioSection("health"));
+  EXPECT_FALSE(isScenarioSection("rob"));
+  EXPECT_FALSE(isScenarioSection("robot.b_m"));
+}
+
+TEST(ScenarioSchema, every_number_must_be_finite_and_a_value_beyond_each_bound_is_reported) {
+  // GIVEN every number key of the schema, one at a time
+  for (const ScenarioKey& key : scenarioKeys()) {
+    if (key.type != "number") continue;
+    for (const char* value : {"nan", "inf", "-inf"}) {
+      Scenario s;
+      ASSERT_EQ(setScenarioValue(s, key.name, value), std::nullopt) << key.name;
+      // WHEN a non-finite value is validated THEN it is refused naming the key and value
+      const auto violations = s.validate();
+      EXPECT_TRUE(anyMessageStartsWith(violations, key.name))
+          << key.name << "=" << value << " gave:" << joined(violations);
+    }
+    // AND a lower bound "> b" or ">= b" (also the "(b, …" of an interval) refuses b − 1
+    // (and b itself when open), naming the key
+    const std::string& r = key.range;
+    double bound = 0;
+    bool open = false;
+    if (std::sscanf(r.c_str(), "> %lf", &bound) == 1 || std::sscanf(r.c_str(), "(%lf", &bound) == 1)
+      open = true;
+    else if (!(std::sscanf(r.c_str(), ">= %lf", &bound) == 1 ||
+               std::sscanf(r.c_str(), "[%lf", &bound) == 1))
+      continue;
+    for (const double v : open ? std::vector<double>{bound, bound - 1} : std::vector{bound - 1}) {
+      Scenario s;
+      ASSERT_EQ(setScenarioValue(s, key.name, formatNumber(v)), std::nullopt);
+      const auto violations = s.validate();
+      EXPECT_TRUE(anyMessageStartsWith(violations, key.name))
+          << key.name << "=" << v << " (range " << r << ") gave:" << joined(violations);
+    }
+  }
+}
+
+TEST(ScenarioSchema, cross_key_rules_name_both_keys_and_the_other_value) {
+  // GIVEN the cross-key rules, each broken once from the paper scenario
+  struct Case {
+    const char* key;
+    const char* value;
+    const char* expected;
+  };
+  for (const Case& c : {
+           Case{"estimator.nu_r_max_radps", "-5",
+                "estimator.nu_r_max_radps = -5: must be > estimator.nu_r_min_radps (-4)"},
+           Case{"estimator.nu_l_max_radps", "-4",
+                "estimator.nu_l_max_radps = -4: must be > estimator.nu_l_min_radps (-4)"},
+           Case{"timing.substep_s", "0.1", "timing.substep_s = 0.1: must be <= timing.T_s (0.05)"},
+           Case{"timing.duration_s", "5e7",
+                "timing.duration_s = 5e+07: must be <= 1e+08 * timing.T_s (0.05)"},
+           Case{"health.nis_rate_clear", "0.5",
+                "health.nis_rate_clear = 0.5: must be < health.nis_rate_degraded (0.25)"},
+           Case{"health.innovation_clear_Nm", "5",
+                "health.innovation_clear_Nm = 5: must be < health.innovation_degraded_Nm (5)"},
+           Case{"health.tracking_error_fault_m", "0.5",
+                "health.tracking_error_fault_m = 0.5: must be > "
+                "health.tracking_error_degraded_m (0.5)"},
+       }) {
+    Scenario s;
+    ASSERT_EQ(setScenarioValue(s, c.key, c.value), std::nullopt) << c.key;
+    // WHEN validated THEN exactly that rule is reported
+    const auto violations = s.validate();
+    ASSERT_EQ(violations.size(), 1u) << c.key << joined(violations);
+    EXPECT_EQ(violations[0], c.expected);
+  }
+  // AND the variance ceiling is 0 (off) or above the floor
+  Scenario s;
+  s.kalman.variance_floor = 2.0;
+  s.kalman.variance_ceiling = 1.0;
+  ASSERT_EQ(s.validate().size(), 1u);
+  EXPECT_EQ(s.validate()[0],
+            "estimator.variance_ceiling = 1: must be 0 (off) or > estimator.variance_floor (2)");
+  s.kalman.variance_ceiling = 0.0;
+  EXPECT_TRUE(s.validate().empty());
+}
+
+TEST(ScenarioSchema, a_negative_duration_is_one_short_message_naming_the_key) {
+  // GIVEN a negative duration (defect 6: `--duration -5` printed a 309-digit range)
+  Scenario s;
+  ASSERT_EQ(setScenarioValue(s, "timing.duration_s", "-5"), std::nullopt);
+  // WHEN validated THEN one message names the key, the value and the bound
+  const auto violations = s.validate();
+  ASSERT_EQ(violations.size(), 1u) << joined(violations);
+  EXPECT_EQ(violations[0], "timing.duration_s = -5: must be > 0");
+}
+
+TEST(ScenarioSchema, readme_key_table_is_the_generated_one) {
+  // GIVEN README.md's section "## Scenario keys"
+  const std::string readme = readFile(kSourceDir + "/README.md");
+  ASSERT_FALSE(readme.empty()) << "cannot read " << kSourceDir << "/README.md";
+  const auto start = readme.find("\n## Scenario keys\n");
+  ASSERT_NE(start, std::string::npos) << "README.md has no section '## Scenario keys'";
+  const auto end = readme.find("\n## ", start + 1);
+  const std::string section = readme.substr(start, end - start);
+  std::string table;
+  std::istringstream lines(section);
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("|", 0) == 0) table += line + "\n";
+  // WHEN compared with the table generated from the schema
+  // THEN they are identical (regenerate: build/bin/nadc scenario --keys --markdown)
+  EXPECT_EQ(table, scenarioKeysMarkdown())
+      << "README.md's key table differs from `nadc scenario --keys --markdown`";
+}
+
+TEST(ScenarioSchema, paper_yaml_spells_out_exactly_the_defaults) {
+  // GIVEN deploy/scenarios/paper.yaml and its copy in the fuzz corpus
+  const std::string paper = readFile(kSourceDir + "/deploy/scenarios/paper.yaml");
+  const std::string corpus = readFile(kSourceDir + "/tests/fuzz/corpus/fuzz_scenario/paper.yaml");
+  ASSERT_FALSE(paper.empty());
+  // WHEN compared with the defaults written as YAML
+  const std::string generated = scenarioToYaml(Scenario{});
+  // THEN the file (after its comment header) is that text, key for key, and reads back to
+  // the defaults
+  ASSERT_GE(paper.size(), generated.size());
+  EXPECT_EQ(paper.substr(paper.size() - generated.size()), generated)
+      << "regenerate: build/bin/nadc scenario > deploy/scenarios/paper.yaml (keep the header)";
+  Scenario read;
+  applyScenarioYaml(read, paper, "paper.yaml");
+  EXPECT_EQ(scenarioToYaml(read), generated);
+  EXPECT_EQ(corpus, paper);
+}
+
+TEST(ScenarioYaml, a_duplicate_key_is_refused_naming_it_and_both_lines) {
+  // GIVEN a key twice in one map, and a section twice at the top level
+  const std::string leaf = yamlError("robot:\n  b_m: 0.5\n  r_m: 0.1\n  b_m: 0.6\n");
+  const std::string section = yamlError("robot:\n  b_m: 0.5\nseed: 3\nrobot:\n  r_m: 0.1\n");
+  // WHEN applied (above) THEN each is refused with the key, its line and the first line
+  EXPECT_NE(leaf.find("test.yaml:4: robot.b_m: duplicate key (first at line 2)"), std::string::npos)
+      << leaf;
+  EXPECT_NE(section.find("test.yaml:4: robot: duplicate key (first at line 1)"), std::string::npos)
+      << section;
+  // AND the same leaf name in two sections is no duplicate
+  EXPECT_EQ(yamlError("start:\n  dx_m: 0.1\ntrajectory:\n  origin_x_m: 1\n"), "");
+}
+
+TEST(ScenarioYaml, a_value_of_the_wrong_yaml_type_is_refused_naming_the_key) {
+  // GIVEN leaves that are a string, a map, nothing, and a section that is a scalar
+  const std::string quoted = yamlError("robot:\n  b_m: \"0.5\"\n");
+  const std::string map = yamlError("robot:\n  b_m:\n    value: 1\n");
+  const std::string null = yamlError("controller:\n  kd:\n");
+  const std::string flag = yamlError("noise:\n  enabled: 'true'\n");
+  const std::string section = yamlError("robot: 5\n");
+  // WHEN applied (above) THEN each names the line, the key, what was expected and what came
+  EXPECT_NE(quoted.find("test.yaml:2: robot.b_m: expected a number, got the string \"0.5\""),
+            std::string::npos)
+      << quoted;
+  EXPECT_NE(map.find("test.yaml:2: robot.b_m: expected a number, got a map"), std::string::npos)
+      << map;
+  EXPECT_NE(null.find("test.yaml:2: controller.kd: expected a number, got no value"),
+            std::string::npos)
+      << null;
+  EXPECT_NE(flag.find("noise.enabled: expected true or false, got the string \"true\""),
+            std::string::npos)
+      << flag;
+  EXPECT_NE(section.find("test.yaml:1: robot: is a section"), std::string::npos) << section;
+  EXPECT_NE(section.find("expected a map, got '5'"), std::string::npos) << section;
+  // AND a quoted name is fine where a name is expected
+  EXPECT_EQ(yamlError("trajectory:\n  kind: \"circle\"\n"), "");
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <tuple>
 
 #include "nadc/base/angle.hpp"
+#include "nadc/scenario/scenario.hpp"
 
 namespace nadc {
 namespace {
@@ -44,14 +45,14 @@ void expectAnalyticMatchesDifferences(const TrajectoryConfig& c, double t, doubl
 }
 
 TrajectoryConfig kind(TrajectoryKind k) {
-  TrajectoryConfig c;
+  TrajectoryConfig c = paperScenario().trajectory;
   c.kind = k;
   return c;
 }
 
 TEST(FigureEight, frequency_and_start_match_the_paper_scenario) {
   // GIVEN the default figure-eight (A_x = 3 m, A_y = 4 m, peak 1.2 m/s)
-  const TrajectoryConfig c;
+  const TrajectoryConfig c = paperScenario().trajectory;
   // WHEN the frequency and the start are read
   // THEN a = 1.2/√(3² + 8²), the curve starts at the origin heading atan2(8, 3) at 1.2 m/s
   EXPECT_NEAR(figureEightFrequency(c), 1.2 / std::sqrt(73.0), 4 * kEps);
@@ -74,7 +75,7 @@ TEST(FigureEight, analytic_velocity_heading_and_turn_rate_match_finite_differenc
   // GIVEN the paper figure-eight, a = 0.1404 rad/s: |p'''| ≤ a³√(A_x² + (8A_y)²) = 0.089 m/s³,
   // |φ'''| = |ω''| ≤ 2.6 rad/s³ (its maximum, 2.52, is at the lobes), v_r ≥ 0.29 m/s (the
   // minimum of a√(9cos²(at) + 64cos²(2at)) is 0.2953), |p| ≤ 5 m, |φ| ≤ 2π
-  const TrajectoryConfig c;
+  const TrajectoryConfig c = paperScenario().trajectory;
   const double a = figureEightFrequency(c);
   const double jerk = a * a * a * std::hypot(3.0, 32.0);
   // WHEN sampled across three periods, including the branch crossings of atan2 at
@@ -89,7 +90,7 @@ TEST(FigureEight, analytic_velocity_heading_and_turn_rate_match_finite_differenc
 
 TEST(FigureEight, heading_is_continuous_across_several_periods) {
   // GIVEN the paper figure-eight and a 10 ms grid over four periods (~179 s)
-  const TrajectoryConfig c;
+  const TrajectoryConfig c = paperScenario().trajectory;
   const double a = figureEightFrequency(c), period = 2 * kPi / a, dt = 0.01;
   ReferencePoint previous = sampleTrajectory(c, 0.0);
   // WHEN consecutive headings are compared
@@ -118,7 +119,7 @@ TEST(FigureEight, heading_has_no_branch_jumps_for_other_shapes) {
   // a t = 3π/4 and 5π/4 whatever the amplitudes: ẏ = 0 with ẋ < 0)
   for (const auto& [ax, ay, speed] :
        {std::tuple{1.0, 5.0, 2.0}, std::tuple{6.0, 0.5, 0.3}, std::tuple{2.0, 2.0, 1.0}}) {
-    TrajectoryConfig c;
+    TrajectoryConfig c = paperScenario().trajectory;
     c.amplitude_x_m = ax;
     c.amplitude_y_m = ay;
     c.speed_mps = speed;

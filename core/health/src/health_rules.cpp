@@ -2,26 +2,9 @@
 
 #include <cmath>
 
-#include "nadc/base/format_number.hpp"
-
 namespace nadc {
 
 namespace {
-
-class Violations {
- public:
-  void check(bool ok, const char* key, double v, const char* rule) {
-    if (!ok)
-      messages.push_back(std::string("health.") + key + " = " + formatNumber(v) + ": " + rule);
-  }
-  void positive(const char* key, double v) {
-    check(std::isfinite(v) && v > 0, key, v, "must be > 0");
-  }
-  void nonNegative(const char* key, double v) {
-    check(std::isfinite(v) && v >= 0, key, v, "must be >= 0");
-  }
-  std::vector<std::string> messages;
-};
 
 void add(HealthReport& r, const char* code, HealthLevel level, double value, double threshold) {
   r.reasons.push_back(HealthReason{code, level, value, threshold});
@@ -40,32 +23,6 @@ const char* healthLevelName(HealthLevel level) {
       return "FAULT";
   }
   return "?";
-}
-
-std::vector<std::string> HealthConfig::validate() const {
-  Violations v;
-  v.positive("nis_bound", nis_bound);
-  v.positive("nis_rate_window_s", nis_rate_window_s);
-  v.check(nis_rate_degraded > 0 && nis_rate_degraded <= 1, "nis_rate_degraded", nis_rate_degraded,
-          "must be in (0, 1]");
-  v.check(nis_rate_clear >= 0 && nis_rate_clear < nis_rate_degraded, "nis_rate_clear",
-          nis_rate_clear, "must be in [0, health.nis_rate_degraded)");
-  v.positive("innovation_window_s", innovation_window_s);
-  v.positive("innovation_degraded_Nm", innovation_degraded_Nm);
-  v.check(innovation_clear_Nm >= 0 && innovation_clear_Nm < innovation_degraded_Nm,
-          "innovation_clear_Nm", innovation_clear_Nm,
-          "must be in [0, health.innovation_degraded_Nm)");
-  v.positive("tracking_error_degraded_m", tracking_error_degraded_m);
-  v.check(tracking_error_fault_m > tracking_error_degraded_m, "tracking_error_fault_m",
-          tracking_error_fault_m, "must be > health.tracking_error_degraded_m");
-  v.positive("saturation_window_s", saturation_window_s);
-  v.check(saturation_degraded > 0 && saturation_degraded <= 1, "saturation_degraded",
-          saturation_degraded, "must be in (0, 1]");
-  v.check(clear_ratio > 0 && clear_ratio <= 1, "clear_ratio", clear_ratio, "must be in (0, 1]");
-  v.nonNegative("clear_hold_s", clear_hold_s);
-  v.nonNegative("event_hold_s", event_hold_s);
-  v.positive("silence_fault_s", silence_fault_s);
-  return std::move(v.messages);
 }
 
 double LowPass::update(double x, double t_s) {

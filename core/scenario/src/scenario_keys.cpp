@@ -1,6 +1,14 @@
+// The one declaration of every scenario key (makeTable) and of the cross-key rules
+// (kRelations); everything else in this file derives from them. Adding a key: one line in
+// makeTable() (plus the struct field it sets). Defaults are docs/MODEL.md's "default
+// scenario" (the paper's, Section 5).
 #include "nadc/scenario/scenario_keys.hpp"
 
+#include <algorithm>
 #include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <functional>
 #include <limits>
 #include <system_error>
@@ -11,10 +19,48 @@
 namespace nadc {
 namespace {
 
+enum class Kind { kNumber, kInteger, kBool, kChoice };
+
+/// One side of a range: none, open (strict) or closed.
+struct Bound {
+  enum class Type { kNone, kOpen, kClosed } type{Type::kNone};
+  double value{0};
+};
+constexpr Bound kNone{};
+constexpr Bound gt(double v) { return {Bound::Type::kOpen, v}; }  ///< lower bound, > v
+constexpr Bound ge(double v) { return {Bound::Type::kClosed, v}; }
+constexpr Bound lt(double v) { return {Bound::Type::kOpen, v}; }  ///< upper bound, < v
+constexpr Bound le(double v) { return {Bound::Type::kClosed, v}; }
+
+bool withinLower(double v, Bound b) {
+  return b.type == Bound::Type::kNone ||
+         (b.type == Bound::Type::kOpen ? v > b.value : v >= b.value);
+}
+bool withinUpper(double v, Bound b) {
+  return b.type == Bound::Type::kNone ||
+         (b.type == Bound::Type::kOpen ? v < b.value : v <= b.value);
+}
+
+/// "> 0", ">= 0", "< 1", "(-1, 1)", "(0, 1]", or "finite" when unbounded.
+std::string rangeText(Bound lo, Bound hi) {
+  const bool has_lo = lo.type != Bound::Type::kNone;
+  const bool has_hi = hi.type != Bound::Type::kNone;
+  if (has_lo && has_hi)
+    return std::string(lo.type == Bound::Type::kOpen ? "(" : "[") + formatNumber(lo.value) + ", " +
+           formatNumber(hi.value) + (hi.type == Bound::Type::kOpen ? ")" : "]");
+  if (has_lo) return (lo.type == Bound::Type::kOpen ? "> " : ">= ") + formatNumber(lo.value);
+  if (has_hi) return (hi.type == Bound::Type::kOpen ? "< " : "<= ") + formatNumber(hi.value);
+  return "finite";
+}
+
 struct KeyEntry {
   ScenarioKey info;
+  Kind kind{Kind::kNumber};
+  Bound lower, upper;  ///< numbers and integers
+  std::function<void(Scenario&)> set_default;
   std::function<std::optional<std::string>(Scenario&, std::string_view)> set;
   std::function<std::string(const Scenario&)> get;
+  std::function<double(const Scenario&)> value;  ///< numbers and integers, for the ranges
 };
 
 std::string bad(std::string_view key, std::string_view value, std::string_view expected) {
@@ -30,9 +76,19 @@ std::optional<double> parseNumber(std::string_view text) {
 }
 
 template <typename Field>
-KeyEntry number(std::string name, std::string description, Field field) {
+KeyEntry number(std::string name, Field field, double default_value, std::string unit, Bound lower,
+                Bound upper, std::string description) {
   KeyEntry e;
-  e.info = {name, "number", std::move(description)};
+  e.info = {name,
+            "number",
+            formatNumber(default_value),
+            std::move(unit),
+            rangeText(lower, upper),
+            std::move(description)};
+  e.kind = Kind::kNumber;
+  e.lower = lower;
+  e.upper = upper;
+  e.set_default = [field, default_value](Scenario& s) { field(s) = default_value; };
   e.set = [name, field](Scenario& s, std::string_view value) -> std::optional<std::string> {
     const auto v = parseNumber(value);
     if (!v) return bad(name, value, "a number");
@@ -40,41 +96,52 @@ KeyEntry number(std::string name, std::string description, Field field) {
     return std::nullopt;
   };
   e.get = [field](const Scenario& s) { return formatNumber(field(const_cast<Scenario&>(s))); };
+  e.value = [field](const Scenario& s) { return field(const_cast<Scenario&>(s)); };
   return e;
 }
 
+/// A non-negative integer in [lo, hi], checked when set (the field could not hold more).
 template <typename Field>
-KeyEntry integer(std::string name, std::string description, Field field, long long lo,
-                 unsigned long long hi) {
+KeyEntry integer(std::string name, Field field, std::uint64_t default_value, std::string unit,
+                 std::uint64_t lo, std::uint64_t hi, std::string description) {
+  using T = std::remove_reference_t<decltype(field(std::declval<Scenario&>()))>;
+  std::string range = "[";  // appended piecewise: GCC 12 warns (-Wrestrict) on "[" + string
+  range.append(std::to_string(lo)).append(", ").append(std::to_string(hi)).append("]");
   KeyEntry e;
-  e.info = {name, "integer", std::move(description)};
-  e.set = [name, field, lo, hi](Scenario& s, std::string_view value) -> std::optional<std::string> {
-    unsigned long long u = 0;
-    long long sgn = 0;
+  e.info = {name,
+            "integer",
+            std::to_string(default_value),
+            std::move(unit),
+            range,
+            std::move(description)};
+  e.kind = Kind::kInteger;
+  e.lower = ge(static_cast<double>(lo));
+  e.upper = le(static_cast<double>(hi));
+  e.set_default = [field, default_value](Scenario& s) { field(s) = static_cast<T>(default_value); };
+  e.set = [name, field, lo, hi, range](Scenario& s,
+                                       std::string_view value) -> std::optional<std::string> {
+    std::uint64_t u = 0;
     const char* end = value.data() + value.size();
-    if (!value.empty() && value.front() == '-') {
-      const auto [p, ec] = std::from_chars(value.data(), end, sgn);
-      if (ec != std::errc() || p != end || sgn < lo)
-        return bad(name, value,
-                   "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-      field(s) = static_cast<std::remove_reference_t<decltype(field(s))>>(sgn);
-      return std::nullopt;
-    }
-    const auto [p, ec] = std::from_chars(value.data(), end, u);
-    if (ec != std::errc() || p != end || u > hi)
-      return bad(name, value,
-                 "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-    field(s) = static_cast<std::remove_reference_t<decltype(field(s))>>(u);
+    const auto [p, ec] = std::from_chars(value.data(), end, u);  // refuses a leading '-'
+    if (ec != std::errc() || p != end || u < lo || u > hi)
+      return bad(name, value, "an integer in " + range);
+    field(s) = static_cast<T>(u);
     return std::nullopt;
   };
   e.get = [field](const Scenario& s) { return std::to_string(field(const_cast<Scenario&>(s))); };
+  e.value = [field](const Scenario& s) {
+    return static_cast<double>(field(const_cast<Scenario&>(s)));
+  };
   return e;
 }
 
 template <typename Field>
-KeyEntry boolean(std::string name, std::string description, Field field) {
+KeyEntry boolean(std::string name, Field field, bool default_value, std::string description) {
   KeyEntry e;
-  e.info = {name, "bool", std::move(description)};
+  e.info = {name, "bool",       default_value ? "true" : "false",
+            "",   "true|false", std::move(description)};
+  e.kind = Kind::kBool;
+  e.set_default = [field, default_value](Scenario& s) { field(s) = default_value; };
   e.set = [name, field](Scenario& s, std::string_view value) -> std::optional<std::string> {
     if (value == "true" || value == "on" || value == "yes") {
       field(s) = true;
@@ -91,13 +158,16 @@ KeyEntry boolean(std::string name, std::string description, Field field) {
   return e;
 }
 
+/// One of a few names; the default is the first option.
 template <typename Enum, typename Field>
-KeyEntry choice(std::string name, std::string description, Field field,
-                std::vector<std::pair<std::string, Enum>> options) {
+KeyEntry choice(std::string name, Field field, std::vector<std::pair<std::string, Enum>> options,
+                std::string description) {
   std::string names;
   for (const auto& [n, _] : options) names += (names.empty() ? "" : "|") + n;
   KeyEntry e;
-  e.info = {name, "one of " + names, std::move(description)};
+  e.info = {name, "one of " + names, options.front().first, "", names, std::move(description)};
+  e.kind = Kind::kChoice;
+  e.set_default = [field, first = options.front().second](Scenario& s) { field(s) = first; };
   e.set = [name, field, options, names](Scenario& s,
                                         std::string_view value) -> std::optional<std::string> {
     for (const auto& [n, v] : options)
@@ -120,197 +190,323 @@ KeyEntry choice(std::string name, std::string description, Field field,
 
 std::vector<KeyEntry> makeTable() {
   std::vector<KeyEntry> t;
-  t.push_back(
-      number("robot.b_m", "half wheel track, P_o to each wheel [m]", NADC_FIELD(robot.b_m)));
-  t.push_back(number("robot.r_m", "wheel radius [m]", NADC_FIELD(robot.r_m)));
-  t.push_back(number("robot.d_m", "P_o to the centre of mass P_c [m]", NADC_FIELD(robot.d_m)));
-  t.push_back(number("robot.m_c_kg", "platform mass [kg]", NADC_FIELD(robot.m_c_kg)));
-  t.push_back(
-      number("robot.m_w_kg", "mass of one wheel with motor [kg]", NADC_FIELD(robot.m_w_kg)));
-  t.push_back(
-      number("robot.I_c_kgm2", "platform inertia about P_c [kg m^2]", NADC_FIELD(robot.I_c_kgm2)));
-  t.push_back(number("robot.I_w_kgm2", "wheel inertia about its axis [kg m^2]",
-                     NADC_FIELD(robot.I_w_kgm2)));
-  t.push_back(number("robot.I_m_kgm2", "wheel inertia about a diameter [kg m^2]",
-                     NADC_FIELD(robot.I_m_kgm2)));
-  t.push_back(
-      number("robot.friction_x", "viscous friction on x [N s/m]", NADC_FIELD(robot.friction[0])));
-  t.push_back(
-      number("robot.friction_y", "viscous friction on y [N s/m]", NADC_FIELD(robot.friction[1])));
-  t.push_back(number("robot.friction_phi", "viscous friction on phi [N m s]",
-                     NADC_FIELD(robot.friction[2])));
-  t.push_back(number("robot.friction_r", "viscous friction, right wheel [N m s]",
-                     NADC_FIELD(robot.friction[3])));
-  t.push_back(number("robot.friction_l", "viscous friction, left wheel [N m s]",
-                     NADC_FIELD(robot.friction[4])));
-  t.push_back(boolean("disturbance.payload_enabled", "add the payload during the run",
-                      NADC_FIELD(disturbances.payload_enabled)));
-  t.push_back(number("disturbance.payload_mass_kg", "payload point mass [kg]",
-                     NADC_FIELD(disturbances.payload.mass_kg)));
-  t.push_back(number("disturbance.payload_offset_m", "payload distance ahead of P_o [m]",
-                     NADC_FIELD(disturbances.payload.offset_m)));
-  t.push_back(number("disturbance.payload_time_s", "when the payload is added [s]",
-                     NADC_FIELD(disturbances.payload_time_s)));
-  t.push_back(boolean("disturbance.fault_enabled", "apply the wheel friction fault",
-                      NADC_FIELD(disturbances.fault_enabled)));
-  t.push_back(choice<Wheel>("disturbance.fault_wheel", "wheel with the friction fault",
-                            NADC_FIELD(disturbances.fault.wheel),
-                            {{"right", Wheel::kRight}, {"left", Wheel::kLeft}}));
-  t.push_back(number("disturbance.fault_factor", "friction multiplier of that wheel",
-                     NADC_FIELD(disturbances.fault.factor)));
-  t.push_back(number("disturbance.fault_time_s", "when the fault starts [s]",
-                     NADC_FIELD(disturbances.fault_time_s)));
-  t.push_back(boolean("noise.enabled", "measurement noise on", NADC_FIELD(noise.enabled)));
-  t.push_back(
-      number("noise.sigma_xy_m", "std dev of x and y samples [m]", NADC_FIELD(noise.sigma_xy_m)));
-  t.push_back(number("noise.sigma_phi_rad", "std dev of phi samples [rad]",
-                     NADC_FIELD(noise.sigma_phi_rad)));
-  t.push_back(number("noise.sigma_nu_radps", "std dev of wheel velocity samples [rad/s]",
-                     NADC_FIELD(noise.sigma_nu_radps)));
-  t.push_back(choice<TrajectoryKind>("trajectory.kind", "reference curve",
-                                     NADC_FIELD(trajectory.kind),
+  // The robot, paper Fig. 1 and Section 5 (docs/MODEL.md "Robot").
+  t.push_back(number("robot.b_m", NADC_FIELD(robot.b_m), 0.5, "m", gt(0), kNone,
+                     "half wheel track, P_o to each wheel"));
+  t.push_back(number("robot.r_m", NADC_FIELD(robot.r_m), 0.15, "m", gt(0), kNone, "wheel radius"));
+  t.push_back(number("robot.d_m", NADC_FIELD(robot.d_m), 0.2, "m", ge(0), kNone,
+                     "P_o to the centre of mass P_c, along the heading"));
+  t.push_back(number("robot.m_c_kg", NADC_FIELD(robot.m_c_kg), 30.0, "kg", gt(0), kNone,
+                     "platform mass without wheels and motors"));
+  t.push_back(number("robot.m_w_kg", NADC_FIELD(robot.m_w_kg), 1.0, "kg", ge(0), kNone,
+                     "mass of one wheel with its motor"));
+  t.push_back(number("robot.I_c_kgm2", NADC_FIELD(robot.I_c_kgm2), 15.625, "kg m^2", gt(0), kNone,
+                     "platform inertia about the vertical axis through P_c"));
+  t.push_back(number("robot.I_w_kgm2", NADC_FIELD(robot.I_w_kgm2), 0.005, "kg m^2", ge(0), kNone,
+                     "wheel and motor inertia about the wheel axis"));
+  t.push_back(number("robot.I_m_kgm2", NADC_FIELD(robot.I_m_kgm2), 0.0025, "kg m^2", ge(0), kNone,
+                     "wheel and motor inertia about a wheel diameter"));
+  t.push_back(number("robot.friction_x", NADC_FIELD(robot.friction[0]), 2.0, "N s/m", ge(0), kNone,
+                     "viscous friction on x (F_c of (1))"));
+  t.push_back(number("robot.friction_y", NADC_FIELD(robot.friction[1]), 2.0, "N s/m", ge(0), kNone,
+                     "viscous friction on y"));
+  t.push_back(number("robot.friction_phi", NADC_FIELD(robot.friction[2]), 5.0, "N m s", ge(0),
+                     kNone, "viscous friction on phi"));
+  t.push_back(number("robot.friction_r", NADC_FIELD(robot.friction[3]), 0.5, "N m s", ge(0), kNone,
+                     "viscous friction, right wheel"));
+  t.push_back(number("robot.friction_l", NADC_FIELD(robot.friction[4]), 0.5, "N m s", ge(0), kNone,
+                     "viscous friction, left wheel"));
+  // The paper's disturbances: both at t = 10 s.
+  t.push_back(boolean("disturbance.payload_enabled", NADC_FIELD(disturbances.payload_enabled), true,
+                      "add the payload during the run"));
+  t.push_back(number("disturbance.payload_mass_kg", NADC_FIELD(disturbances.payload.mass_kg), 15.0,
+                     "kg", ge(0), kNone, "payload point mass"));
+  t.push_back(number("disturbance.payload_offset_m", NADC_FIELD(disturbances.payload.offset_m), 0.4,
+                     "m", kNone, kNone, "payload distance ahead of P_o"));
+  t.push_back(number("disturbance.payload_time_s", NADC_FIELD(disturbances.payload_time_s), 10.0,
+                     "s", ge(0), kNone, "when the payload is added"));
+  t.push_back(boolean("disturbance.fault_enabled", NADC_FIELD(disturbances.fault_enabled), true,
+                      "apply the wheel friction fault"));
+  t.push_back(choice<Wheel>("disturbance.fault_wheel", NADC_FIELD(disturbances.fault.wheel),
+                            {{"right", Wheel::kRight}, {"left", Wheel::kLeft}},
+                            "wheel with the friction fault"));
+  t.push_back(number("disturbance.fault_factor", NADC_FIELD(disturbances.fault.factor), 10.0, "",
+                     ge(0), kNone, "multiplies that wheel's viscous friction"));
+  t.push_back(number("disturbance.fault_time_s", NADC_FIELD(disturbances.fault_time_s), 10.0, "s",
+                     ge(0), kNone, "when the fault starts"));
+  // Measurement noise of the sampled state.
+  t.push_back(boolean("noise.enabled", NADC_FIELD(noise.enabled), true, "measurement noise on"));
+  t.push_back(number("noise.sigma_xy_m", NADC_FIELD(noise.sigma_xy_m), 0.001, "m", ge(0), kNone,
+                     "std dev of x and y samples"));
+  t.push_back(number("noise.sigma_phi_rad", NADC_FIELD(noise.sigma_phi_rad), 0.001, "rad", ge(0),
+                     kNone, "std dev of phi samples"));
+  t.push_back(number("noise.sigma_nu_radps", NADC_FIELD(noise.sigma_nu_radps), 0.01, "rad/s", ge(0),
+                     kNone, "std dev of each wheel velocity sample"));
+  // The reference (docs/MODEL.md "Reference").
+  t.push_back(choice<TrajectoryKind>("trajectory.kind", NADC_FIELD(trajectory.kind),
                                      {{"figure8", TrajectoryKind::kFigureEight},
                                       {"circle", TrajectoryKind::kCircle},
-                                      {"line", TrajectoryKind::kLine}}));
-  t.push_back(number("trajectory.speed_mps", "peak (figure8) or constant speed [m/s]",
-                     NADC_FIELD(trajectory.speed_mps)));
-  t.push_back(number("trajectory.amplitude_x_m", "figure8 x amplitude [m]",
-                     NADC_FIELD(trajectory.amplitude_x_m)));
-  t.push_back(number("trajectory.amplitude_y_m", "figure8 y amplitude [m]",
-                     NADC_FIELD(trajectory.amplitude_y_m)));
-  t.push_back(number("trajectory.radius_m", "circle radius [m]", NADC_FIELD(trajectory.radius_m)));
+                                      {"line", TrajectoryKind::kLine}},
+                                     "reference curve"));
+  t.push_back(number("trajectory.speed_mps", NADC_FIELD(trajectory.speed_mps), 1.2, "m/s", gt(0),
+                     kNone, "peak (figure8) or constant (circle, line) speed"));
+  t.push_back(number("trajectory.amplitude_x_m", NADC_FIELD(trajectory.amplitude_x_m), 3.0, "m",
+                     gt(0), kNone, "figure8: x_r = A_x sin(a t)"));
+  t.push_back(number("trajectory.amplitude_y_m", NADC_FIELD(trajectory.amplitude_y_m), 4.0, "m",
+                     gt(0), kNone, "figure8: y_r = A_y sin(2 a t)"));
+  t.push_back(number("trajectory.radius_m", NADC_FIELD(trajectory.radius_m), 2.0, "m", gt(0), kNone,
+                     "circle radius (counter-clockwise, starts heading +x)"));
+  t.push_back(number("trajectory.heading_rad", NADC_FIELD(trajectory.heading_rad), 0.0, "rad",
+                     kNone, kNone, "line heading"));
+  t.push_back(number("trajectory.origin_x_m", NADC_FIELD(trajectory.origin_x_m), 0.0, "m", kNone,
+                     kNone, "translation of the whole curve, x"));
+  t.push_back(number("trajectory.origin_y_m", NADC_FIELD(trajectory.origin_y_m), 0.0, "m", kNone,
+                     kNone, "translation of the whole curve, y"));
+  t.push_back(number("start.dx_m", NADC_FIELD(start.dx_m), -0.2, "m", kNone, kNone,
+                     "initial pose minus reference p_0 - p_r(0), x"));
+  t.push_back(number("start.dy_m", NADC_FIELD(start.dy_m), 0.2, "m", kNone, kNone,
+                     "initial pose minus reference, y"));
+  t.push_back(number("start.dphi_rad", NADC_FIELD(start.dphi_rad), -0.1, "rad", kNone, kNone,
+                     "initial pose minus reference, phi"));
+  // The laws: Kanayama (30), dynamic (32)/(34).
+  t.push_back(number("controller.k1_per_s", NADC_FIELD(kinematic.k1_per_s), 6.0, "1/s", gt(0),
+                     kNone, "Kanayama k1 of (30)"));
+  t.push_back(number("controller.k2_per_m2", NADC_FIELD(kinematic.k2_per_m2), 10.0, "1/m^2", gt(0),
+                     kNone, "Kanayama k2 of (30)"));
+  t.push_back(number("controller.k3_per_m", NADC_FIELD(kinematic.k3_per_m), 5.0, "1/m", gt(0),
+                     kNone, "Kanayama k3 of (30)"));
+  t.push_back(number("controller.kd", NADC_FIELD(kd), 0.5, "", gt(-1), lt(1),
+                     "velocity error gain of (32)/(34)"));
+  t.push_back(number("controller.torque_limit_Nm", NADC_FIELD(torque_limit_Nm), 50.0, "N m", gt(0),
+                     kNone, "per-wheel torque saturation"));
+  // The estimator: RBF network (12)-(13), Kalman tuner (23)-(28) and its guards.
+  t.push_back(number("estimator.nu_r_min_radps", NADC_FIELD(rbf.nu_r_min_radps), -4.0, "rad/s",
+                     kNone, kNone, "RBF grid chi, first centre in nu_r"));
+  t.push_back(number("estimator.nu_r_max_radps", NADC_FIELD(rbf.nu_r_max_radps), 10.0, "rad/s",
+                     kNone, kNone, "RBF grid chi, last centre in nu_r"));
+  t.push_back(number("estimator.nu_l_min_radps", NADC_FIELD(rbf.nu_l_min_radps), -4.0, "rad/s",
+                     kNone, kNone, "RBF grid chi, first centre in nu_l"));
+  t.push_back(number("estimator.nu_l_max_radps", NADC_FIELD(rbf.nu_l_max_radps), 10.0, "rad/s",
+                     kNone, kNone, "RBF grid chi, last centre in nu_l"));
+  t.push_back(number("estimator.rbf_variance", NADC_FIELD(rbf.variance), 100.0, "(rad/s)^2", gt(0),
+                     kNone, "R_f = variance * I of (12)"));
   t.push_back(
-      number("trajectory.heading_rad", "line heading [rad]", NADC_FIELD(trajectory.heading_rad)));
-  t.push_back(number("trajectory.origin_x_m", "translation of the curve, x [m]",
-                     NADC_FIELD(trajectory.origin_x_m)));
-  t.push_back(number("trajectory.origin_y_m", "translation of the curve, y [m]",
-                     NADC_FIELD(trajectory.origin_y_m)));
-  t.push_back(number("start.dx_m", "initial pose minus reference, x [m]", NADC_FIELD(start.dx_m)));
-  t.push_back(number("start.dy_m", "initial pose minus reference, y [m]", NADC_FIELD(start.dy_m)));
-  t.push_back(number("start.dphi_rad", "initial pose minus reference, phi [rad]",
-                     NADC_FIELD(start.dphi_rad)));
-  t.push_back(number("controller.k1_per_s", "Kanayama k1 [1/s]", NADC_FIELD(kinematic.k1_per_s)));
-  t.push_back(
-      number("controller.k2_per_m2", "Kanayama k2 [1/m^2]", NADC_FIELD(kinematic.k2_per_m2)));
-  t.push_back(number("controller.k3_per_m", "Kanayama k3 [1/m]", NADC_FIELD(kinematic.k3_per_m)));
-  t.push_back(
-      number("controller.kd", "velocity error gain of (32)/(34), |kd| < 1", NADC_FIELD(kd)));
-  t.push_back(number("controller.torque_limit_Nm", "per-wheel torque saturation [N m]",
-                     NADC_FIELD(torque_limit_Nm)));
-  t.push_back(number("estimator.nu_r_min_radps", "RBF grid, first centre in nu_r [rad/s]",
-                     NADC_FIELD(rbf.nu_r_min_radps)));
-  t.push_back(number("estimator.nu_r_max_radps", "RBF grid, last centre in nu_r [rad/s]",
-                     NADC_FIELD(rbf.nu_r_max_radps)));
-  t.push_back(number("estimator.nu_l_min_radps", "RBF grid, first centre in nu_l [rad/s]",
-                     NADC_FIELD(rbf.nu_l_min_radps)));
-  t.push_back(number("estimator.nu_l_max_radps", "RBF grid, last centre in nu_l [rad/s]",
-                     NADC_FIELD(rbf.nu_l_max_radps)));
-  t.push_back(
-      number("estimator.rbf_variance", "R_f = variance * I [(rad/s)^2]", NADC_FIELD(rbf.variance)));
-  t.push_back(number("estimator.p0", "P_0 = p0 * I", NADC_FIELD(kalman.p0)));
-  t.push_back(number("estimator.r_Nm2", "R = r * I [N^2 m^2]", NADC_FIELD(kalman.r_Nm2)));
+      number("estimator.p0", NADC_FIELD(kalman.p0), 100.0, "", gt(0), kNone, "P_0 = p0 * I"));
+  t.push_back(number("estimator.r_Nm2", NADC_FIELD(kalman.r_Nm2), 0.1, "N^2 m^2", gt(0), kNone,
+                     "R = r * I, covariance of the model error of (10)"));
   t.push_back(choice<CovarianceForm>(
-      "estimator.covariance_form", "covariance update form", NADC_FIELD(kalman.form),
-      {{"joseph", CovarianceForm::kJoseph}, {"standard", CovarianceForm::kStandard}}));
-  t.push_back(boolean("estimator.symmetrise", "symmetrise P after each update",
-                      NADC_FIELD(kalman.symmetrise)));
-  t.push_back(number("estimator.variance_floor", "floor on diag(P), 0 = off",
-                     NADC_FIELD(kalman.variance_floor)));
-  t.push_back(number("estimator.variance_ceiling", "ceiling on diag(P), 0 = off",
-                     NADC_FIELD(kalman.variance_ceiling)));
-  t.push_back(number("estimator.gate_nis", "reject updates with NIS above this, 0 = off",
-                     NADC_FIELD(kalman.gate_nis)));
-  t.push_back(integer("estimator.reset_after_rejections",
-                      "rejections in a row that reset P, 0 = never",
-                      NADC_FIELD(kalman.reset_after_rejections), 0, 1000000));
-  t.push_back(number("estimator.reset_trace", "reset P when trace(P) exceeds this, 0 = off",
-                     NADC_FIELD(kalman.reset_trace)));
+      "estimator.covariance_form", NADC_FIELD(kalman.form),
+      {{"standard", CovarianceForm::kStandard}, {"joseph", CovarianceForm::kJoseph}},
+      "covariance update: (28) P - K H P, or the Joseph form"));
+  t.push_back(boolean("estimator.symmetrise", NADC_FIELD(kalman.symmetrise), true,
+                      "Joseph form: symmetrise P after each update"));
+  t.push_back(number("estimator.variance_floor", NADC_FIELD(kalman.variance_floor), 0.0, "", ge(0),
+                     kNone, "floor on diag(P), 0 = off"));
+  t.push_back(number("estimator.variance_ceiling", NADC_FIELD(kalman.variance_ceiling), 0.0, "",
+                     ge(0), kNone, "ceiling on diag(P), 0 = off"));
+  t.push_back(number("estimator.gate_nis", NADC_FIELD(kalman.gate_nis), 0.0, "", ge(0), kNone,
+                     "reject an update whose NIS exceeds this, 0 = off"));
+  t.push_back(integer("estimator.reset_after_rejections", NADC_FIELD(kalman.reset_after_rejections),
+                      0, "", 0, 1000000, "rejections in a row that reset P, 0 = never"));
+  t.push_back(number("estimator.reset_trace", NADC_FIELD(kalman.reset_trace), 0.0, "", ge(0), kNone,
+                     "reset P when trace(P) exceeds this, 0 = off"));
+  t.push_back(number("estimator.w0_sigma", NADC_FIELD(init.w0_sigma), 0.01, "", ge(0), kNone,
+                     "initial weights ~ N(0, sigma^2), from the seed"));
+  t.push_back(boolean("estimator.fixed_initial_gain", NADC_FIELD(init.fixed_gain), false,
+                      "start g1, g2 at g1_0, g2_0"));
+  t.push_back(number("estimator.g1_0", NADC_FIELD(init.g1_0), 1.0, "N m s/rad", kNone, kNone,
+                     "initial g1 when fixed"));
+  t.push_back(number("estimator.g2_0", NADC_FIELD(init.g2_0), 0.0, "N m s/rad", kNone, kNone,
+                     "initial g2 when fixed"));
+  t.push_back(boolean("estimator.project_gain", NADC_FIELD(project_gain), false,
+                      "project G-hat to g1 >= |g2| + margin before use in (34)"));
+  t.push_back(number("estimator.gain_margin", NADC_FIELD(gain_margin), 0.1, "N m s/rad", ge(0),
+                     kNone, "margin of that projection"));
+  // Timing of a run.
   t.push_back(
-      number("estimator.w0_sigma", "initial weights ~ N(0, sigma^2)", NADC_FIELD(init.w0_sigma)));
-  t.push_back(boolean("estimator.fixed_initial_gain", "start g1, g2 at the values below",
-                      NADC_FIELD(init.fixed_gain)));
-  t.push_back(number("estimator.g1_0", "initial g1 when fixed [N m s/rad]", NADC_FIELD(init.g1_0)));
-  t.push_back(number("estimator.g2_0", "initial g2 when fixed [N m s/rad]", NADC_FIELD(init.g2_0)));
-  t.push_back(boolean("estimator.project_gain", "project G-hat to g1 >= |g2| + margin before use",
-                      NADC_FIELD(project_gain)));
-  t.push_back(number("estimator.gain_margin", "margin of that projection [N m s/rad]",
-                     NADC_FIELD(gain_margin)));
-  t.push_back(number("timing.T_s", "sampling interval [s]", NADC_FIELD(timing.T_s)));
-  t.push_back(number("timing.substep_s", "plant RK4 substep [s]", NADC_FIELD(timing.substep_s)));
-  t.push_back(number("timing.duration_s", "run length [s]", NADC_FIELD(timing.duration_s)));
-  t.push_back(choice<TimingMode>(
-      "timing.mode", "service timing", NADC_FIELD(timing.mode),
-      {{"lockstep", TimingMode::kLockstep}, {"realtime", TimingMode::kRealtime}}));
-  t.push_back(number("timing.deadline_s", "realtime: oldest command still applied [s]",
-                     NADC_FIELD(timing.deadline_s)));
-  t.push_back(number("fleet.spacing_x_m", "robot i's curve shifted by (i-1)*spacing in x [m]",
-                     NADC_FIELD(fleet.spacing_x_m)));
-  t.push_back(number("fleet.spacing_y_m", "robot i's curve shifted by (i-1)*spacing in y [m]",
-                     NADC_FIELD(fleet.spacing_y_m)));
+      number("timing.T_s", NADC_FIELD(timing.T_s), 0.05, "s", gt(0), kNone, "sampling interval"));
+  t.push_back(number("timing.substep_s", NADC_FIELD(timing.substep_s), 0.001, "s", gt(0), kNone,
+                     "longest plant RK4 substep"));
+  t.push_back(number("timing.duration_s", NADC_FIELD(timing.duration_s), 180.0, "s", gt(0), kNone,
+                     "run length (N = duration / T intervals after k = 0)"));
+  t.push_back(
+      choice<TimingMode>("timing.mode", NADC_FIELD(timing.mode),
+                         {{"lockstep", TimingMode::kLockstep}, {"realtime", TimingMode::kRealtime}},
+                         "service timing"));
+  t.push_back(number("timing.deadline_s", NADC_FIELD(timing.deadline_s), 0.1, "s", gt(0), kNone,
+                     "realtime: a command older than this is not applied"));
+  t.push_back(number("fleet.spacing_x_m", NADC_FIELD(fleet.spacing_x_m), 10.0, "m", kNone, kNone,
+                     "robot i's curve shifted by (i-1) * spacing in x"));
+  t.push_back(number("fleet.spacing_y_m", NADC_FIELD(fleet.spacing_y_m), 0.0, "m", kNone, kNone,
+                     "robot i's curve shifted by (i-1) * spacing in y"));
   // nadc-monitor health rules (HealthConfig, core/health/include/nadc/health/health_rules.hpp).
-  t.push_back(number("health.nis_bound", "NIS above this is an exceedance (chi2(2) 99 % = 9.21)",
-                     NADC_FIELD(health.nis_bound)));
-  t.push_back(number("health.nis_rate_window_s", "time constant of the NIS exceedance rate [s]",
-                     NADC_FIELD(health.nis_rate_window_s)));
-  t.push_back(number("health.nis_rate_degraded", "exceedance rate that degrades (consistent: 0.01)",
-                     NADC_FIELD(health.nis_rate_degraded)));
-  t.push_back(number("health.nis_rate_clear", "exceedance rate below which nis_rate_high clears",
-                     NADC_FIELD(health.nis_rate_clear)));
-  t.push_back(number("health.innovation_window_s",
-                     "time constant of the filtered innovation norm [s]",
-                     NADC_FIELD(health.innovation_window_s)));
-  t.push_back(number("health.innovation_degraded_Nm",
-                     "filtered innovation norm that degrades [N m]",
-                     NADC_FIELD(health.innovation_degraded_Nm)));
-  t.push_back(number("health.innovation_clear_Nm", "filtered innovation norm that clears [N m]",
-                     NADC_FIELD(health.innovation_clear_Nm)));
-  t.push_back(number("health.tracking_error_degraded_m", "tracking error norm that degrades",
-                     NADC_FIELD(health.tracking_error_degraded_m)));
-  t.push_back(number("health.tracking_error_fault_m", "tracking error norm that is a fault",
-                     NADC_FIELD(health.tracking_error_fault_m)));
-  t.push_back(number("health.saturation_window_s", "time constant of the saturation ratio [s]",
-                     NADC_FIELD(health.saturation_window_s)));
-  t.push_back(number("health.saturation_degraded", "filtered saturated fraction that degrades",
-                     NADC_FIELD(health.saturation_degraded)));
-  t.push_back(number("health.clear_ratio",
-                     "tracking error, saturation clear below ratio x threshold",
-                     NADC_FIELD(health.clear_ratio)));
-  t.push_back(number("health.clear_hold_s", "a value must stay below its clear level this long [s]",
-                     NADC_FIELD(health.clear_hold_s)));
-  t.push_back(number("health.event_hold_s", "a counter reason stays up this long [s]",
-                     NADC_FIELD(health.event_hold_s)));
-  t.push_back(number("health.silence_fault_s",
-                     "realtime: a service silent this long is a fault [s]",
-                     NADC_FIELD(health.silence_fault_s)));
-  t.push_back(integer("seed", "random seed (noise, initial weights)", NADC_FIELD(seed), 0,
-                      std::numeric_limits<std::uint64_t>::max()));
-  t.push_back(boolean("deterministic", "no noise, zero network weights, G_0 = I",
-                      NADC_FIELD(deterministic)));
+  t.push_back(number("health.nis_bound", NADC_FIELD(health.nis_bound), kChiSquare2Dof99, "", gt(0),
+                     kNone, "NIS above this is an exceedance (chi2(2) 99 %)"));
+  t.push_back(number("health.nis_rate_window_s", NADC_FIELD(health.nis_rate_window_s), 30.0, "s",
+                     gt(0), kNone, "time constant of the filtered NIS exceedance rate"));
+  t.push_back(number("health.nis_rate_degraded", NADC_FIELD(health.nis_rate_degraded), 0.25, "",
+                     gt(0), le(1), "exceedance rate that degrades (consistent filter: 0.01)"));
+  t.push_back(number("health.nis_rate_clear", NADC_FIELD(health.nis_rate_clear), 0.15, "", ge(0),
+                     kNone, "exceedance rate below which nis_rate_high clears"));
+  t.push_back(number("health.innovation_window_s", NADC_FIELD(health.innovation_window_s), 1.0, "s",
+                     gt(0), kNone, "time constant of the filtered innovation norm"));
+  t.push_back(number("health.innovation_degraded_Nm", NADC_FIELD(health.innovation_degraded_Nm),
+                     5.0, "N m", gt(0), kNone, "filtered innovation norm that degrades"));
+  t.push_back(number("health.innovation_clear_Nm", NADC_FIELD(health.innovation_clear_Nm), 2.5,
+                     "N m", ge(0), kNone, "filtered innovation norm below which it clears"));
+  t.push_back(number("health.tracking_error_degraded_m",
+                     NADC_FIELD(health.tracking_error_degraded_m), 0.5, "m", gt(0), kNone,
+                     "tracking error norm (m and rad combined) that degrades"));
+  t.push_back(number("health.tracking_error_fault_m", NADC_FIELD(health.tracking_error_fault_m),
+                     2.0, "m", gt(0), kNone, "tracking error norm that is a fault"));
+  t.push_back(number("health.saturation_window_s", NADC_FIELD(health.saturation_window_s), 5.0, "s",
+                     gt(0), kNone, "time constant of the filtered saturated fraction"));
+  t.push_back(number("health.saturation_degraded", NADC_FIELD(health.saturation_degraded), 0.5, "",
+                     gt(0), le(1),
+                     "filtered fraction of samples with a saturated wheel that degrades"));
+  t.push_back(number("health.clear_ratio", NADC_FIELD(health.clear_ratio), 0.8, "", gt(0), le(1),
+                     "tracking error, saturation: clear below ratio * threshold"));
+  t.push_back(number("health.clear_hold_s", NADC_FIELD(health.clear_hold_s), 5.0, "s", ge(0), kNone,
+                     "a value must stay below its clear level this long"));
+  t.push_back(number("health.event_hold_s", NADC_FIELD(health.event_hold_s), 5.0, "s", ge(0), kNone,
+                     "a counter reason (deadline miss, ...) stays up this long"));
+  t.push_back(number("health.silence_fault_s", NADC_FIELD(health.silence_fault_s), 2.0, "s", gt(0),
+                     kNone, "realtime: a service silent this long is a fault"));
+  t.push_back(integer("seed", NADC_FIELD(seed), 1, "", 0, std::numeric_limits<std::uint64_t>::max(),
+                      "random seed (noise, initial weights)"));
+  t.push_back(boolean("deterministic", NADC_FIELD(deterministic), false,
+                      "no noise, zero network weights, G_0 = I (docs/MODEL.md)"));
   return t;
 }
 
 #undef NADC_FIELD
 
-const std::vector<KeyEntry>& table() {
-  static const std::vector<KeyEntry> t = makeTable();
-  return t;
+/// A rule between two keys: `key` must be OP `other` (the value of another key).
+struct Relation {
+  enum class Op {
+    kGreater,        ///< key > other
+    kLess,           ///< key < other
+    kAtMost,         ///< key <= other
+    kZeroOrGreater,  ///< key == 0 (off) or key > other
+    kRatioAtMost,    ///< key / other <= factor
+  };
+  const char* key;
+  Op op;
+  const char* other;
+  double factor{0};
+};
+
+// The cross-key rules, part of the schema (each also shows in its key's range).
+const Relation kRelations[] = {
+    {"estimator.nu_r_max_radps", Relation::Op::kGreater, "estimator.nu_r_min_radps"},
+    {"estimator.nu_l_max_radps", Relation::Op::kGreater, "estimator.nu_l_min_radps"},
+    {"estimator.variance_ceiling", Relation::Op::kZeroOrGreater, "estimator.variance_floor"},
+    {"timing.substep_s", Relation::Op::kAtMost, "timing.T_s"},
+    {"timing.duration_s", Relation::Op::kRatioAtMost, "timing.T_s", 1e8},
+    {"health.nis_rate_clear", Relation::Op::kLess, "health.nis_rate_degraded"},
+    {"health.innovation_clear_Nm", Relation::Op::kLess, "health.innovation_degraded_Nm"},
+    {"health.tracking_error_fault_m", Relation::Op::kGreater, "health.tracking_error_degraded_m"},
+};
+
+std::string relationText(const Relation& r) {
+  const std::string other = r.other;
+  switch (r.op) {
+    case Relation::Op::kGreater:
+      return "> " + other;
+    case Relation::Op::kLess:
+      return "< " + other;
+    case Relation::Op::kAtMost:
+      return "<= " + other;
+    case Relation::Op::kZeroOrGreater:
+      return "0 (off) or > " + other;
+    case Relation::Op::kRatioAtMost:
+      return "<= " + formatNumber(r.factor) + " * " + other;
+  }
+  return "?";
 }
 
-const KeyEntry* find(std::string_view key) {
-  for (const auto& e : table())
-    if (e.info.name == key) return &e;
+bool holds(const Relation& r, double v, double other) {
+  switch (r.op) {
+    case Relation::Op::kGreater:
+      return v > other;
+    case Relation::Op::kLess:
+      return v < other;
+    case Relation::Op::kAtMost:
+      return v <= other;
+    case Relation::Op::kZeroOrGreater:
+      return v == 0.0 || v > other;
+    case Relation::Op::kRatioAtMost:
+      return v / other <= r.factor;
+  }
+  return false;
+}
+
+struct Schema {
+  std::vector<KeyEntry> entries;
+  std::vector<ScenarioKey> keys;
+};
+
+const KeyEntry* findEntry(const std::vector<KeyEntry>& entries, std::string_view name) {
+  for (const auto& e : entries)
+    if (e.info.name == name) return &e;
   return nullptr;
+}
+
+Schema makeSchema() {
+  Schema s{makeTable(), {}};
+  for (const Relation& r : kRelations) {
+    auto it = std::find_if(s.entries.begin(), s.entries.end(),
+                           [&](const KeyEntry& e) { return e.info.name == r.key; });
+    const KeyEntry* other = findEntry(s.entries, r.other);
+    // A relation naming a key that is not a number is a defect of the table above.
+    if (it == s.entries.end() || !other || !it->value || !other->value) std::abort();
+    std::string& range = it->info.range;
+    range = (range == "finite" ? "finite, " : range + ", ") + relationText(r);
+  }
+  for (const auto& e : s.entries) s.keys.push_back(e.info);
+  return s;
+}
+
+const Schema& schema() {
+  static const Schema s = makeSchema();
+  return s;
+}
+
+const KeyEntry* find(std::string_view key) { return findEntry(schema().entries, key); }
+
+std::string violation(const std::string& key, double value, const std::string& rule) {
+  return key + " = " + formatNumber(value) + ": must be " + rule;
+}
+
+std::string markdownCell(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '|') out += '\\';
+    out += c;
+  }
+  return out.empty() ? "-" : out;
 }
 
 }  // namespace
 
-const std::vector<ScenarioKey>& scenarioKeys() {
-  static const std::vector<ScenarioKey> keys = [] {
-    std::vector<ScenarioKey> k;
-    for (const auto& e : table()) k.push_back(e.info);
-    return k;
-  }();
-  return keys;
+const std::vector<ScenarioKey>& scenarioKeys() { return schema().keys; }
+
+const ScenarioKey* findScenarioKey(std::string_view name) {
+  const KeyEntry* e = find(name);
+  return e ? &schema().keys[static_cast<std::size_t>(e - schema().entries.data())] : nullptr;
+}
+
+bool isScenarioSection(std::string_view prefix) {
+  if (prefix.empty()) return false;
+  for (const auto& key : scenarioKeys())
+    if (key.name.size() > prefix.size() && key.name.compare(0, prefix.size(), prefix) == 0 &&
+        key.name[prefix.size()] == '.')
+      return true;
+  return false;
+}
+
+void applyScenarioDefaults(Scenario& s) {
+  for (const auto& e : schema().entries) e.set_default(s);
 }
 
 std::optional<std::string> setScenarioValue(Scenario& s, std::string_view key,
@@ -324,6 +520,70 @@ std::optional<std::string> getScenarioValue(const Scenario& s, std::string_view 
   const KeyEntry* e = find(key);
   if (!e) return std::nullopt;
   return e->get(s);
+}
+
+std::vector<std::string> scenarioViolations(const Scenario& s) {
+  std::vector<std::string> messages;
+  for (const auto& e : schema().entries) {
+    if (!e.value) continue;  // bool, choice: every stored value is allowed
+    const double v = e.value(s);
+    const std::string& name = e.info.name;
+    const std::string bounds = rangeText(e.lower, e.upper);
+    const bool bounded = bounds != "finite";
+    if (!std::isfinite(v)) {
+      messages.push_back(violation(name, v, bounded ? "finite and " + bounds : bounds));
+      continue;
+    }
+    if (!withinLower(v, e.lower) || !withinUpper(v, e.upper)) {
+      const bool interval =
+          e.lower.type != Bound::Type::kNone && e.upper.type != Bound::Type::kNone;
+      messages.push_back(violation(name, v, interval ? "in " + bounds : bounds));
+      continue;
+    }
+    for (const Relation& r : kRelations) {
+      if (name != r.key) continue;
+      const double other = find(r.other)->value(s);
+      if (!holds(r, v, other))
+        messages.push_back(violation(name, v, relationText(r) + " (" + formatNumber(other) + ")"));
+    }
+  }
+  return messages;
+}
+
+std::string scenarioKeysText() {
+  const auto& keys = scenarioKeys();
+  std::size_t w[5] = {3, 4, 7, 4, 5};
+  for (const auto& k : keys) {
+    w[0] = std::max(w[0], k.name.size());
+    w[1] = std::max(w[1], k.type.size());
+    w[2] = std::max(w[2], k.default_value.size());
+    w[3] = std::max(w[3], k.unit.size());
+    w[4] = std::max(w[4], k.range.size());
+  }
+  std::string out;
+  auto row = [&](const std::string(&cells)[6]) {
+    std::string line;
+    for (int i = 0; i < 5; ++i) {
+      line += cells[i];
+      line.append(w[i] + 2 - cells[i].size(), ' ');
+    }
+    out += line + cells[5] + '\n';
+  };
+  row({"key", "type", "default", "unit", "range", "description"});
+  for (const auto& k : keys)
+    row({k.name, k.type, k.default_value, k.unit.empty() ? "-" : k.unit, k.range, k.description});
+  return out;
+}
+
+std::string scenarioKeysMarkdown() {
+  std::string out =
+      "| key | type | default | unit | range | description |\n"
+      "|---|---|---|---|---|---|\n";
+  for (const auto& k : scenarioKeys())
+    out += "| `" + k.name + "` | " + markdownCell(k.type) + " | " + markdownCell(k.default_value) +
+           " | " + markdownCell(k.unit) + " | " + markdownCell(k.range) + " | " +
+           markdownCell(k.description) + " |\n";
+  return out;
 }
 
 }  // namespace nadc

@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "nadc/scenario/scenario_keys.hpp"
@@ -16,20 +17,55 @@ std::string where(const std::string& source, const YAML::Node& node) {
   return source + ":" + std::to_string(mark.line + 1);
 }
 
+/// What a node is, for "expected …, got …" messages.
+std::string describe(const YAML::Node& node) {
+  if (node.IsMap()) return "a map";
+  if (node.IsSequence()) return "a list";
+  if (node.IsNull()) return "no value";
+  return "'" + node.Scalar() + "'";
+}
+
+/// "a number", "an integer", "true or false", "one of a|b".
+std::string expected(const ScenarioKey& key) {
+  if (key.type == "number") return "a number";
+  if (key.type == "integer") return "an integer";
+  if (key.type == "bool") return "true or false";
+  return key.type;
+}
+
 void applyNode(Scenario& s, const YAML::Node& node, const std::string& prefix,
                const std::string& source) {
+  std::map<std::string, int> seen;  // name → line of its first occurrence in this map
   for (const auto& item : node) {
-    const std::string name = item.first.as<std::string>();
+    if (!item.first.IsScalar())
+      throw ConfigError(where(source, item.first) + ": " + (prefix.empty() ? "" : prefix + ": ") +
+                        "a key must be a name, got " + describe(item.first));
+    const std::string name = item.first.Scalar();
     const std::string key = prefix.empty() ? name : prefix + "." + name;
+    const int line = item.first.Mark().is_null() ? 0 : item.first.Mark().line + 1;
+    if (const auto [first, inserted] = seen.emplace(name, line); !inserted)
+      throw ConfigError(where(source, item.first) + ": " + key + ": duplicate key (first at line " +
+                        std::to_string(first->second) + ")");
     const YAML::Node& value = item.second;
-    if (value.IsMap()) {
-      applyNode(s, value, key, source);
-    } else if (value.IsScalar()) {
+    if (const ScenarioKey* k = findScenarioKey(key)) {
+      // A leaf: one scalar of the key's type. A quoted scalar is a string (YAML tag "!"),
+      // accepted only where a name is expected (the choices).
+      const bool quoted = value.IsScalar() && value.Tag() == "!";
+      if (!value.IsScalar() || (quoted && k->type.rfind("one of ", 0) != 0))
+        throw ConfigError(where(source, item.first) + ": " + key + ": expected " + expected(*k) +
+                          ", got " +
+                          (quoted ? "the string \"" + value.Scalar() + "\"" : describe(value)));
       if (auto error = setScenarioValue(s, key, value.Scalar()))
         throw ConfigError(where(source, item.first) + ": " + *error);
+    } else if (isScenarioSection(key)) {
+      if (!value.IsMap())
+        throw ConfigError(
+            where(source, item.first) + ": " + key +
+            ": is a section of keys (see `nadc scenario --keys`): expected a map, got " +
+            describe(value));
+      applyNode(s, value, key, source);
     } else {
-      throw ConfigError(where(source, item.first) + ": " + key +
-                        ": expected a single value, got a list or null");
+      throw ConfigError(where(source, item.first) + ": unknown key '" + key + "'");
     }
   }
 }
@@ -96,7 +132,8 @@ std::string scenarioToYaml(const Scenario& s) {
       out << (head.empty() ? "" : "\n" + head + ":\n");
     }
     out << (head.empty() ? "" : "  ") << leaf << ": " << *getScenarioValue(s, key.name) << "  # "
-        << key.description << " (" << key.type << ")\n";
+        << key.description << (key.unit.empty() ? "" : " [" + key.unit + "]") << " (" << key.type
+        << ")\n";
   }
   return out.str();
 }

@@ -13,26 +13,30 @@ namespace nadc {
 
 enum class ControllerKind { kAdaptive, kNonAdaptive };
 
+/// Scenario keys estimator.w0_sigma, fixed_initial_gain, g1_0, g2_0 (defaults in
+/// core/scenario/src/scenario_keys.cpp: paperScenario().init).
 struct EstimatorInit {
-  double w0_sigma{0.01};     ///< ŵ_0 ~ N(0, σ² I), from the scenario seed
-  bool fixed_gain{false};    ///< true: ĝ1, ĝ2 start at the values below instead
-  double g1_0{1.0};          ///< [N·m·s/rad] initial ĝ1 when fixed_gain
-  double g2_0{0.0};          ///< [N·m·s/rad] initial ĝ2 when fixed_gain
-  bool zero_network{false};  ///< true: ŵ1 = ŵ2 = 0 (deterministic mode)
+  double w0_sigma{};    ///< ŵ_0 ~ N(0, σ² I), from the scenario seed
+  bool fixed_gain{};    ///< true: ĝ1, ĝ2 start at the values below instead
+  double g1_0{};        ///< [N·m·s/rad] initial ĝ1 when fixed_gain
+  double g2_0{};        ///< [N·m·s/rad] initial ĝ2 when fixed_gain
+  bool zero_network{};  ///< true: ŵ1 = ŵ2 = 0 (deterministic mode)
 };
 
+/// A scenario's controller: controllerConfig(scenario, kind) (core/scenario) fills every field
+/// that is a scenario key; a default-constructed config has zeros there.
 struct ControllerConfig {
   ControllerKind kind{ControllerKind::kAdaptive};
   KinematicGains kinematic{};
-  double kd{0.5};                ///< velocity-error gain of (32)/(34), |kd| < 1
-  double T_s{0.05};              ///< [s] sampling interval
-  double torque_limit_Nm{50.0};  ///< [N·m] per-wheel saturation
-  RobotParams nominal{};         ///< model of (32), and r, b of (31)
+  double kd{};               ///< velocity-error gain of (32)/(34), |kd| < 1
+  double T_s{};              ///< [s] sampling interval
+  double torque_limit_Nm{};  ///< [N·m] per-wheel saturation
+  RobotParams nominal{};     ///< model of (32), and r, b of (31)
   RbfGridConfig rbf{};
   KalmanTunerConfig kalman{};
   EstimatorInit init{};
-  bool project_gain{false};             ///< use Ĝ projected onto ĝ1 ≥ |ĝ2| + margin in (34)
-  double gain_margin{0.1};              ///< [N·m·s/rad] margin of that projection
+  bool project_gain{};                  ///< use Ĝ projected onto ĝ1 ≥ |ĝ2| + margin in (34)
+  double gain_margin{};                 ///< [N·m·s/rad] margin of that projection
   double max_wheel_speed_radps{200.0};  ///< inputs beyond this are rejected
   double max_position_m{1e4};           ///< |x|, |y| beyond this are rejected
 };

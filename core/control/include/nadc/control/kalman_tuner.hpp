@@ -13,16 +13,18 @@ enum class CovarianceForm {
   kJoseph,  ///< P ← (I − K H) P (I − K H)ᵀ + K R Kᵀ, as 3 rank-2 updates (same in exact maths)
 };
 
+/// Scenario keys estimator.* (defaults in core/scenario/src/scenario_keys.cpp: the paper's
+/// update, paperScenario().kalman); a default-constructed config is all zero.
 struct KalmanTunerConfig {
-  double p0{100.0};   ///< P_0 = p0 · I
-  double r_Nm2{0.1};  ///< R = r · I₂ [N²·m²], covariance of ε in (10)
-  CovarianceForm form{CovarianceForm::kStandard};
-  bool symmetrise{true};          ///< Joseph form: P ← (P + Pᵀ)/2 after each update
-  double variance_floor{0.0};     ///< diag(P) floor; 0 = off (keeps P from collapsing)
-  double variance_ceiling{0.0};   ///< diag(P) ceiling; 0 = off
-  double gate_nis{0.0};           ///< reject an update whose NIS exceeds this; 0 = off
-  int reset_after_rejections{0};  ///< that many rejections in a row → reset; 0 = never
-  double reset_trace{0.0};        ///< reset when trace(P) exceeds this; 0 = off
+  double p0{};     ///< P_0 = p0 · I
+  double r_Nm2{};  ///< R = r · I₂ [N²·m²], covariance of ε in (10)
+  CovarianceForm form{};
+  bool symmetrise{};             ///< Joseph form: P ← (P + Pᵀ)/2 after each update
+  double variance_floor{};       ///< diag(P) floor; 0 = off (keeps P from collapsing)
+  double variance_ceiling{};     ///< diag(P) ceiling; 0 = off
+  double gate_nis{};             ///< reject an update whose NIS exceeds this; 0 = off
+  int reset_after_rejections{};  ///< that many rejections in a row → reset; 0 = never
+  double reset_trace{};          ///< reset when trace(P) exceeds this; 0 = off
 };
 
 enum class KalmanUpdateResult : std::uint8_t { kApplied, kGated, kReset, kRejectedInput };

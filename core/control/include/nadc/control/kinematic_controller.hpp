@@ -5,10 +5,12 @@
 
 namespace nadc {
 
+/// Scenario keys controller.k1_per_s, k2_per_m2, k3_per_m (defaults in
+/// core/scenario/src/scenario_keys.cpp: paperScenario().kinematic).
 struct KinematicGains {
-  double k1_per_s{6.0};    ///< [1/s]
-  double k2_per_m2{10.0};  ///< [1/m²]
-  double k3_per_m{5.0};    ///< [1/m]
+  double k1_per_s{};   ///< [1/s]
+  double k2_per_m2{};  ///< [1/m²]
+  double k3_per_m{};   ///< [1/m]
 };
 
 /// e = Rot(φ)ᵀ (p_r − p) with e3 wrapped to (−π, π]  (29).

@@ -4,12 +4,14 @@
 
 namespace nadc {
 
+/// Scenario keys estimator.nu_*, estimator.rbf_variance (defaults in
+/// core/scenario/src/scenario_keys.cpp: paperScenario().rbf).
 struct RbfGridConfig {
-  double nu_r_min_radps{-4.0};  ///< [rad/s] χ along νr (first and last centre)
-  double nu_r_max_radps{10.0};  ///< [rad/s]
-  double nu_l_min_radps{-4.0};  ///< [rad/s] χ along νl
-  double nu_l_max_radps{10.0};  ///< [rad/s]
-  double variance{100.0};       ///< [(rad/s)²] R_f = variance · I₂
+  double nu_r_min_radps{};  ///< [rad/s] χ along νr (first and last centre)
+  double nu_r_max_radps{};  ///< [rad/s]
+  double nu_l_min_radps{};  ///< [rad/s] χ along νl
+  double nu_l_max_radps{};  ///< [rad/s]
+  double variance{};        ///< [(rad/s)²] R_f = variance · I₂
 };
 
 class RbfNetwork {

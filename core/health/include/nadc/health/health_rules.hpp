@@ -18,26 +18,25 @@ enum class HealthLevel : std::uint8_t { kOk = 0, kDegraded = 1, kFault = 2 };
 
 const char* healthLevelName(HealthLevel level);  ///< "OK", "DEGRADED", "FAULT"
 
-/// Thresholds of the health rules (scenario keys `health.*`).
+/// Thresholds of the health rules: scenario keys `health.*`, whose defaults and ranges are
+/// declared in core/scenario/src/scenario_keys.cpp (paperScenario().health; checked by
+/// Scenario::validate()). A default-constructed HealthConfig is all zero.
 struct HealthConfig {
-  double nis_bound{kChiSquare2Dof99};  ///< NIS above this is an exceedance (χ²(2) 99 %)
-  double nis_rate_window_s{30.0};      ///< [s] time constant of the filtered exceedance rate
-  double nis_rate_degraded{0.25};   ///< filtered exceedance rate that degrades (consistent: 0.01)
-  double nis_rate_clear{0.15};      ///< … and the rate it must fall below to clear
-  double innovation_window_s{1.0};  ///< [s] time constant of the filtered ‖i_k‖
-  double innovation_degraded_Nm{5.0};     ///< [N m] filtered ‖i_k‖ that degrades
-  double innovation_clear_Nm{2.5};        ///< [N m] … and that it must fall below to clear
-  double tracking_error_degraded_m{0.5};  ///< ‖e_k‖ (m and rad combined) that degrades
-  double tracking_error_fault_m{2.0};     ///< ‖e_k‖ that is a fault
-  double saturation_window_s{5.0};        ///< [s] time constant of the filtered saturation
-  double saturation_degraded{0.5};        ///< filtered fraction of samples with a saturated wheel
-  double clear_ratio{0.8};      ///< tracking error, saturation: clear below ratio × threshold
-  double clear_hold_s{5.0};     ///< [s] a value must stay below its clear level this long
-  double event_hold_s{5.0};     ///< [s] a counter reason (deadline miss, …) stays up this long
-  double silence_fault_s{2.0};  ///< [s] realtime: a service silent this long is a fault
-
-  /// Every violated range, as "health.KEY = VALUE: rule".
-  std::vector<std::string> validate() const;
+  double nis_bound{};               ///< NIS above this is an exceedance (χ²(2) 99 %)
+  double nis_rate_window_s{};       ///< [s] time constant of the filtered exceedance rate
+  double nis_rate_degraded{};       ///< filtered exceedance rate that degrades (consistent: 0.01)
+  double nis_rate_clear{};          ///< … and the rate it must fall below to clear
+  double innovation_window_s{};     ///< [s] time constant of the filtered ‖i_k‖
+  double innovation_degraded_Nm{};  ///< [N m] filtered ‖i_k‖ that degrades
+  double innovation_clear_Nm{};     ///< [N m] … and that it must fall below to clear
+  double tracking_error_degraded_m{};  ///< ‖e_k‖ (m and rad combined) that degrades
+  double tracking_error_fault_m{};     ///< ‖e_k‖ that is a fault
+  double saturation_window_s{};        ///< [s] time constant of the filtered saturation
+  double saturation_degraded{};        ///< filtered fraction of samples with a saturated wheel
+  double clear_ratio{};      ///< tracking error, saturation: clear below ratio × threshold
+  double clear_hold_s{};     ///< [s] a value must stay below its clear level this long
+  double event_hold_s{};     ///< [s] a counter reason (deadline miss, …) stays up this long
+  double silence_fault_s{};  ///< [s] realtime: a service silent this long is a fault
 };
 
 /// One reason of a health state: what fired, how bad, the value and the threshold it crossed.

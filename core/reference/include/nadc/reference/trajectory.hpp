@@ -6,15 +6,17 @@ namespace nadc {
 
 enum class TrajectoryKind { kFigureEight, kCircle, kLine };
 
+/// Scenario keys trajectory.* (defaults in core/scenario/src/scenario_keys.cpp, the paper's
+/// figure-eight: paperScenario().trajectory); a default-constructed config is all zero.
 struct TrajectoryConfig {
-  TrajectoryKind kind{TrajectoryKind::kFigureEight};
-  double speed_mps{1.2};      ///< figure-eight: peak speed; circle, line: constant speed [m/s]
-  double amplitude_x_m{3.0};  ///< figure-eight: x_r = A_x sin(a t) [m]
-  double amplitude_y_m{4.0};  ///< figure-eight: y_r = A_y sin(2 a t) [m]
-  double radius_m{2.0};       ///< circle radius [m] (counter-clockwise, starts heading +x)
-  double heading_rad{0.0};    ///< line heading [rad]
-  double origin_x_m{0.0};     ///< translation of the whole curve [m]
-  double origin_y_m{0.0};     ///< [m]
+  TrajectoryKind kind{};
+  double speed_mps{};      ///< figure-eight: peak speed; circle, line: constant speed [m/s]
+  double amplitude_x_m{};  ///< figure-eight: x_r = A_x sin(a t) [m]
+  double amplitude_y_m{};  ///< figure-eight: y_r = A_y sin(2 a t) [m]
+  double radius_m{};       ///< circle radius [m] (counter-clockwise, starts heading +x)
+  double heading_rad{};    ///< line heading [rad]
+  double origin_x_m{};     ///< translation of the whole curve [m]
+  double origin_y_m{};     ///< [m]
 };
 
 /// The reference at time t_s.

@@ -10,14 +10,16 @@ namespace nadc {
 
 enum class Wheel { kRight = 0, kLeft = 1 };
 
+/// Scenario keys disturbance.payload_* (defaults in core/scenario/src/scenario_keys.cpp).
 struct Payload {
-  double mass_kg{15.0};  ///< [kg] point mass added to the platform
-  double offset_m{0.4};  ///< [m] its distance from P_o along the forward axis
+  double mass_kg{};   ///< [kg] point mass added to the platform
+  double offset_m{};  ///< [m] its distance from P_o along the forward axis
 };
 
+/// Scenario keys disturbance.fault_* (defaults in core/scenario/src/scenario_keys.cpp).
 struct FrictionFault {
-  Wheel wheel{Wheel::kRight};
-  double factor{10.0};  ///< multiplies that wheel's viscous coefficient
+  Wheel wheel{};
+  double factor{};  ///< multiplies that wheel's viscous coefficient
 };
 
 /// The robot with a point-mass payload added: m_c' = m_c + m_p, d' = (m_c d + m_p o)/m_c',
@@ -39,14 +41,15 @@ struct DisturbanceEvent {
   }
 };
 
-/// The scenario's scheduled disturbances (the paper's: both at t = 10 s).
+/// The scenario's scheduled disturbances (keys disturbance.*; the paper's: both at t = 10 s,
+/// paperScenario().disturbances). A default-constructed schedule has none.
 struct DisturbanceSchedule {
-  bool payload_enabled{true};
+  bool payload_enabled{};
   Payload payload{};
-  double payload_time_s{10.0};  ///< [s]
-  bool fault_enabled{true};
+  double payload_time_s{};  ///< [s]
+  bool fault_enabled{};
   FrictionFault fault{};
-  double fault_time_s{10.0};  ///< [s]
+  double fault_time_s{};  ///< [s]
 };
 
 /// A fixed-capacity, time-ordered queue of pending events (no allocation when used).

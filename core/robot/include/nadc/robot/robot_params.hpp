@@ -4,17 +4,19 @@
 
 namespace nadc {
 
+/// Values: scenario keys robot.* (defaults in core/scenario/src/scenario_keys.cpp, the paper's);
+/// a default-constructed RobotParams is all zero, paperScenario().robot is the paper's robot.
 struct RobotParams {
-  double b_m{0.5};          ///< [m] half of the wheel track (P_o to each wheel)
-  double r_m{0.15};         ///< [m] wheel radius
-  double d_m{0.2};          ///< [m] P_o to the centre of mass P_c, along the heading
-  double m_c_kg{30.0};      ///< [kg] platform mass without wheels and motors
-  double m_w_kg{1.0};       ///< [kg] mass of one wheel with its motor
-  double I_c_kgm2{15.625};  ///< [kg·m²] platform inertia about the vertical axis through P_c
-  double I_w_kgm2{0.005};   ///< [kg·m²] wheel+motor inertia about the wheel axis
-  double I_m_kgm2{0.0025};  ///< [kg·m²] wheel+motor inertia about a wheel diameter
+  double b_m{};       ///< [m] half of the wheel track (P_o to each wheel)
+  double r_m{};       ///< [m] wheel radius
+  double d_m{};       ///< [m] P_o to the centre of mass P_c, along the heading
+  double m_c_kg{};    ///< [kg] platform mass without wheels and motors
+  double m_w_kg{};    ///< [kg] mass of one wheel with its motor
+  double I_c_kgm2{};  ///< [kg·m²] platform inertia about the vertical axis through P_c
+  double I_w_kgm2{};  ///< [kg·m²] wheel+motor inertia about the wheel axis
+  double I_m_kgm2{};  ///< [kg·m²] wheel+motor inertia about a wheel diameter
   /// Viscous friction F_c = diag[x, y, φ, θr, θl] in N·s/m, N·s/m, N·m·s, N·m·s, N·m·s.
-  std::array<double, 5> friction{2.0, 2.0, 5.0, 0.5, 0.5};
+  std::array<double, 5> friction{};
 
   /// m = m_c + 2 m_w [kg]
   double totalMass() const { return m_c_kg + 2.0 * m_w_kg; }

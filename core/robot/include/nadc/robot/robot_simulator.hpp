@@ -9,11 +9,13 @@
 
 namespace nadc {
 
+/// Scenario keys noise.* (defaults in core/scenario/src/scenario_keys.cpp); default-constructed:
+/// off.
 struct MeasurementNoise {
-  double sigma_xy_m{0.001};     ///< [m] on x and y
-  double sigma_phi_rad{0.001};  ///< [rad] on φ
-  double sigma_nu_radps{0.01};  ///< [rad/s] on each wheel velocity
-  bool enabled{true};
+  double sigma_xy_m{};      ///< [m] on x and y
+  double sigma_phi_rad{};   ///< [rad] on φ
+  double sigma_nu_radps{};  ///< [rad/s] on each wheel velocity
+  bool enabled{};
 };
 
 struct RobotSimulatorConfig {

@@ -1,5 +1,6 @@
 #pragma once
-// Every parameter of a run. Defaults are docs/MODEL.md's "default scenario" (the paper's).
+// Every parameter of a run. Each field is a scenario key of the schema (scenario_keys.cpp),
+// which declares its default (docs/MODEL.md's "default scenario", the paper's), unit and range.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -14,45 +15,49 @@ namespace nadc {
 enum class TimingMode { kLockstep, kRealtime };
 
 struct StartOffset {
-  double dx_m{-0.2};      ///< p_0 − p_r(0), x [m]
-  double dy_m{0.2};       ///< [m]
-  double dphi_rad{-0.1};  ///< [rad]
+  double dx_m{};      ///< p_0 − p_r(0), x [m]
+  double dy_m{};      ///< [m]
+  double dphi_rad{};  ///< [rad]
 };
 
 struct TimingConfig {
-  double T_s{0.05};          ///< [s] sampling interval
-  double substep_s{0.001};   ///< [s] plant RK4 substep
-  double duration_s{180.0};  ///< [s] run length (N = duration / T samples after k = 0)
-  TimingMode mode{TimingMode::kLockstep};
-  double deadline_s{0.1};  ///< [s] realtime: a command older than this is not applied
+  double T_s{};         ///< [s] sampling interval
+  double substep_s{};   ///< [s] plant RK4 substep
+  double duration_s{};  ///< [s] run length (N = duration / T samples after k = 0)
+  TimingMode mode{};
+  double deadline_s{};  ///< [s] realtime: a command older than this is not applied
 };
 
 struct FleetConfig {
-  double spacing_x_m{10.0};  ///< [m] robot i's trajectory is translated by i·spacing in x
-  double spacing_y_m{0.0};   ///< [m]
+  double spacing_x_m{};  ///< [m] robot i's trajectory is translated by (i−1)·spacing in x
+  double spacing_y_m{};  ///< [m]
 };
 
 struct Scenario {
+  /// Every key at the schema's default (the paper scenario).
+  Scenario();
+
   RobotParams robot{};  ///< the true robot at t = 0, and the model of (32)
   DisturbanceSchedule disturbances{};
   MeasurementNoise noise{};
   TrajectoryConfig trajectory{};
   StartOffset start{};
   KinematicGains kinematic{};
-  double kd{0.5};                ///< (32)/(34), |kd| < 1
-  double torque_limit_Nm{50.0};  ///< [N·m]
+  double kd{};               ///< (32)/(34), |kd| < 1
+  double torque_limit_Nm{};  ///< [N·m]
   RbfGridConfig rbf{};
   KalmanTunerConfig kalman{};
   EstimatorInit init{};
-  bool project_gain{false};
-  double gain_margin{0.1};
+  bool project_gain{};
+  double gain_margin{};  ///< [N·m·s/rad]
   TimingConfig timing{};
   FleetConfig fleet{};
-  std::uint64_t seed{1};
-  bool deterministic{false};  ///< docs/MODEL.md "Deterministic mode"
-  HealthConfig health{};      ///< nadc-monitor rules (keys health.*)
+  std::uint64_t seed{};
+  bool deterministic{};   ///< docs/MODEL.md "Deterministic mode"
+  HealthConfig health{};  ///< nadc-monitor rules (keys health.*)
 
-  /// Every violated range, one message each naming the key and the value; empty if valid.
+  /// Every violated range and cross-key rule of the schema, one message each naming the key
+  /// and the value; empty if valid.
   std::vector<std::string> validate() const;
   /// Number of sampling intervals N (rows k = 0 … N).
   long steps() const;

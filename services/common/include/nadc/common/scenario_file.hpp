@@ -14,8 +14,10 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Applies a YAML document (nested maps; leaves are scalars) onto `scenario`. Unknown keys,
-/// non-scalar leaves and bad values throw ConfigError naming the key (and the file:line).
+/// Applies a YAML document (nested maps; leaves are scalars) onto `scenario`. Unknown keys, a
+/// key twice in one map, a leaf that is not a scalar of the key's type (a map, a list, no value,
+/// a quoted string where a number or bool is expected), a section that is not a map, and bad
+/// values throw ConfigError naming the key (and the file:line).
 void applyScenarioYaml(Scenario& scenario, const std::string& yaml_text,
                        const std::string& source_name);
 /// Reads a scenario file onto `scenario`.
