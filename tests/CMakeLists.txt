@@ -33,6 +33,9 @@ nadc_unit_test(kinematic_controller_test SOURCES unit/kinematic_controller_test.
 nadc_unit_test(dynamic_controller_test SOURCES unit/dynamic_controller_test.cpp)
 nadc_unit_test(trajectory_test SOURCES unit/trajectory_test.cpp)
 nadc_unit_test(scenario_test SOURCES unit/scenario_test.cpp LIBS nadc_config)
+# `nadc sim`/`up` command-line values (clients/scenario_options.cpp; CLI11 is header-only).
+nadc_unit_test(scenario_options_test SOURCES unit/scenario_options_test.cpp
+               ${PROJECT_SOURCE_DIR}/clients/scenario_options.cpp LIBS nadc_config)
 nadc_unit_test(closed_loop_test SOURCES unit/closed_loop_test.cpp)
 nadc_unit_test(controller_checkpoint_test SOURCES unit/controller_checkpoint_test.cpp)
 # The counting operator new/delete (and, on glibc, malloc) replace the global ones of this
