@@ -4,6 +4,7 @@
 #include <sys/socket.h>
 
 #include <charconv>
+#include <chrono>
 #include <stdexcept>
 
 namespace nadc::monitor {
@@ -56,10 +57,18 @@ HttpEndpoint::HttpEndpoint(const std::string& host, int port,
     }
     port_ = port;
   }
-  thread_ = std::thread([this] { server_->listen_after_bind(); });
+  thread_ = std::thread([this] {
+    server_->listen_after_bind();
+    listen_returned_.store(true);
+  });
 }
 
 HttpEndpoint::~HttpEndpoint() {
+  // cpp-httplib's stop() does nothing until the listen loop runs (is_running()): an endpoint
+  // destroyed right after it was made (a monitor failing at start-up, a test) would join a
+  // thread that then listens forever. Wait for the loop to start (or to have ended) first.
+  while (!server_->is_running() && !listen_returned_.load())
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   server_->stop();
   if (thread_.joinable()) thread_.join();
 }

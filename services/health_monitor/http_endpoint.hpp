@@ -1,6 +1,7 @@
 #pragma once
 // The monitor's HTTP side (cpp-httplib): GET /healthz and GET /metrics, served from a thread of
 // their own on HOST:PORT; the constructor binds or throws, the destructor stops and joins.
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <string>
@@ -28,6 +29,7 @@ class HttpEndpoint {
  private:
   std::unique_ptr<httplib::Server> server_;
   std::thread thread_;
+  std::atomic<bool> listen_returned_{false};  ///< the listen loop has ended (or failed)
   int port_{0};
 };
 

@@ -37,3 +37,9 @@ add_test(NAME dds_plan_join COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plan_join_t
 set_tests_properties(dds_plan_join PROPERTIES LABELS dds TIMEOUT 150 ENVIRONMENT
   "NADC_BIN_DIR=${CMAKE_BINARY_DIR}/bin;NADC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 
+# Monitor and client defects of issue 9 (4, 5, 8): one HTTP port per monitor, no start-up
+# deadline misses, hz without the durable history, health of a stopped controller, nadc up
+# --controller both / x real time / windows of a 2 s run. bash on tests/support/lib.sh.
+add_test(NAME dds_monitor_defects COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/monitor_defects_test.sh)
+set_tests_properties(dds_monitor_defects PROPERTIES LABELS dds TIMEOUT 240 ENVIRONMENT
+  "NADC_BIN_DIR=${CMAKE_BINARY_DIR}/bin;NADC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
