@@ -32,8 +32,10 @@ void addScenarioCommand(CLI::App& app, Action& action) {
         std::cout << (options->markdown ? scenarioKeysMarkdown() : scenarioKeysText());
         return 0;
       }
+      // Loaded (and refused) before anything is printed.
+      const Scenario scenario = loadScenario(options->file, options->overrides);
       std::cout << "# nadc scenario (every key; see `nadc scenario --keys`)\n"
-                << scenarioToYaml(loadScenario(options->file, options->overrides));
+                << scenarioToYaml(scenario);
       return 0;
     };
   });
