@@ -5,7 +5,10 @@
 source "$(dirname "$0")/../support/lib.sh"
 enter_private_netns "$@"
 setup_work
-timeout 240 $(weighted) "$NADC_BIN_DIR/nadc" up --controller adaptive --robots 2 --duration 60 \
+# `nadc up` without the services' CPU weight: its lockstep run (60 s x 2 robots) goes as fast
+# as it gets CPU, and /metrics is polled while it runs: at nice -10 it ran in 2.4 s, over
+# before a poll had both robots (1 of 2 runs); at nice 0 it takes ~20 s.
+timeout 240 "$NADC_BIN_DIR/nadc" up --controller adaptive --robots 2 --duration 60 \
   --domain "$domain" --out "$work/out" >"$work/logs/up.log" 2>&1 &
 UP=$!
 children+=($UP)
