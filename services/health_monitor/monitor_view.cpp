@@ -58,7 +58,16 @@ using ServiceValue = std::function<std::string(const ServiceSnapshot&)>;
 
 std::string describe(const HealthReason& r) {
   char buf[160];
-  if (r.threshold == 0 && r.code != "estimator_non_finite") {
+  const auto endsWith = [&](const char* suffix) {
+    const std::string t(suffix);
+    return r.code.size() >= t.size() && r.code.compare(r.code.size() - t.size(), t.size(), t) == 0;
+  };
+  // Writer counts (value: writers, threshold: the one needed) are not a level that clears.
+  if (endsWith("service_gone")) {
+    std::snprintf(buf, sizeof buf, "%s: no matched writer (it had one)", r.code.c_str());
+  } else if (endsWith("not_alive")) {
+    std::snprintf(buf, sizeof buf, "%s: no writer alive (liveliness lost)", r.code.c_str());
+  } else if (r.threshold == 0 && r.code != "estimator_non_finite") {
     std::snprintf(buf, sizeof buf, "%s (total %.0f)", r.code.c_str(), r.value);
   } else if (r.value > r.threshold || !std::isfinite(r.value)) {
     std::snprintf(buf, sizeof buf, "%s: %.4g > %.4g", r.code.c_str(), r.value, r.threshold);
@@ -113,7 +122,8 @@ std::string prometheusText(const MonitorSnapshot& s) {
          [](const RobotSnapshot& r) { return number(r.figures.saturated_samples); });
   robots({"nadc_diagnostics_samples_total", "counter", "EstimatorDiagnostics samples received."},
          [](const RobotSnapshot& r) { return number(r.figures.samples); });
-  robots({"nadc_state_samples_total", "counter", "RobotState samples received (a repeated state, same k, counted once)."},
+  robots({"nadc_state_samples_total", "counter",
+          "RobotState samples received (a repeated state, same k, counted once)."},
          [](const RobotSnapshot& r) { return number(r.state_samples); });
   robots({"nadc_sample_rate_hz", "gauge", "Filtered RobotState arrival rate [Hz]."},
          [](const RobotSnapshot& r) { return number(r.sample_rate_hz); });

@@ -87,6 +87,11 @@ TEST(MonitorView, healthz_is_ok_only_when_every_robot_is_ok) {
   EXPECT_EQ(reason["detail"], "innovation_high: 7.25 > 5");
   EXPECT_EQ(describe({"innovation_high", HealthLevel::kDegraded, 3.0, 5.0}),
             "innovation_high: 3, was > 5, clearing");
+  // a stopped service: no "0, was > 1, clearing" (value and threshold are writer counts)
+  EXPECT_EQ(describe({"controller.service_gone", HealthLevel::kFault, 0, 1}),
+            "controller.service_gone: no matched writer (it had one)");
+  EXPECT_EQ(describe({"not_alive", HealthLevel::kFault, 0, 1}),
+            "not_alive: no writer alive (liveliness lost)");
   EXPECT_EQ(describe({"stale_commands", HealthLevel::kDegraded, 12, 0}),
             "stale_commands (total 12)");
 
