@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The secure mode of the docker compose deployment (DDS-Security), built and run for real
-# (ctest label "compose"), on the machinery of compose_test.sh (tests/compose/lib.sh: private
+# (ctest label "compose"), on the machinery of compose_test.sh (tests/support/lib_compose.sh: private
 # dockerd in a loopback-only namespace, cached base image, offline build).
 #
 # The PKI is generated at test time (deploy/security/make_pki.sh --compose) into the work
@@ -23,11 +23,16 @@
 #     the credential-less containers announce are readable in the same capture
 # then `down`, engine stopped. Cleans up (PKI included) on every exit path.
 #
-# Usage: tests/compose/compose_secure_test.sh BIN_DIR   (environment: tests/compose/lib.sh)
-set -euo pipefail
-# shellcheck source=tests/compose/lib.sh
-source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
-compose_init "secure compose test" 420 "$@"
+# Usage: tests/compose/compose_secure_test.sh BIN_DIR   (environment: tests/support/lib_compose.sh)
+if [ $# -ne 1 ]; then
+  echo "usage: $0 BIN_DIR" >&2
+  exit 2
+fi
+export NADC_BIN_DIR=${NADC_BIN_DIR:-$1}
+export NADC_SOURCE_DIR=${NADC_SOURCE_DIR:-$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)}
+# shellcheck source=tests/support/lib.sh
+source "$NADC_SOURCE_DIR/tests/support/lib.sh"
+compose_init "secure compose test" 420
 compose_files+=(-f "$repo/deploy/docker-compose.secure.yml")
 services=(plant controller planner monitor)
 marker_kg=12.3456789 # the Disturbance's payload mass: 8 bytes looked for in the capture
@@ -143,7 +148,7 @@ controller=$(container_of controller)
 docker stop -t 2 "$controller" >/dev/null || fail "docker stop controller failed"
 nadc_client 60 echo RobotState --count 40 --json --timeout 30 >"$work/state_rogue.jsonl" \
   2>"$work/state.err" || { tail -20 "$work/state.err" >&2; fail "no RobotState (client identity)"; }
-"$check" stopped "$work/state_rogue.jsonl" --min 40 || fail "the plant applies a torque"
+"$check_samples" stopped "$work/state_rogue.jsonl" --min 40 || fail "the plant applies a torque"
 [ "$(docker inspect -f '{{.State.Running}}' "$rogue")" = true ] \
   || fail "the rogue controller did not keep running: $(docker logs --tail 20 "$rogue" 2>&1)"
 docker logs "$rogue" >"$work/rogue.log" 2>&1
@@ -161,7 +166,7 @@ for _ in $(seq 1 60); do # its second "serving robot 1" since the container was 
 done
 nadc_client 60 echo RobotState --count 20 --json --timeout 30 >"$work/state_back.jsonl" \
   2>"$work/state.err" || { tail -20 "$work/state.err" >&2; fail "no RobotState (client identity)"; }
-"$check" applied "$work/state_back.jsonl" --min 20 || fail "the plant does not apply the torques"
+"$check_samples" applied "$work/state_back.jsonl" --min 20 || fail "the plant does not apply the torques"
 
 # --- what was on the wire ---------------------------------------------------------------------
 step "capture: nothing in the clear"

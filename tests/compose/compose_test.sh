@@ -16,11 +16,16 @@
 # then `down`, stops dockerd by its PID and removes its state. Cleans up on every exit path;
 # a failure names the step that broke. Needs root. If docker cannot run here, it fails.
 #
-# Usage: tests/compose/compose_test.sh BIN_DIR   (environment: tests/compose/lib.sh)
-set -euo pipefail
-# shellcheck source=tests/compose/lib.sh
-source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
-compose_init "compose test" 840 "$@"
+# Usage: tests/compose/compose_test.sh BIN_DIR   (environment: tests/support/lib_compose.sh)
+if [ $# -ne 1 ]; then
+  echo "usage: $0 BIN_DIR" >&2
+  exit 2
+fi
+export NADC_BIN_DIR=${NADC_BIN_DIR:-$1}
+export NADC_SOURCE_DIR=${NADC_SOURCE_DIR:-$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)}
+# shellcheck source=tests/support/lib.sh
+source "$NADC_SOURCE_DIR/tests/support/lib.sh"
+compose_init "compose test" 840
 
 install_tools
 prepare_images
@@ -42,7 +47,7 @@ compose --profile recorder up -d recorder >"$work/recorder.log" 2>&1 \
 
 step "HealthStatus OK (client container)"
 health_window 5 "$work/health_ok.jsonl"
-"$check" health "$work/health_ok.jsonl" --level OK || fail "HealthStatus is not OK"
+"$check_samples" health "$work/health_ok.jsonl" --level OK || fail "HealthStatus is not OK"
 
 # --- the paper's disturbance ---------------------------------------------------------------
 # Scheduled at t = 20 s of the run (the paper's is at 10 s, before this test can have checked
@@ -95,9 +100,9 @@ compose stop -t 2 controller >/dev/null 2>&1 || fail "docker-compose stop contro
 sleep 1  # past the command deadline (timing.deadline_s = 0.1 s) with margin
 nadc_client 60 echo RobotState --count 20 --json --timeout 30 >"$work/state_stopped.jsonl" 2>"$work/state.err" \
   || { tail -20 "$work/state.err" >&2; fail "nadc echo RobotState did not deliver samples"; }
-"$check" stopped "$work/state_stopped.jsonl" --min 20 || fail "the plant still applies torque"
+"$check_samples" stopped "$work/state_stopped.jsonl" --min 20 || fail "the plant still applies torque"
 wait_healthz 503 30 '"FAULT"' || fail "/healthz does not report the fault"
 health_window 5 "$work/health_fault.jsonl"
-"$check" health "$work/health_fault.jsonl" --level FAULT || fail "HealthStatus does not report FAULT"
+"$check_samples" health "$work/health_fault.jsonl" --level FAULT || fail "HealthStatus does not report FAULT"
 
 compose_down_and_stop
