@@ -61,11 +61,11 @@ void BM_NonAdaptiveStep(benchmark::State& b) {
 }
 
 void BM_KalmanUpdate(benchmark::State& b) {
-  KalmanTunerConfig config;
+  KalmanTunerConfig config = paperScenario().kalman;
   config.form = b.range(0) ? CovarianceForm::kJoseph : CovarianceForm::kStandard;
   auto state = std::make_unique<KalmanTunerState>();
   resetKalmanState(config, WeightVector::Zero(), *state);
-  const RbfNetwork net;
+  const RbfNetwork net(paperScenario().rbf);
   double t = 0;
   for (auto _ : b) {
     const Regressor H{net.activations(Vec2{3 + std::sin(t), 3 + std::cos(t)}),
@@ -76,7 +76,7 @@ void BM_KalmanUpdate(benchmark::State& b) {
 }
 
 void BM_RbfActivations(benchmark::State& b) {
-  const RbfNetwork net;
+  const RbfNetwork net(paperScenario().rbf);
   Vec2 x{1.0, 2.0};
   for (auto _ : b) {
     benchmark::DoNotOptimize(net.activations(x));

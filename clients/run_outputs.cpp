@@ -101,14 +101,6 @@ void printResults(std::ostream& out, const TracesByController& traces, const Sce
   printResults(out, traces, scenario.disturbances, scenario.timing.duration_s);
 }
 
-void printResults(std::ostream& out, const TracesByController& traces, double duration_s) {
-  DisturbanceSchedule paper;  // transitional: the paper's schedule's first disturbance time
-  paper.payload_enabled = true;
-  paper.payload_time_s = kPaperDisturbanceTime_s;
-  paper.fault_enabled = false;
-  printResults(out, traces, paper, duration_s);
-}
-
 void writeRunOutputs(const std::string& dir, const TracesByController& traces,
                      const Scenario& scenario) {
   std::filesystem::create_directories(dir);

@@ -20,8 +20,6 @@ using TracesByController = std::map<std::string, std::vector<TraceRow>>;  // "ad
 void printResults(std::ostream& out, const TracesByController& traces, const Scenario& scenario);
 void printResults(std::ostream& out, const TracesByController& traces,
                   const DisturbanceSchedule& disturbances, double duration_s);
-/// Transitional (sim_command.cpp): the windows of the paper's t_d = 10 s. Pass the scenario.
-void printResults(std::ostream& out, const TracesByController& traces, double duration_s);
 /// Writes traces, metrics.json (with the scenario) and fig4.png into dir; throws on failure.
 void writeRunOutputs(const std::string& dir, const TracesByController& traces,
                      const Scenario& scenario);

@@ -28,7 +28,7 @@ void addSimCommand(CLI::App& app, Action& action) {
         std::cout << "simulated " << scenario.timing.duration_s << " s with the "
                   << controllerName(kind) << " controller in " << ms << " ms\n";
       }
-      printResults(std::cout, traces, scenario.timing.duration_s);
+      printResults(std::cout, traces, scenario);
       if (!options->out_dir.empty()) {
         writeRunOutputs(options->out_dir, traces, scenario);
         std::cout << "wrote traces, metrics.json and fig4.png to " << options->out_dir << '\n';

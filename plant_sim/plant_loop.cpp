@@ -4,12 +4,6 @@
 
 namespace nadc::plant {
 
-CommandGateConfig commandGateConfig(const Scenario& scenario) {
-  CommandGateConfig c;
-  c.deadline_s = scenario.timing.deadline_s;
-  return c;
-}
-
 PlantLoop::PlantLoop(const Scenario& scenario, std::uint32_t robot_id)
     : robot_id_(robot_id),
       realtime_(scenario.timing.mode == TimingMode::kRealtime),

@@ -37,9 +37,6 @@ struct StateSample {
 
 enum class Admission { kAccepted, kOtherRobot, kRefused };
 
-/// The gate's configuration of a scenario: timing.deadline_s; the holds are the gate's defaults.
-CommandGateConfig commandGateConfig(const Scenario& scenario);
-
 class PlantLoop {
  public:
   PlantLoop(const Scenario& scenario, std::uint32_t robot_id);

@@ -9,6 +9,7 @@
 
 #include "allocation_counter.hpp"
 #include "nadc/control/dynamic_controller.hpp"
+#include "nadc/health/command_gate.hpp"
 #include "nadc/robot/robot_simulator.hpp"
 #include "nadc/scenario/scenario.hpp"
 
@@ -148,6 +149,37 @@ TEST(Allocation, plant_advance_and_sample_do_not_allocate) {
   EXPECT_EQ(robot.params().m_c_kg, 45.0);
   EXPECT_EQ(robot.params().friction[4], 5.0);
   EXPECT_TRUE(last.pose.allFinite());
+}
+
+TEST(Allocation, command_gate_update_does_not_allocate) {
+  // GIVEN the paper scenario's command gate
+  const Scenario scenario = paperScenario();
+  CommandGate gate(commandGateConfig(scenario));
+  const double T = scenario.timing.T_s;
+  AllocationCounts counts;
+  GateOutput last;
+  {
+    // WHEN 300 intervals pass under the guard: on-time answers, then a silence long enough to
+    // brake, then answers again (every level but the E-stop), then a non-finite torque (E-stop)
+    const AllocationGuard guard;
+    for (std::int64_t k = 0; k < 300; ++k) {
+      const double t = static_cast<double>(k) * T;
+      gate.sampled(k, t, 1000 + k);
+      const GateCommand answer{k, 1000 + k, Vec2{1.0, -1.0}};
+      const bool silent = k >= 100 && k < 120;
+      last = gate.update(t + 0.01, silent ? nullptr : &answer);
+    }
+    const GateCommand bad{300, 1300, Vec2{std::numeric_limits<double>::quiet_NaN(), 0.0}};
+    gate.sampled(300, 300 * T, 1300);
+    last = gate.update(300 * T + 0.01, &bad);
+    counts = guard.counts();
+  }
+  // THEN nothing was allocated, the silence braked and the NaN latched the E-stop
+  EXPECT_EQ(counts.allocations(), 0);
+  EXPECT_EQ(counts.frees, 0);
+  EXPECT_GT(gate.counters().stale_intervals, 0u);
+  EXPECT_EQ(gate.level(), GateLevel::kEstop);
+  EXPECT_EQ(last.tau_Nm, Vec2::Zero());
 }
 
 }  // namespace

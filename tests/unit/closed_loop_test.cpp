@@ -36,8 +36,8 @@ TEST(ClosedLoop, adaptive_law_recovers_after_the_disturbance_where_the_non_adapt
   const std::vector<TraceRow> fixed = simulate(scenario, ControllerKind::kNonAdaptive);
   ASSERT_EQ(adaptive.size(), 3601u);
   ASSERT_EQ(fixed.size(), 3601u);
-  const RunMetrics a = computeMetrics(adaptive, scenario.timing.duration_s);
-  const RunMetrics n = computeMetrics(fixed, scenario.timing.duration_s);
+  const RunMetrics a = computeMetrics(adaptive, scenario.timing.duration_s, scenario.disturbances);
+  const RunMetrics n = computeMetrics(fixed, scenario.timing.duration_s, scenario.disturbances);
   const ErrorWindow& a_late = window(a, "[40,180]");
   const ErrorWindow& n_late = window(n, "[40,180]");
   // THEN over [40, 180] s, after the adaptive law has relearnt the robot, its RMS tracking
@@ -58,7 +58,7 @@ TEST(ClosedLoop, both_laws_track_closely_before_the_disturbance) {
   for (const ControllerKind kind : {ControllerKind::kAdaptive, ControllerKind::kNonAdaptive}) {
     // WHEN run
     const std::vector<TraceRow> trace = simulate(scenario, kind);
-    const RunMetrics m = computeMetrics(trace, scenario.timing.duration_s);
+    const RunMetrics m = computeMetrics(trace, scenario.timing.duration_s, scenario.disturbances);
     const ErrorWindow& settled = window(m, "[5,10)");
     // THEN both have converged from the 0.3 m/0.1 rad start: RMS error over [5, 10) s below
     // 1 cm (the start error is ‖(0.2, 0.2, 0.1)‖ = 0.3)

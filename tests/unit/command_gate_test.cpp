@@ -15,7 +15,7 @@ class Gate : public ::testing::Test {
   // [s] sampling period of these tests: a power of two, so that k T and the holds below are
   // exact and a hold of h seconds is exactly h / T steps.
   static constexpr double kT = 1.0 / 128;
-  CommandGateConfig config;  // deadline 0.1 s, stop hold 0, clear hold 1 s
+  CommandGateConfig config{0.1, 0.0, 1.0};  // deadline 0.1 s, stop hold 0, clear hold 1 s
   CommandGate gate{config};
 
   // The plant's stamp of state k (any increasing number will do).

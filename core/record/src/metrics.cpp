@@ -135,8 +135,4 @@ RunMetrics computeMetrics(const std::vector<TraceRow>& trace, double duration_s,
   return computeMetrics(trace, duration_s, firstDisturbanceS(schedule, duration_s));
 }
 
-RunMetrics computeMetrics(const std::vector<TraceRow>& trace, double duration_s) {
-  return computeMetrics(trace, duration_s, std::optional<double>(kPaperDisturbanceTime_s));
-}
-
 }  // namespace nadc

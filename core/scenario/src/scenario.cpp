@@ -36,6 +36,12 @@ ControllerConfig controllerConfig(const Scenario& s, ControllerKind kind) {
   return c;
 }
 
+CommandGateConfig commandGateConfig(const Scenario& s) {
+  CommandGateConfig c = s.gate;
+  c.deadline_s = s.timing.deadline_s;
+  return c;
+}
+
 RobotSimulatorConfig simulatorConfig(const Scenario& s) {
   RobotSimulatorConfig c;
   c.params = s.robot;

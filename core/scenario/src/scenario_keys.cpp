@@ -335,6 +335,10 @@ std::vector<KeyEntry> makeTable() {
                          "service timing"));
   t.push_back(number("timing.deadline_s", NADC_FIELD(timing.deadline_s), 0.1, "s", gt(0), kNone,
                      "realtime: a command older than this is not applied"));
+  t.push_back(number("gate.stop_hold_s", NADC_FIELD(gate.stop_hold_s), 0.0, "s", ge(0), le(10),
+                     "command gate: usable commands this long before Stop steps down to Degraded"));
+  t.push_back(number("gate.clear_hold_s", NADC_FIELD(gate.clear_hold_s), 1.0, "s", ge(0), le(60),
+                     "command gate: on-time commands this long before Degraded clears to Nominal"));
   t.push_back(number("fleet.spacing_x_m", NADC_FIELD(fleet.spacing_x_m), 10.0, "m", kNone, kNone,
                      "robot i's curve shifted by (i-1) * spacing in x"));
   t.push_back(number("fleet.spacing_y_m", NADC_FIELD(fleet.spacing_y_m), 0.0, "m", kNone, kNone,

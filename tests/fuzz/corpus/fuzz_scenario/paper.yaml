@@ -85,6 +85,10 @@ timing:
   mode: lockstep  # service timing (one of lockstep|realtime)
   deadline_s: 0.1  # realtime: a command older than this is not applied [s] (number)
 
+gate:
+  stop_hold_s: 0  # command gate: usable commands this long before Stop steps down to Degraded [s] (number)
+  clear_hold_s: 1  # command gate: on-time commands this long before Degraded clears to Nominal [s] (number)
+
 fleet:
   spacing_x_m: 10  # robot i's curve shifted by (i-1) * spacing in x [m] (number)
   spacing_y_m: 0  # robot i's curve shifted by (i-1) * spacing in y [m] (number)

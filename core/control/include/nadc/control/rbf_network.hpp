@@ -16,7 +16,7 @@ struct RbfGridConfig {
 
 class RbfNetwork {
  public:
-  explicit RbfNetwork(const RbfGridConfig& config = {});
+  explicit RbfNetwork(const RbfGridConfig& config);
 
   /// φ(x), φ_i = exp(−(x − m_i)ᵀ R_f⁻¹ (x − m_i)/2)  (12). Centre i = ir·7 + il.
   RbfVector activations(const Vec2& x_radps) const;

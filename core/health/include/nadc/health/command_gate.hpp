@@ -35,9 +35,10 @@ enum GateReason : std::uint32_t {
 };
 
 struct CommandGateConfig {
-  double deadline_s{0.1};    ///< [s] a command older than this is stale (timing.deadline_s)
-  double stop_hold_s{0.0};   ///< [s] usable commands this long before Stop → Degraded
-  double clear_hold_s{1.0};  ///< [s] on-time commands this long before Degraded → Nominal
+  // Defaults: the scenario schema (keys timing.deadline_s, gate.*; commandGateConfig()).
+  double deadline_s{};    ///< [s] a command older than this is stale (timing.deadline_s)
+  double stop_hold_s{};   ///< [s] usable commands this long before Stop → Degraded
+  double clear_hold_s{};  ///< [s] on-time commands this long before Degraded → Nominal
 };
 
 /// A torque command as the gate sees it.
@@ -75,7 +76,7 @@ class CommandGate {
   /// Steps remembered: a command for an older step is bogus.
   static constexpr std::size_t kRemembered = 256;
 
-  explicit CommandGate(const CommandGateConfig& config = {});
+  explicit CommandGate(const CommandGateConfig& config);
 
   /// State k was sampled at `t_s` and sent with `token` (the plant: its steady clock at send,
   /// in ns; a command echoes it). Tokens of one run only increase.

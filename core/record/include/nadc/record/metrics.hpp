@@ -67,9 +67,5 @@ RunMetrics computeMetrics(const std::vector<TraceRow>& trace, double duration_s,
 /// The same with t_d from the schedule (firstDisturbanceS).
 RunMetrics computeMetrics(const std::vector<TraceRow>& trace, double duration_s,
                           const DisturbanceSchedule& schedule);
-/// Transitional, for callers not yet passing their schedule (tests/unit/closed_loop_test.cpp):
-/// the paper's t_d = 10 s. Prefer the overloads above.
-inline constexpr double kPaperDisturbanceTime_s = 10.0;
-RunMetrics computeMetrics(const std::vector<TraceRow>& trace, double duration_s);
 
 }  // namespace nadc

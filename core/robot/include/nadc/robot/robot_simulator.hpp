@@ -22,9 +22,9 @@ struct RobotSimulatorConfig {
   RobotParams params{};  ///< the robot at t = 0
   DisturbanceSchedule disturbances{};
   MeasurementNoise noise{};
-  double T_s{0.05};              ///< [s] sampling interval
-  double substep_s{0.001};       ///< [s] longest RK4 substep
-  double torque_limit_Nm{50.0};  ///< [N·m] per wheel
+  double T_s{};              ///< [s] sampling interval
+  double substep_s{};        ///< [s] longest RK4 substep
+  double torque_limit_Nm{};  ///< [N·m] per wheel
 };
 
 struct Measurement {

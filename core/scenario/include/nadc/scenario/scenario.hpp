@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "nadc/control/dynamic_controller.hpp"
+#include "nadc/health/command_gate.hpp"
 #include "nadc/health/health_rules.hpp"
 #include "nadc/reference/trajectory.hpp"
 #include "nadc/robot/robot_simulator.hpp"
@@ -55,6 +56,8 @@ struct Scenario {
   std::uint64_t seed{};
   bool deterministic{};   ///< docs/MODEL.md "Deterministic mode"
   HealthConfig health{};  ///< nadc-monitor rules (keys health.*)
+  CommandGateConfig
+      gate{};  ///< the plant's command gate (keys gate.*; deadline: timing.deadline_s)
 
   /// Every violated range and cross-key rule of the schema, one message each naming the key
   /// and the value; empty if valid.
@@ -68,6 +71,8 @@ inline Scenario paperScenario() { return Scenario{}; }
 
 /// The controller of a scenario (deterministic mode: ŵ1 = ŵ2 = 0, Ĝ_0 = I).
 ControllerConfig controllerConfig(const Scenario& scenario, ControllerKind kind);
+/// The plant's command gate of a scenario (its deadline is timing.deadline_s).
+CommandGateConfig commandGateConfig(const Scenario& scenario);
 /// The simulated robot of a scenario (deterministic mode: no measurement noise).
 RobotSimulatorConfig simulatorConfig(const Scenario& scenario);
 /// Robot i's trajectory (translated by the fleet spacing; robot ids start at 1).
