@@ -20,7 +20,10 @@ std::string executableDirectory() {
   return ec ? std::string(".") : exe.parent_path().string();
 }
 
-ChildProcesses::~ChildProcesses() { stopAll(); }
+ChildProcesses::~ChildProcesses() {
+  std::vector<std::string> killed;
+  stopEvery(5.0, killed);
+}
 
 void ChildProcesses::start(const ChildSpec& spec) {
   std::vector<std::string> argv_storage{spec.executable};
@@ -65,7 +68,11 @@ std::string ChildProcesses::describe(const Child& c) {
   }
   if (WIFSIGNALED(c.status)) {
     const int sig = WTERMSIG(c.status);
-    return who + " was killed by signal " + std::to_string(sig) + " (" + strsignal(sig) + ")";
+    std::string s =
+        who + " was killed by signal " + std::to_string(sig) + " (" + strsignal(sig) + ")";
+    if (c.killed) s += " because it did not stop on SIGTERM";
+    if (!c.spec.log_file.empty()) s += "; see " + c.spec.log_file;
+    return s;
   }
   return who + " ended";
 }
@@ -78,7 +85,8 @@ std::optional<std::string> ChildProcesses::reapEnded() {
       c.running = false;
       c.status = status;
       std::string why = describe(c);
-      if (!c.spec.log_file.empty()) why += "; see " + c.spec.log_file;
+      if (!c.spec.log_file.empty() && !WIFSIGNALED(status)) why += "; see " + c.spec.log_file;
+      ended_.push_back(why);
       return why;
     }
   }
@@ -86,6 +94,19 @@ std::optional<std::string> ChildProcesses::reapEnded() {
 }
 
 std::vector<std::string> ChildProcesses::stopAll(double grace_s) {
+  std::vector<std::string> killed;
+  std::vector<std::string> bad = stopEvery(grace_s, killed);
+  if (killed.empty()) return bad;
+  std::string why = "services did not stop within " + std::to_string(grace_s).substr(0, 4) +
+                    " s of SIGTERM and were SIGKILLed: ";
+  for (std::size_t i = 0; i < killed.size(); ++i) why += (i ? ", " : "") + killed[i];
+  for (const std::string& e : ended_) why += "; before that: " + e;
+  ended_.clear();
+  throw std::runtime_error(why);
+}
+
+std::vector<std::string> ChildProcesses::stopEvery(double grace_s,
+                                                   std::vector<std::string>& killed) {
   for (Child& c : children_) {
     if (c.running) kill(c.pid, SIGTERM);
   }
@@ -110,6 +131,7 @@ std::vector<std::string> ChildProcesses::stopAll(double grace_s) {
         kill(c.pid, SIGKILL);
         waitpid(c.pid, &c.status, 0);
         c.running = false;
+        c.killed = true;
       }
       break;
     }
@@ -118,6 +140,7 @@ std::vector<std::string> ChildProcesses::stopAll(double grace_s) {
   std::vector<std::string> bad;
   for (const Child& c : children_) {
     if (!(WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0)) bad.push_back(describe(c));
+    if (c.killed) killed.push_back(c.spec.name + " (pid " + std::to_string(c.pid) + ")");
   }
   children_.clear();
   return bad;

@@ -29,7 +29,10 @@ class ChildProcesses {
   /// or "... was killed by signal S (NAME)"; nothing if all still run.
   std::optional<std::string> reapEnded();
   /// SIGTERM to every running child, wait up to `grace_s`, then SIGKILL. Returns the names of
-  /// children that did not exit with code 0 (with the reason).
+  /// children that did not exit with code 0 (with the reason). Throws std::runtime_error
+  /// naming each child that had to be SIGKILLed (a service that does not stop on SIGTERM is
+  /// a defect: its log ends mid-way, its clean-stop work, e.g. a checkpoint, is lost), with
+  /// the children reapEnded() reported before.
   std::vector<std::string> stopAll(double grace_s = 5.0);
 
  private:
@@ -38,9 +41,13 @@ class ChildProcesses {
     pid_t pid{-1};
     bool running{true};
     int status{0};
+    bool killed{false};  ///< SIGKILLed by stopAll after the grace period
   };
+  /// stopAll without the throw: the names of the SIGKILLed children go to `killed`.
+  std::vector<std::string> stopEvery(double grace_s, std::vector<std::string>& killed);
   static std::string describe(const Child& child);
   std::vector<Child> children_;
+  std::vector<std::string> ended_;  ///< what reapEnded() reported
 };
 
 /// The directory of the running executable (to find the service binaries next to it).

@@ -1,5 +1,6 @@
 // `nadc inject payload|friction`: publishes a Disturbance to a running plant and confirms it
-// arrived (the plant's RobotState counts the disturbances it queued).
+// arrived (the plant's RobotState counts the disturbances it queued). Every reader of the topic
+// that discovery announces (a recorder included) gets it: see CommandAudience (dds_client.hpp).
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -7,6 +8,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <sstream>
 
 #include "commands.hpp"
 #include "dds_client.hpp"
@@ -35,6 +37,12 @@ std::string robotList(const std::map<std::uint32_t, std::uint64_t>& seen) {
   return s.empty() ? "none" : s;
 }
 
+std::string formatSeconds(double s) {
+  std::ostringstream out;
+  out << s << " s";
+  return out.str();
+}
+
 int runInject(const InjectOptions& o) {
   installInterruptHandler();
   msg::Disturbance d;
@@ -53,72 +61,86 @@ int runInject(const InjectOptions& o) {
   d.request_id(static_cast<std::uint32_t>(std::chrono::system_clock::now().time_since_epoch() /
                                           std::chrono::milliseconds(1)));
 
+  // Every object the participant calls back is declared before it, so it outlives it.
   std::mutex mutex;
   std::map<std::uint32_t, std::uint64_t> applied;  // robot → disturbances_applied
   const auto deadline = std::chrono::steady_clock::now() +
                         std::chrono::milliseconds(static_cast<long>(o.wait_s * 1000));
-  auto participant = o.dds.participant("inject");
   dds::TakeListener<msg::RobotState> states([&](const msg::RobotState& s, const auto&) {
     std::lock_guard lock(mutex);
     applied[s.robot_id()] = s.disturbances_applied();
   });
+  CommandAudience audience(dds::topic::kDisturbance);
+  auto participant = o.dds.participant("inject", &audience);
   auto& p = *participant;
   p.reader(dds::topicOf<msg::RobotState>(p, dds::topic::kRobotState), "realtime_reader", &states);
-  auto* writer =
-      p.writer(dds::topicOf<msg::Disturbance>(p, dds::topic::kDisturbance), "command_writer");
+  audience.makeWriter(p, dds::topicOf<msg::Disturbance>(p, dds::topic::kDisturbance));
+  // Every message is composed while the participant lives; it is deleted before printing.
+  const auto fail = [&](const std::string& why) {
+    const std::string text =
+        interrupted() ? "interrupted by " + interruptSignalName() + " while " + why : why;
+    participant.reset();
+    std::cerr << "nadc inject: " << text << '\n';
+    return interrupted() ? 128 + interruptSignal() : 1;
+  };
 
   // The robot must exist: wait for its RobotState.
+  // (fail() deletes the participant: never with `mutex` held, a callback may wait for it.)
   std::uint64_t before = 0;
   for (;;) {
+    std::string seen;
     {
       std::lock_guard lock(mutex);
       if (auto it = applied.find(o.robot); it != applied.end()) {
         before = it->second;
         break;
       }
-      if (std::chrono::steady_clock::now() > deadline || interrupted()) {
-        participant.reset();
-        std::cerr << "nadc inject: no such robot " << o.robot << " on domain " << o.dds.domain
-                  << " (RobotState seen from robots: " << robotList(applied) << " within "
-                  << o.wait_s << " s)\n";
-        return 1;
-      }
+      seen = robotList(applied);
+    }
+    if (std::chrono::steady_clock::now() > deadline || interrupted()) {
+      return fail(interrupted() ? "waiting for robot " + std::to_string(o.robot)
+                                : "no such robot " + std::to_string(o.robot) + " on domain " +
+                                      std::to_string(o.dds.domain) +
+                                      " (RobotState seen from robots: " + seen + " within " +
+                                      formatSeconds(o.wait_s) + ")");
     }
     sleepUnlessInterrupted(std::chrono::milliseconds(20));
   }
-  const auto keep = [] { return !interrupted(); };
   // A command's writer leaves with this process: every reader that must get the sample (the
-  // plant, and e.g. a recorder) has to be matched before it is written.
-  if (!dds::waitForReaders(writer, o.subscribers,
-                           std::chrono::duration_cast<std::chrono::milliseconds>(
-                               deadline - std::chrono::steady_clock::now()),
-                           keep)) {
-    participant.reset();
-    std::cerr << "nadc inject: " << dds::matchedReaders(writer) << " of the " << o.subscribers
-              << " subscribers wanted matched " << dds::topic::kDisturbance << " within "
-              << o.wait_s << " s (is the plant running?)\n";
-    return 1;
+  // plant, any announced reader, a running `nadc record`) is matched before it is written,
+  // and has acknowledged it before the writer goes (CommandAudience).
+  if (!audience.waitForAudience(o.subscribers, deadline)) {
+    return fail(interrupted()
+                    ? "waiting for the subscribers of " + std::string(dds::topic::kDisturbance)
+                    : audience.describe() + " within " + formatSeconds(o.wait_s) +
+                          "; wanted at least " + std::to_string(o.subscribers) +
+                          " and every announced one (is the plant running?)");
   }
-  writer->write(&d);
-  writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
+  if (!audience.deliver(&d, deadline)) {
+    return fail(interrupted() ? "waiting for the acknowledgments"
+                              : "not every subscriber acknowledged the disturbance within " +
+                                    formatSeconds(o.wait_s) + " (" + audience.describe() + ")");
+  }
   std::cout << "sent " << (o.kind == "payload" ? "payload" : "friction fault") << " to robot "
             << o.robot << (o.at_s ? " for t = " + std::to_string(*o.at_s) + " s" : " (now)")
-            << ", request " << d.request_id() << '\n';
+            << ", request " << d.request_id() << " (" << audience.matched() << " subscribers)\n";
   // Confirmation: the plant counts what it queued.
   for (;;) {
+    std::uint64_t now_applied = 0;
     {
       std::lock_guard lock(mutex);
-      if (applied[o.robot] > before) {
-        std::cout << "robot " << o.robot << " queued it (disturbances " << before << " -> "
-                  << applied[o.robot] << ")\n";
-        break;
-      }
+      now_applied = applied[o.robot];
+    }
+    if (now_applied > before) {
+      std::cout << "robot " << o.robot << " queued it (disturbances " << before << " -> "
+                << now_applied << ")\n";
+      break;
     }
     if (std::chrono::steady_clock::now() > deadline || interrupted()) {
-      participant.reset();
-      std::cerr << "nadc inject: robot " << o.robot
-                << " did not report the disturbance (refused? see the plant's log)\n";
-      return 1;
+      return fail(interrupted() ? "waiting for robot " + std::to_string(o.robot) + "'s confirmation"
+                                : "robot " + std::to_string(o.robot) +
+                                      " did not report the disturbance within " +
+                                      formatSeconds(o.wait_s) + " (refused? see the plant's log)");
     }
     sleepUnlessInterrupted(std::chrono::milliseconds(20));
   }

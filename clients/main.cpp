@@ -2,6 +2,9 @@
 #include <iostream>
 
 #include "commands.hpp"
+#ifdef NADC_WITH_DDS
+#include "dds_client.hpp"
+#endif
 #include "nadc/common/scenario_file.hpp"
 
 int main(int argc, char** argv) {
@@ -27,7 +30,15 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   try {
-    return action ? action() : 0;
+    const int code = action ? action() : 0;
+#ifdef NADC_WITH_DDS
+    // A client stopped by SIGINT/SIGTERM says so (a service-less wait would look like a hang).
+    if (nadc::cli::interrupted()) {
+      std::cerr << "nadc " << app.get_subcommands().front()->get_name() << ": stopped by "
+                << nadc::cli::interruptSignalName() << '\n';
+    }
+#endif
+    return code;
   } catch (const nadc::ConfigError& e) {
     std::cerr << "nadc: " << e.what() << '\n';
     return 2;

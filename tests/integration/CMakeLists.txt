@@ -43,3 +43,22 @@ set_tests_properties(dds_plan_join PROPERTIES LABELS dds TIMEOUT 150 ENVIRONMENT
 add_test(NAME dds_monitor_defects COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/monitor_defects_test.sh)
 set_tests_properties(dds_monitor_defects PROPERTIES LABELS dds TIMEOUT 240 ENVIRONMENT
   "NADC_BIN_DIR=${CMAKE_BINARY_DIR}/bin;NADC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+
+# Shutdown and client limits (issue 9, defects 1, 2, 7). dds_shutdown_lockstep: 10 lockstep
+# `nadc up --duration 2` runs (each in its own netns, shutdown_stats.sh): no service SIGKILLed
+# or ended by its teardown watchdog, every SIGTERM -> exit < 500 ms (idle: 5-75 ms).
+# dds_clients_stop: every waiting client exits within 1 s of SIGTERM/SIGINT, --wait/--timeout
+# are honoured, a recorder gets every Disturbance and PlanRequest (on tests/support/lib.sh).
+add_test(NAME dds_shutdown_lockstep
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/shutdown_stats.sh ${CMAKE_BINARY_DIR}/bin 10)
+set_tests_properties(dds_shutdown_lockstep PROPERTIES LABELS dds TIMEOUT 600)
+add_test(NAME dds_clients_stop COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clients_stop_test.sh)
+set_tests_properties(dds_clients_stop PROPERTIES LABELS dds TIMEOUT 300 ENVIRONMENT
+  "NADC_BIN_DIR=${CMAKE_BINARY_DIR}/bin;NADC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+
+# Monitor and client defects of issue 9 (4, 5, 8): one HTTP port per monitor, no start-up
+# deadline misses, hz without the durable history, health of a stopped controller, nadc up
+# --controller both / x real time / windows of a 2 s run. bash on tests/support/lib.sh.
+add_test(NAME dds_monitor_defects COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/monitor_defects_test.sh)
+set_tests_properties(dds_monitor_defects PROPERTIES LABELS dds TIMEOUT 240 ENVIRONMENT
+  "NADC_BIN_DIR=${CMAKE_BINARY_DIR}/bin;NADC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

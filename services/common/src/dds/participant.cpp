@@ -43,6 +43,8 @@ void loadProfilesOnce(const std::string& file) {
 
 }  // namespace
 
+std::string participantName(const std::string& role) { return "nadc " + role; }
+
 std::string resolveProfileFile(const std::string& requested) {
   if (!requested.empty()) {
     if (!fs::is_regular_file(requested)) throw DdsError("profile file not found: " + requested);
@@ -59,11 +61,21 @@ std::string resolveProfileFile(const std::string& requested) {
   throw DdsError("no profile file given and deploy/profiles/localhost.xml not found");
 }
 
-Participant::Participant(const std::string& profile_file, int domain, const std::string& name) {
+Participant::Participant(const std::string& profile_file, int domain, const std::string& name,
+                         fdds::DomainParticipantListener* listener) {
   loadProfilesOnce(profile_file);
   auto* factory = fdds::DomainParticipantFactory::get_instance();
-  participant_ = factory->create_participant_with_profile(static_cast<fdds::DomainId_t>(domain),
-                                                          kParticipantProfile);
+  fdds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(kParticipantProfile, qos) !=
+      ReturnCode_t::RETCODE_OK) {
+    throw DdsError("no participant profile " + std::string(kParticipantProfile) + " in " +
+                   profile_file);
+  }
+  // Announced in discovery: `nadc topics` and command clients tell e.g. a recorder by it.
+  qos.name(participantName(name));
+  // The listener from the start: discovery callbacks begin as soon as the participant exists.
+  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), qos, listener,
+                                             fdds::StatusMask::none());
   if (participant_ == nullptr) {
     throw DdsError("cannot create participant '" + name + "' from profile " + kParticipantProfile +
                    " of " + profile_file);
@@ -81,6 +93,24 @@ Participant::~Participant() {
   if (participant_ == nullptr) return;
   stopAsserting();
   participant_->set_listener(nullptr);
+  // Readers first: once they are gone no listener callback can write a new sample.
+  subscriber_->delete_contained_entities();
+  // Fast DDS 2.9.1 stall on shutdown (fixed upstream by eProsima/Fast-DDS PR #4076, "Fix data
+  // race on writer destruction while sending heartbeat", not on 2.9): ~StatefulWriter's
+  // deinit() releases every change still in the writer's history without the writer's mutex,
+  // setting its sequence number to 0, while the event thread's periodic heartbeat walks the
+  // same history in StatefulWriter::add_gaps_for_holes_in_history_ and never reaches the end
+  // of a range whose changes went to 0: that thread spins, the deleting thread waits for it,
+  // the process never exits. Lockstep writers keep the whole run in a transient-local history
+  // and heartbeat every 20 ms, so about every other `nadc up` hit it. Workaround: empty each
+  // writer's history through DataWriter::clear_history (which removes the changes under the
+  // writer's mutex, as the heartbeat expects) before any writer is deleted: deinit() then has
+  // nothing to release.
+  for (fdds::DataWriter* w : writers_) {
+    std::size_t removed = 0;
+    w->clear_history(&removed);
+  }
+  writers_.clear();
   participant_->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }
@@ -105,6 +135,7 @@ fdds::DataWriter* Participant::writer(fdds::Topic* t, const std::string& profile
   if (w == nullptr) {
     throw DdsError("cannot create writer of " + t->get_name() + " from profile " + profile);
   }
+  writers_.push_back(w);
   if (w->get_qos().liveliness().kind == fdds::MANUAL_BY_TOPIC_LIVELINESS_QOS) assertLiveliness(w);
   return w;
 }

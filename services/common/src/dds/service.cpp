@@ -2,14 +2,20 @@
 
 #include <pthread.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/sinks/stdout_sinks.h>
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <fastdds/dds/log/Log.hpp>
+#include <iostream>
+#include <memory>
+#include <mutex>
 #include <thread>
 
 #include "nadc/common/scenario_file.hpp"
@@ -51,11 +57,35 @@ Scenario ServiceOptions::loadScenario() const {
   return nadc::loadScenario(scenario_file, all);
 }
 
+namespace {
+
+/// Fast DDS's own log lines, on stderr like ours, coloured only when `color`.
+class FastDdsLogLines : public eprosima::fastdds::dds::LogConsumer {
+ public:
+  explicit FastDdsLogLines(bool color) : color_(color) {}
+  void Consume(const eprosima::fastdds::dds::Log::Entry& entry) override {
+    print_timestamp(std::cerr, entry, color_);
+    print_header(std::cerr, entry, color_);
+    print_message(std::cerr, entry, color_);
+    print_context(std::cerr, entry, color_);
+    print_new_line(std::cerr, color_);
+  }
+
+ private:
+  bool color_;
+};
+
+}  // namespace
+
 void setupLogging(const std::string& name, const std::string& level) {
-  auto logger = spdlog::stderr_color_mt(name);
-  logger->set_pattern("[%H:%M:%S.%e] [%n] [%^%l%$] %v");
+  // Colour only on a terminal: `nadc up` and containers send stderr to files and pipes.
+  const bool color = ::isatty(STDERR_FILENO) != 0;
+  auto logger = color ? spdlog::stderr_color_mt(name) : spdlog::stderr_logger_mt(name);
+  logger->set_pattern(color ? "[%H:%M:%S.%e] [%n] [%^%l%$] %v" : "[%H:%M:%S.%e] [%n] [%l] %v");
   logger->set_level(spdlog::level::from_str(level));
   spdlog::set_default_logger(logger);
+  eprosima::fastdds::dds::Log::ClearConsumers();
+  eprosima::fastdds::dds::Log::RegisterConsumer(std::make_unique<FastDdsLogLines>(color));
 }
 
 std::int64_t steadyNowNs() {
@@ -63,6 +93,45 @@ std::int64_t steadyNowNs() {
              std::chrono::steady_clock::now().time_since_epoch())
       .count();
 }
+
+namespace {
+
+/// Ends the process with `code` (logging why) if the DDS teardown takes longer than
+/// kTeardownLimit: measured teardowns take 2-30 ms (README of tests/integration/shutdown_stats.sh).
+class TeardownWatchdog {
+ public:
+  static constexpr std::chrono::milliseconds kTeardownLimit{2000};
+
+  TeardownWatchdog(const std::string& name, int code)
+      : thread_([this, name, code] {
+          std::unique_lock lock(mutex_);
+          if (wake_.wait_for(lock, kTeardownLimit, [this] { return done_; })) return;
+          std::cerr << "[" << name << "] DDS teardown did not finish within "
+                    << kTeardownLimit.count() << " ms (a Fast DDS shutdown stall); exit " << code
+                    << " without it" << std::endl;
+          std::_Exit(code);
+        }) {}
+  ~TeardownWatchdog() { done(); }
+  TeardownWatchdog(const TeardownWatchdog&) = delete;
+  TeardownWatchdog& operator=(const TeardownWatchdog&) = delete;
+
+  void done() {
+    {
+      std::lock_guard lock(mutex_);
+      done_ = true;
+    }
+    wake_.notify_all();
+    if (thread_.joinable()) thread_.join();
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool done_{false};
+  std::thread thread_;
+};
+
+}  // namespace
 
 int serviceMain(int argc, char** argv, CLI::App& cli, const ServiceOptions& options,
                 const std::string& name, const std::function<std::unique_ptr<Service>()>& make) {
@@ -112,7 +181,13 @@ int serviceMain(int argc, char** argv, CLI::App& cli, const ServiceOptions& opti
   finished.store(true);
   pthread_kill(signal_thread.native_handle(), SIGTERM);  // wake the sigwait thread
   signal_thread.join();
+  // What a clean stop must do (the controller's checkpoint) is done in run(). The teardown
+  // has a bound: Participant works around the Fast DDS 2.9.1 writer-deletion stall (PR
+  // #4076, participant.cpp); should another one appear, the service says so and leaves with
+  // its code instead of hanging until `nadc up` SIGKILLs it with its log cut off.
+  TeardownWatchdog watchdog(name, code);
   service.reset();  // deletes every DDS entity (and with them their shared-memory segments)
+  watchdog.done();
   spdlog::info("exit {}", code);
   // Under load Fast DDS 2.9's static teardown after main() was seen to hang for seconds
   // (a child SIGKILLed after logging "exit 0"). Everything this process owns in DDS is

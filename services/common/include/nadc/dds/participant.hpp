@@ -1,7 +1,8 @@
 #pragma once
 // One DDS participant created from the XML profile file (never from hand-made QoS), with
 // helpers that create topics, writers and readers from named profiles. The destructor deletes
-// every contained entity, then the participant.
+// the readers, empties every writer's history (the Fast DDS 2.9.1 shutdown stall, see
+// participant.cpp), then deletes every other contained entity and the participant.
 //
 // Liveliness: the control profiles use MANUAL_BY_TOPIC, because Fast DDS 2.9.1 tracks AUTOMATIC
 // (and MANUAL_BY_PARTICIPANT) liveliness per kind, not per remote participant: a WLP message or
@@ -13,6 +14,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -42,6 +44,9 @@ class DdsError : public std::runtime_error {
 /// and to the source tree. Throws DdsError if none exists.
 std::string resolveProfileFile(const std::string& requested);
 
+/// The participant name announced in discovery for a role ("record", "controller", …).
+std::string participantName(const std::string& role);
+
 /// The participant profile every nadc participant is created from.
 inline constexpr const char* kParticipantProfile = "nadc_participant";
 
@@ -59,8 +64,10 @@ inline constexpr const char* kPlanRequest = "nadc/PlanRequest";
 class Participant {
  public:
   /// Loads `profile_file` (once per process) and creates the participant from
-  /// kParticipantProfile on `domain`. Throws DdsError.
-  Participant(const std::string& profile_file, int domain, const std::string& name);
+  /// kParticipantProfile on `domain`, announced as participantName(name), with `listener`
+  /// (discovery callbacks only: StatusMask::none()) from its creation on. Throws DdsError.
+  Participant(const std::string& profile_file, int domain, const std::string& name,
+              fdds::DomainParticipantListener* listener = nullptr);
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
@@ -84,6 +91,7 @@ class Participant {
   fdds::Publisher* publisher_{nullptr};
   fdds::Subscriber* subscriber_{nullptr};
   std::map<std::string, fdds::Topic*> topics_;
+  std::vector<fdds::DataWriter*> writers_;  ///< every writer, for the history clear on teardown
   std::mutex asserted_mutex_;
   std::condition_variable asserted_wake_;
   bool asserting_stops_{false};

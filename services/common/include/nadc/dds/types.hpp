@@ -56,8 +56,8 @@ fdds::Topic* topicOf(Participant& participant, const std::string& name) {
   return participant.topic(name, fdds::TypeSupport(new typename TypeOf<Msg>::type()));
 }
 
-/// Takes every sample as it arrives and calls `on_sample` for the valid ones; counts
-/// deadline misses and liveliness changes of the matched writers.
+/// Takes every sample as it arrives and calls `on_sample` for the valid ones. (Deadline misses
+/// and liveliness changes are the monitor's: services/health_monitor/watch_listener.hpp.)
 template <class Msg>
 class TakeListener : public fdds::DataReaderListener {
  public:
@@ -70,31 +70,10 @@ class TakeListener : public fdds::DataReaderListener {
       if (info.valid_data) on_sample_(sample_, info);
     }
   }
-  void on_requested_deadline_missed(fdds::DataReader*,
-                                    const fdds::RequestedDeadlineMissedStatus& s) override {
-    deadline_missed_.store(static_cast<std::uint64_t>(s.total_count), std::memory_order_relaxed);
-  }
-  void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& s) override {
-    if (s.not_alive_count_change > 0) {
-      liveliness_lost_.fetch_add(static_cast<std::uint64_t>(s.not_alive_count_change),
-                                 std::memory_order_relaxed);
-    }
-  }
-  void on_subscription_matched(fdds::DataReader*,
-                               const fdds::SubscriptionMatchedStatus& s) override {
-    matched_.store(s.current_count, std::memory_order_relaxed);
-  }
-
-  std::uint64_t deadlineMissed() const { return deadline_missed_.load(); }
-  std::uint64_t livelinessLost() const { return liveliness_lost_.load(); }
-  int matched() const { return matched_.load(); }
 
  private:
   std::function<void(const Msg&, const fdds::SampleInfo&)> on_sample_;
   Msg sample_;
-  std::atomic<std::uint64_t> deadline_missed_{0};
-  std::atomic<std::uint64_t> liveliness_lost_{0};
-  std::atomic<int> matched_{0};
 };
 
 }  // namespace nadc::dds
