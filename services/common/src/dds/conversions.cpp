@@ -157,47 +157,4 @@ std::optional<DisturbanceEvent> toCore(const msg::Disturbance& d, double now_s, 
   return std::nullopt;
 }
 
-std::optional<TrajectoryConfig> analyticTrajectory(const msg::PlanRequest& p, std::string& why) {
-  TrajectoryConfig c;
-  c.speed_mps = p.speed_mps();
-  c.amplitude_x_m = p.amplitude_x_m();
-  c.amplitude_y_m = p.amplitude_y_m();
-  c.radius_m = p.radius_m();
-  c.heading_rad = p.heading_rad();
-  c.origin_x_m = p.origin_x_m();
-  c.origin_y_m = p.origin_y_m();
-  if (!(std::isfinite(c.speed_mps) && c.speed_mps > 0 && c.speed_mps <= 10)) {
-    why = "speed_mps must be in (0, 10]";
-    return std::nullopt;
-  }
-  if (!finiteWithin(c.origin_x_m, kMaxPosition_m) || !finiteWithin(c.origin_y_m, kMaxPosition_m) ||
-      !finiteWithin(c.heading_rad, kMaxAngle_rad)) {
-    why = "origin and heading must be finite";
-    return std::nullopt;
-  }
-  switch (p.kind()) {
-    case msg::PLAN_FIGURE8:
-      if (!(finiteWithin(c.amplitude_x_m, 1e4) && c.amplitude_x_m > 0 &&
-            finiteWithin(c.amplitude_y_m, 1e4) && c.amplitude_y_m > 0)) {
-        why = "figure8 amplitudes must be in (0, 1e4]";
-        return std::nullopt;
-      }
-      c.kind = TrajectoryKind::kFigureEight;
-      return c;
-    case msg::PLAN_CIRCLE:
-      if (!(finiteWithin(c.radius_m, 1e4) && c.radius_m > 0)) {
-        why = "circle radius_m must be in (0, 1e4]";
-        return std::nullopt;
-      }
-      c.kind = TrajectoryKind::kCircle;
-      return c;
-    case msg::PLAN_LINE:
-      c.kind = TrajectoryKind::kLine;
-      return c;
-    default:
-      why = "not an analytic plan";
-      return std::nullopt;
-  }
-}
-
 }  // namespace nadc::dds

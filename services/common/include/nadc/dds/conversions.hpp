@@ -47,9 +47,4 @@ bool isValid(const msg::EstimatorDiagnostics& d);
 /// std::nullopt (with the reason in `why`) when a value is out of range.
 std::optional<DisturbanceEvent> toCore(const msg::Disturbance& d, double now_s, std::string& why);
 
-/// The analytic trajectory of a PlanRequest (figure8, circle, line); std::nullopt with the
-/// reason in `why` when invalid or when it is a waypoint plan.
-std::optional<TrajectoryConfig> analyticTrajectory(const msg::PlanRequest& request,
-                                                   std::string& why);
-
 }  // namespace nadc::dds
