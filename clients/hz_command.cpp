@@ -52,8 +52,28 @@ int runHz(const HzOptions& o) {
   std::cerr << "rate of " << topic.name << " every " << o.window_s << " s; Ctrl-C to stop\n";
   int printed = 0;
   bool any = false;
-  while (sleepUnlessInterrupted(std::chrono::milliseconds(static_cast<long>(o.window_s * 1000)))) {
+  const auto window = std::chrono::milliseconds(static_cast<long>(o.window_s * 1000));
+  const auto opened = std::chrono::steady_clock::now();
+  const auto give_up = opened + std::chrono::milliseconds(static_cast<long>(o.timeout_s * 1000));
+  auto next_report = opened + window;
+  bool seen = false;  // a live sample arrived (then --timeout no longer applies)
+  // Wake at the window's end, or earlier at --timeout while nothing has arrived yet.
+  const auto wake = [&] {
+    const bool waiting = o.timeout_s > 0 && !seen && next_report > give_up;
+    return waiting ? std::max(give_up, std::chrono::steady_clock::now()) : next_report;
+  };
+  while (sleepUnlessInterrupted(remaining(wake()))) {
     std::lock_guard lock(mutex);
+    if (std::chrono::steady_clock::now() < next_report) {
+      if (!robots.empty()) {  // a sample came: report at the window's end
+        seen = true;
+        continue;
+      }
+      participant.reset();
+      std::cerr << "nadc hz: no sample on " << topic.name << " within " << o.timeout_s << " s\n";
+      return 1;
+    }
+    next_report += window;
     if (history > 0) {
       std::cout << topic.short_name << ": " << history
                 << " sample(s) of the writers' history (written before this reader) not counted\n";

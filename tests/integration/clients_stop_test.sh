@@ -99,6 +99,8 @@ expect_limit() {
 }
 expect_limit echo_timeout "no sample on nadc/RobotState within 1.5 s" echo RobotState --timeout "$limit"
 expect_limit hz_timeout "no sample on nadc/RobotState within 1.5 s" hz RobotState --timeout "$limit" --window 0.1
+# A report window longer than the limit must not delay it (hz gave up only at a window's end).
+expect_limit hz_timeout_long_window "no sample on nadc/RobotState within 1.5 s" hz RobotState --timeout "$limit" --window 5
 expect_limit inject_wait "no such robot 1 on domain" inject payload --wait "$limit"
 expect_limit plan_wait "no such robot 1 on domain" plan line --wait "$limit"
 expect_limit health_wait "no HealthStatus on domain" health --once --wait "$limit"
