@@ -32,6 +32,7 @@ nadc_unit_test(kalman_tuner_test SOURCES unit/kalman_tuner_test.cpp)
 nadc_unit_test(kinematic_controller_test SOURCES unit/kinematic_controller_test.cpp)
 nadc_unit_test(dynamic_controller_test SOURCES unit/dynamic_controller_test.cpp)
 nadc_unit_test(trajectory_test SOURCES unit/trajectory_test.cpp)
+nadc_unit_test(plan_transition_test SOURCES unit/plan_transition_test.cpp)
 nadc_unit_test(scenario_test SOURCES unit/scenario_test.cpp LIBS nadc_config)
 # `nadc sim`/`up` command-line values (clients/scenario_options.cpp; CLI11 is header-only).
 nadc_unit_test(scenario_options_test SOURCES unit/scenario_options_test.cpp
