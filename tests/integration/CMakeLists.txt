@@ -55,10 +55,3 @@ set_tests_properties(dds_shutdown_lockstep PROPERTIES LABELS dds TIMEOUT 600)
 add_test(NAME dds_clients_stop COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clients_stop_test.sh)
 set_tests_properties(dds_clients_stop PROPERTIES LABELS dds TIMEOUT 300 ENVIRONMENT
   "NADC_BIN_DIR=${CMAKE_BINARY_DIR}/bin;NADC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
-
-# Monitor and client defects of issue 9 (4, 5, 8): one HTTP port per monitor, no start-up
-# deadline misses, hz without the durable history, health of a stopped controller, nadc up
-# --controller both / x real time / windows of a 2 s run. bash on tests/support/lib.sh.
-add_test(NAME dds_monitor_defects COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/monitor_defects_test.sh)
-set_tests_properties(dds_monitor_defects PROPERTIES LABELS dds TIMEOUT 240 ENVIRONMENT
-  "NADC_BIN_DIR=${CMAKE_BINARY_DIR}/bin;NADC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

@@ -261,10 +261,17 @@ start_plant() { start_service plant nadc-plant --robot-id 1 --wait-readers 4 "$@
 
 # probe_cmd ARGS...: the probe with the test's profile (service_profile, fault_profile or the
 # default) and domain, under `timeout` and with the services' CPU weight.
+# Sets probe_argv; a background start must run "${probe_argv[@]}" itself: `probe_cmd … &` would
+# fork a subshell whose PID ($!) is not the probe's, and a SIGTERM to it ends the subshell only,
+# leaving the probe running (with its Fast DDS shared-memory files).
+set_probe_argv() {
+  # shellcheck disable=SC2207 # weighted prints a word list
+  probe_argv=(timeout --kill-after=5 "$child_timeout_s" $(weighted) "$probe"
+    --profile "${service_profile:-${fault_profile:-$profile}}" --domain "$domain")
+}
 probe_cmd() {
-  # shellcheck disable=SC2046
-  timeout --kill-after=5 "$child_timeout_s" $(weighted) "$probe" \
-    --profile "${service_profile:-${fault_profile:-$profile}}" --domain "$domain" "$@"
+  set_probe_argv
+  "${probe_argv[@]}" "$@"
 }
 
 # start_watch DURATION_S [WATCH-ARGS...]: the observer (nadc-test-probe watch) in the
@@ -272,8 +279,9 @@ probe_cmd() {
 start_watch() {
   local d=$1
   shift
-  probe_cmd watch --duration-s "$d" "$@" >"$work/logs/watch.log" 2>"$work/logs/watch.err" &
-  watch_pid=$!
+  set_probe_argv
+  "${probe_argv[@]}" watch --duration-s "$d" "$@" >"$work/logs/watch.log" 2>"$work/logs/watch.err" &
+  watch_pid=$!  # the timeout wrapper itself: it passes a SIGTERM on to the probe
   children+=($!)
 }
 
@@ -289,7 +297,8 @@ run_probe() {
 start_probe() {
   local name=$1
   shift
-  probe_cmd "$@" >"$work/logs/$name.log" 2>&1 &
+  set_probe_argv
+  "${probe_argv[@]}" "$@" >"$work/logs/$name.log" 2>&1 &
   probe_pid[$name]=$!
   children+=($!)
 }
