@@ -10,6 +10,7 @@
 #include <numbers>
 #include <ostream>
 #include <string>
+#include <variant>
 
 #include "nadc/reference/active_plan.hpp"
 #include "nadc/reference/plan_spec.hpp"
@@ -174,6 +175,77 @@ TEST(PlanTransition, APlanDuringAJoinJoinsFromTheJoin) {
   const ActivePlan second = join(first, mid, 2, line());
   expectContinuousAt(second, mid, "second plan's start, inside the first join");
   expectContinuousAt(second, mid + second.joinDuration_s(), "second plan's join end");
+}
+
+// The waypoint plans of tests/integration: `nadc-test-probe send waypoints` (inject_changes_run)
+// and `nadc plan waypoints --points "0,0;2,0;2,2" --speed 0.5` (clients_system_test), both
+// accel 0.5 m/s². The client accepts them (validatePlan), so the planner must join them.
+PlanSpec integrationWaypoints() {
+  PlanSpec s;
+  s.kind = PlanKind::kWaypoints;
+  s.speed_mps = 0.5;
+  s.accel_mps2 = 0.5;
+  s.waypoints_m = {{0, 0}, {2, 0}, {2, 2}};
+  return s;
+}
+
+// A join of `plan` at t_s keeps the continuity of p_r, φ_r, v_r, ω_r at both ends and the
+// limits it can keep (its own, raised to the previous reference's at the switch).
+void expectJoinedWell(const ActivePlan& previous, const ActivePlan& plan, double t_s,
+                      const PlanSpec& spec, const std::string& where) {
+  expectContinuousAt(plan, t_s, where + " (join start)");
+  expectContinuousAt(plan, t_s + plan.joinDuration_s(), where + " (join end)");
+  JoinLimits limits = limitsOf(spec);
+  const MotionState from = motionOf([&](double t) { return previous.at(t); }, t_s);
+  limits.speed_mps = std::max(limits.speed_mps, previous.speedLimit_mps());
+  const double t_end = t_s + plan.joinDuration_s();
+  const MotionState to = motionOf([&](double t) { return plan.at(t); }, t_end + 2e-3);
+  limits.accel_mps2 = std::max({limits.accel_mps2, from.a_mps2.norm(), to.a_mps2.norm()});
+  limits.turn_rate_radps = std::max({limits.turn_rate_radps, std::abs(previous.at(t_s).omega_radps),
+                                     std::abs(plan.at(t_end).omega_radps)});
+  expectWithinLimits(plan, limits, where);
+}
+
+TEST(PlanTransition, TheIntegrationWaypointPlansAreJoinedWhereverTheReferenceIs) {
+  const PlanSpec spec = integrationWaypoints();
+  ASSERT_EQ(validatePlan(spec), "");
+  // inject_changes_run: sent ~6 s into the scenario's figure-eight; clients_system_test: after
+  // `nadc plan circle --radius 2 --speed 0.8`. Every switch k·T over a figure-eight period
+  // (2π/a = 2π·√(3² + 8²)/1.2 ≈ 44.7 s) and 20 s of circle.
+  const ActivePlan plan0(scenarioCurve(1));
+  for (long k = 0; k < 900; k += 7) {
+    const double t_s = static_cast<double>(k) * kT_s;
+    std::string why;
+    const auto plan = ActivePlan::joined(plan0, t_s, 1, curveOf(spec), limitsOf(spec), why);
+    ASSERT_TRUE(plan.has_value()) << "figure-eight at t = " << t_s << ": " << why;
+  }
+  const ActivePlan circle = join(plan0, 20.0, 1, readmeCircle());
+  for (long k = 401; k < 800; k += 7) {
+    const double t_s = static_cast<double>(k) * kT_s;
+    std::string why;
+    const auto plan = ActivePlan::joined(circle, t_s, 2, curveOf(spec), limitsOf(spec), why);
+    ASSERT_TRUE(plan.has_value()) << "circle at t = " << t_s << ": " << why;
+  }
+  // The refused case: the reference at rest, here at the end of the first waypoint plan (its
+  // last waypoint (2, 2), heading +y), and the same path sent again (a plan from rest: the
+  // old search required v > 1e-3 v_max at every inner sample and refused every join from rest).
+  const ActivePlan first = join(plan0, 6.0, 1, spec);
+  const double t_rest = 6.0 + first.joinDuration_s() + first.joinCurveTime_s() +
+                        std::get<WaypointTrajectory>(curveOf(spec)).duration_s() + 1.0;
+  ASSERT_EQ(first.at(t_rest).v_mps, 0.0) << "the first plan has not ended at rest";
+  const ActivePlan again = join(first, t_rest, 2, spec);
+  ASSERT_GT(again.joinDuration_s(), 0.0);
+  expectJoinedWell(first, again, t_rest, spec, "waypoints from rest at (2, 2)");
+  // And from a moving reference heading away from the path (a circle joined far off): the
+  // stop-and-turn fallback brakes, turns, drives to the start, turns.
+  PlanSpec far = readmeCircle();
+  far.origin_x_m = 8.0;
+  const ActivePlan away = join(plan0, 10.0, 1, far);
+  for (const double t_s : {30.0, 33.05, 36.1}) {
+    const ActivePlan plan = join(away, t_s, 2, spec);
+    expectJoinedWell(away, plan, t_s, spec,
+                     "waypoints from the far circle at " + std::to_string(t_s));
+  }
 }
 
 TEST(PlanTransition, TheFleetOffsetKeepsRobotTwoInItsOwnArea) {

@@ -18,8 +18,8 @@ std::optional<ActivePlan> ActivePlan::joined(const ActivePlan& previous, double 
 ReferencePoint ActivePlan::at(double t_s) const {
   if (!join_) return sampleCurve(curve_, id_ == 0 ? t_s : t_s - start_s_);
   const double local_s = t_s - start_s_;
-  const double D = join_->segment.duration_s();
-  if (local_s < D) return join_->segment.sample(local_s);
+  const double D = join_->duration_s();
+  if (local_s < D) return join_->sample(local_s);
   ReferencePoint r = sampleCurve(curve_, join_->curve_time_s + (local_s - D));
   r.pose(2) += join_->heading_offset_rad;
   return r;

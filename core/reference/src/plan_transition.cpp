@@ -14,6 +14,7 @@ constexpr int kTableSamples = 400;    // dense samples of a join (heading table,
 constexpr int kCoarseSamples = 24;    // the first, coarse limit check of a candidate
 constexpr double kDiffStep_s = 1e-3;  // central difference of v_r
 constexpr double kMinJoin_s = 0.5;
+constexpr double kMinBrake_s = 0.02;  // a brake from a slow, decelerating reference is short
 constexpr double kMaxJoin_s = 60.0;
 constexpr double kJoinGrowth = 1.06;  // geometric grid of join durations
 constexpr int kJoinPoints = 120;      // candidate join times on the new curve
@@ -25,6 +26,9 @@ double unwrapNear(double raw, double previous) {
 }
 
 Eigen::Vector2d unit(double heading) { return {std::cos(heading), std::sin(heading)}; }
+
+double durationOf(const QuinticJoin& q) { return q.duration_s(); }
+double durationOf(const TurnInPlace& t) { return t.duration_s; }
 
 // The curve's period if it repeats (circle, figure-eight), else 0.
 double periodOf(const PlanCurve& curve) {
@@ -75,21 +79,30 @@ Eigen::Vector2d accelerationOf(const std::array<Eigen::Vector2d, 6>& c, double t
 }
 
 // Every one of `samples` + 1 equal steps keeps |v| ≤ v_max, |a| ≤ a_max, and inside the join
-// v > 0 and |ω| = |v⃗ × a⃗| / v² ≤ ω_max (so φ_r turns by ≤ ω_max D / samples per step).
+// v > 0 and |ω| = |v⃗ × a⃗| / v² ≤ ω_max, and φ_r turns by ≤ ω_max D / samples per step.
 bool keepsLimits(const std::array<Eigen::Vector2d, 6>& c, double D, const JoinLimits& limits,
                  int samples) {
   const double v_max = limits.speed_mps * (1 + kSlack), a_max = limits.accel_mps2 * (1 + kSlack);
   const double w_max = limits.turn_rate_radps * (1 + kSlack);
+  Eigen::Vector2d previous_v = velocityOf(c, 0.0);
   for (int i = 0; i <= samples; ++i) {
     const double t = D * i / samples;
     const Eigen::Vector2d v = velocityOf(c, t), a = accelerationOf(c, t);
     const double speed2 = v.squaredNorm();
     if (speed2 > v_max * v_max || a.squaredNorm() > a_max * a_max) return false;
     if (i > 0 && i < samples) {
-      const double v_min = 1e-3 * limits.speed_mps;
-      if (!(speed2 > v_min * v_min)) return false;  // no stop, no reversal inside
+      // No stop, no reversal inside: v ≠ 0, and from one step to the next its direction turns
+      // by < 90° and by ≤ ω_max Δτ (so no fast turn near a stop hides between samples); an end
+      // may be at rest (a join from or to rest starts or ends with a tiny speed).
+      if (!(speed2 > 0.0)) return false;
       if (std::abs(v.x() * a.y() - v.y() * a.x()) > w_max * speed2) return false;
     }
+    if (i > 0 && speed2 > 0.0 && previous_v.squaredNorm() > 0.0) {
+      const double dot = v.dot(previous_v);
+      const double cross = previous_v.x() * v.y() - previous_v.y() * v.x();
+      if (!(dot > 0.0) || std::atan2(std::abs(cross), dot) > w_max * D / samples) return false;
+    }
+    previous_v = v;
   }
   return true;
 }
@@ -97,9 +110,7 @@ bool keepsLimits(const std::array<Eigen::Vector2d, 6>& c, double D, const JoinLi
 }  // namespace
 
 QuinticJoin::QuinticJoin(const MotionState& from, const MotionState& to, double duration_s)
-    : duration_s_(duration_s),
-      start_heading_rad_(from.heading_rad),
-      end_heading_rad_(to.heading_rad) {
+    : duration_s_(duration_s) {
   const auto c = quinticCoefficients(from, to, duration_s);
   std::copy(c.begin(), c.end(), c_);
   const double D = duration_s;
@@ -167,6 +178,106 @@ double QuinticJoin::peakTurnRate() const {
   return m;
 }
 
+ReferencePoint TurnInPlace::sample(double tau_s) const {
+  const double u = std::clamp(tau_s / duration_s, 0.0, 1.0);
+  const double s = u * u * u * (10.0 + u * (-15.0 + 6.0 * u));
+  const double s_dot = 30.0 * u * u * (1.0 - u) * (1.0 - u) / duration_s;
+  ReferencePoint r;
+  r.pose = Pose{p_m.x(), p_m.y(), from_rad + (to_rad - from_rad) * s};
+  r.v_mps = 0.0;
+  r.omega_radps = (to_rad - from_rad) * s_dot;
+  return r;
+}
+
+double Join::duration_s() const {
+  double d = 0;
+  for (const auto& piece : pieces)
+    d += std::visit([](const auto& x) { return durationOf(x); }, piece);
+  return d;
+}
+
+ReferencePoint Join::sample(double tau_s) const {
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    const double d = std::visit([](const auto& x) { return durationOf(x); }, pieces[i]);
+    if (tau_s < d || i + 1 == pieces.size())
+      return std::visit([&](const auto& x) { return x.sample(tau_s); }, pieces[i]);
+    tau_s -= d;
+  }
+  return ReferencePoint{};
+}
+
+namespace {
+
+// The stop-and-turn fallback onto a curve that starts at rest (a waypoint path): a quintic
+// brake to rest straight ahead (skipped when already at rest), a turn towards the path's start,
+// a straight quintic rest-to-rest drive to it, a turn to its start heading. Every piece keeps
+// `limits` (rest-to-rest over L in D: peak v = 1.875 L/D, peak a = 5.77 L/D²; a turn by Δ in
+// T: peak ω = 1.875 |Δ| / T); std::nullopt only when no brake keeps them.
+std::optional<Join> stopAndTurn(const MotionState& from, const PlanCurve& curve,
+                                const JoinLimits& limits) {
+  const ReferencePoint start = sampleCurve(curve, 0.0);
+  Join join;
+  join.curve_time_s = 0.0;
+  MotionState rest;
+  rest.p_m = from.p_m;
+  rest.heading_rad = from.heading_rad;
+  const double v0 = from.v_mps.norm();
+  if (v0 > 0.0 || from.a_mps2.norm() > 0.0) {
+    bool found = false;
+    const Eigen::Vector2d ahead =
+        v0 > 0.0 ? Eigen::Vector2d(from.v_mps / v0) : unit(from.heading_rad);
+    const Eigen::Vector2d normal{-ahead.y(), ahead.x()};
+    // Sideways the brake drifts by a_n D² / 10: the quintic from (0, 0, a_n) to (e, 0, 0) with
+    // that e has v = a_n D u (1 − u)² (u + 2) / 2 ≥ 0 (u = τ/D): no sideways reversal, so
+    // the heading settles smoothly as v → 0.
+    const double drift = from.a_mps2.dot(normal) / 10.0;
+    for (double D = kMinBrake_s; D <= kMaxJoin_s && !found; D *= kJoinGrowth) {
+      for (const double f : {0.5, 0.45, 0.4, 0.55, 0.35, 0.3}) {  // stop distance f·v0·D
+        MotionState to;
+        to.p_m = from.p_m + f * v0 * D * ahead + drift * D * D * normal;
+        to.heading_rad = from.heading_rad;
+        const auto c = quinticCoefficients(from, to, D);
+        if (!keepsLimits(c, D, limits, kCoarseSamples) ||
+            !keepsLimits(c, D, limits, 10 * kTableSamples)) {
+          continue;
+        }
+        // At rest its heading is the direction it stopped in (φ_r continuous at the stop).
+        to.heading_rad = QuinticJoin(from, to, D).sample(D * (1.0 - 1e-6)).pose(2);
+        join.pieces.emplace_back(QuinticJoin(from, to, D));
+        rest.p_m = to.p_m;
+        rest.heading_rad = to.heading_rad;
+        found = true;
+        break;
+      }
+    }
+    if (!found) return std::nullopt;
+  }
+  const auto turn = [&](double from_rad, double to_rad) {
+    const double T =
+        std::max(kMinJoin_s, 1.875 * std::abs(to_rad - from_rad) / (0.5 * limits.turn_rate_radps));
+    join.pieces.emplace_back(TurnInPlace{rest.p_m, from_rad, to_rad, T});
+    rest.heading_rad = to_rad;
+  };
+  const Eigen::Vector2d gap = start.pose.head<2>() - rest.p_m;
+  const double L = gap.norm();
+  if (L > 1e-9) {
+    turn(rest.heading_rad, unwrapNear(std::atan2(gap.y(), gap.x()), rest.heading_rad));
+    // Rest to rest over L: D with 1.875 L/D ≤ v_max and 5.77 L/D² ≤ a_max (10/√3 = 5.77).
+    const double D = std::max({kMinJoin_s, 1.875 * L / (0.999 * limits.speed_mps),
+                               std::sqrt(10.0 / std::sqrt(3.0) * L / (0.999 * limits.accel_mps2))});
+    MotionState to;
+    to.p_m = start.pose.head<2>();
+    to.heading_rad = rest.heading_rad;
+    join.pieces.emplace_back(QuinticJoin(rest, to, D));
+    rest.p_m = to.p_m;
+  }
+  turn(rest.heading_rad, unwrapNear(start.pose(2), rest.heading_rad));
+  join.heading_offset_rad = rest.heading_rad - start.pose(2);
+  return join;
+}
+
+}  // namespace
+
 std::optional<Join> planJoin(const MotionState& from, const PlanCurve& curve,
                              const JoinLimits& limits, std::string& why) {
   if (!(from.p_m.allFinite() && from.v_mps.allFinite() && from.a_mps2.allFinite() &&
@@ -207,10 +318,23 @@ std::optional<Join> planJoin(const MotionState& from, const PlanCurve& curve,
       QuinticJoin q(from, to, D);
       const double end_heading = q.sample(D).pose(2);
       const double offset = 2.0 * kPi * std::round((end_heading - end.pose(2)) / (2.0 * kPi));
-      best = Join{q, tau_j, offset};
+      best = Join{{q}, tau_j, offset};
       best_cost = D + skip;
       break;
     }
+  }
+  const ReferencePoint start = sampleCurve(curve, 0.0);
+  if (!best && start.v_mps == 0.0) {
+    JoinLimits lim = limits;  // raised to the current reference's own, as above
+    lim.speed_mps = std::max(lim.speed_mps, speed_of);
+    lim.accel_mps2 = std::max(lim.accel_mps2, from.a_mps2.norm());
+    if (speed_of > 1e-9) {
+      lim.turn_rate_radps =
+          std::max(lim.turn_rate_radps,
+                   std::abs(from.v_mps.x() * from.a_mps2.y() - from.v_mps.y() * from.a_mps2.x()) /
+                       (speed_of * speed_of));
+    }
+    best = stopAndTurn(from, curve, lim);
   }
   if (!best) {
     why = "no join of up to " + std::to_string(static_cast<int>(kMaxJoin_s)) +

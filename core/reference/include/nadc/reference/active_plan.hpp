@@ -33,7 +33,7 @@ class ActivePlan {
   /// join's speed limit.
   double speedLimit_mps() const { return speed_limit_mps_; }
   /// [s] the join's duration (0 for plan 0).
-  double joinDuration_s() const { return join_ ? join_->segment.duration_s() : 0.0; }
+  double joinDuration_s() const { return join_ ? join_->duration_s() : 0.0; }
   /// [s] the curve's own time at the join's end (0 for plan 0): after it, at(t) is the curve at
   /// joinCurveTime_s() + (t − start_s − joinDuration_s()), its heading + 2πn.
   double joinCurveTime_s() const { return join_ ? join_->curve_time_s : 0.0; }
@@ -52,7 +52,7 @@ class ActivePlan {
   PlanCurve curve_;
   double start_s_{0};  ///< [s] run time of the switch
   std::optional<Join> join_;
-  double speed_limit_mps_;
+  double speed_limit_mps_{0};
 };
 
 }  // namespace nadc

@@ -8,6 +8,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "nadc/base/types.hpp"
@@ -60,22 +61,39 @@ class QuinticJoin {
   Eigen::Vector2d acceleration(double tau) const;
 
   Eigen::Vector2d c_[6];
-  double duration_s_;
-  double start_heading_rad_, end_heading_rad_;
+  double duration_s_{0};
   std::vector<double> heading_table_;  ///< unwrapped φ at kTableSamples + 1 equal steps
 };
 
-/// A join found by planJoin: the segment, the new curve's time at its end, and the multiple of
-/// 2π added to the new curve's heading after it (so φ_r stays unwrapped and continuous).
+/// A turn on the spot at p: φ from φ₀ to φ₁ in duration_s with the smoothstep
+/// s(u) = 10u³ − 15u⁴ + 6u⁵, so ω = (φ₁ − φ₀) s'(u) / D is 0 at both ends and
+/// |ω| ≤ 1.875 |φ₁ − φ₀| / D; v_r = 0 throughout.
+struct TurnInPlace {
+  Eigen::Vector2d p_m{0, 0};
+  double from_rad{0}, to_rad{0};
+  double duration_s{0};
+  ReferencePoint sample(double tau_s) const;
+};
+
+/// A join found by planJoin: its pieces in order (one quintic, or the stop-and-turn fallback:
+/// brake to rest, turn, drive straight to the path's start, turn to its start heading), the new
+/// curve's time at its end, and the multiple of 2π added to the new curve's heading after it
+/// (so φ_r stays unwrapped and continuous).
 struct Join {
-  QuinticJoin segment;
-  double curve_time_s;
-  double heading_offset_rad;
+  std::vector<std::variant<QuinticJoin, TurnInPlace>> pieces;
+  double curve_time_s{0};
+  double heading_offset_rad{0};
+
+  double duration_s() const;
+  /// The reference at join time τ ∈ [0, duration_s()].
+  ReferencePoint sample(double tau_s) const;
 };
 
 /// The join from `from` onto `curve` within `limits`, or std::nullopt with the reason in `why`
-/// when no join duration up to 60 s and no join point keeps them. `limits` are raised to the
-/// end states' own |v|, |a|, |ω| where those exceed them (a join cannot start below them).
+/// when no join duration up to 60 s and no join point keeps them and the curve does not start
+/// at rest (a waypoint path does: then the stop-and-turn fallback always joins it). `limits` are
+/// raised to the end states' own |v|, |a|, |ω| where those exceed them (a join cannot start below
+/// them).
 std::optional<Join> planJoin(const MotionState& from, const PlanCurve& curve,
                              const JoinLimits& limits, std::string& why);
 
