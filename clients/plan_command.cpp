@@ -131,15 +131,16 @@ int runPlan(const PlanOptions& o) {
 
   std::mutex mutex;
   std::map<std::uint32_t, msg::Reference> newest;
-  auto participant = o.dds.participant("plan");
+  // Every announced PlanRequest reader (the planners, a recorder) gets the request.
+  CommandAudience audience(dds::topic::kPlanRequest);
+  auto participant = o.dds.participant("plan", &audience);
   dds::TakeListener<msg::Reference> refs([&](const msg::Reference& ref, const auto&) {
     std::lock_guard lock(mutex);
     newest[ref.robot_id()] = ref;
   });
   auto& p = *participant;
   p.reader(dds::topicOf<msg::Reference>(p, dds::topic::kReference), "realtime_reader", &refs);
-  auto* writer =
-      p.writer(dds::topicOf<msg::PlanRequest>(p, dds::topic::kPlanRequest), "command_writer");
+  audience.makeWriter(p, dds::topicOf<msg::PlanRequest>(p, dds::topic::kPlanRequest));
   const auto deadline = std::chrono::steady_clock::now() +
                         std::chrono::milliseconds(static_cast<long>(o.wait_s * 1000));
   const auto fail = [&](const std::string& why) {
@@ -150,6 +151,7 @@ int runPlan(const PlanOptions& o) {
   // The planner's current plan id: the new one must be larger.
   std::uint32_t current = 0;
   for (;;) {
+    std::string missing;  // the message, built under the lock; the participant goes after it
     {
       std::lock_guard lock(mutex);
       if (auto it = newest.find(o.robot); it != newest.end()) {
@@ -159,20 +161,23 @@ int runPlan(const PlanOptions& o) {
       if (std::chrono::steady_clock::now() > deadline || interrupted()) {
         std::string seen;
         for (const auto& [id, _] : newest) seen += (seen.empty() ? "" : ", ") + std::to_string(id);
-        return fail("no such robot " + std::to_string(o.robot) + " on domain " +
-                    std::to_string(o.dds.domain) +
-                    " (Reference seen from robots: " + (seen.empty() ? "none" : seen) + ")");
+        missing = "no such robot " + std::to_string(o.robot) + " on domain " +
+                  std::to_string(o.dds.domain) +
+                  " (Reference seen from robots: " + (seen.empty() ? "none" : seen) + ")";
       }
     }
+    if (!missing.empty()) return fail(missing);
     sleepUnlessInterrupted(std::chrono::milliseconds(20));
   }
   r.plan_id(current + 1);
-  const auto keep = [] { return !interrupted(); };
-  if (!dds::waitForReaders(writer, 1, std::chrono::seconds(5), keep)) {
-    return fail("no planner subscribes to " + std::string(dds::topic::kPlanRequest));
+  if (!audience.waitForAudience(1, deadline)) {
+    return fail("not every subscriber of " + std::string(dds::topic::kPlanRequest) +
+                " matched: " + audience.describe());
   }
-  writer->write(&r);
-  writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
+  if (!audience.deliver(&r, deadline)) {
+    return fail("plan " + std::to_string(r.plan_id()) + " not acknowledged by every subscriber (" +
+                audience.describe() + ")");
+  }
   std::cout << "sent plan " << r.plan_id() << " (" << o.kind << ") to robot " << o.robot << '\n';
   for (;;) {
     {
