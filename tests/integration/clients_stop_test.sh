@@ -162,7 +162,9 @@ stop_and_check controller 1
 # SIGSTOPped during a lockstep run (the run itself does not need it once started), so it
 # cannot stop on SIGTERM and is SIGKILLed after the 5 s grace.
 up_domain=$((domain + 1))  # nothing else of this test runs there (own network namespace)
-timeout --kill-after=5 120 "$nadc" up --mode lockstep --duration 4 --controller adaptive \
+# 180 s of lockstep take 2-4 s of wall time: the monitor is still running when it is stopped
+# (a 4 s run could end before the SIGSTOP: seen in CI as "kill: No such process").
+timeout --kill-after=5 120 "$nadc" up --mode lockstep --duration 180 --controller adaptive \
   --quiet --domain "$up_domain" >"$work/logs/up_stopped.log" 2>&1 &
 up_pid=$!
 children+=($!)
@@ -174,7 +176,7 @@ for _ in $(seq 200); do
 done
 if [ -n "$monitor_pid" ]; then
   sleep 0.5  # it has created its participant (the plant waits for its readers before k = 0)
-  kill -STOP "$monitor_pid"
+  check "the monitor is stopped while nadc up runs" kill -STOP "$monitor_pid"
   code=0
   wait "$up_pid" || code=$?
   check "nadc up with a SIGKILLed monitor exits non-zero (exit $code)" test "$code" -ne 0
