@@ -64,11 +64,10 @@ int runHz(const HzOptions& o) {
   };
   while (sleepUnlessInterrupted(remaining(wake()))) {
     std::lock_guard lock(mutex);
-    if (std::chrono::steady_clock::now() < next_report) {
-      if (!robots.empty()) {  // a sample came: report at the window's end
-        seen = true;
-        continue;
-      }
+    const auto now = std::chrono::steady_clock::now();
+    if (now < next_report) {             // woken early: for --timeout, or a short sleep
+      if (!robots.empty()) seen = true;  // a sample came: report at the window's end
+      if (seen || o.timeout_s <= 0 || now < give_up) continue;
       participant.reset();
       std::cerr << "nadc hz: no sample on " << topic.name << " within " << o.timeout_s << " s\n";
       return 1;

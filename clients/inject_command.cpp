@@ -64,11 +64,13 @@ int runInject(const InjectOptions& o) {
   // Every object the participant calls back is declared before it, so it outlives it.
   std::mutex mutex;
   std::map<std::uint32_t, std::uint64_t> applied;  // robot → disturbances_applied
+  std::map<std::uint32_t, double> robot_time_s;    // robot → t_k of its newest RobotState [s]
   const auto deadline = std::chrono::steady_clock::now() +
                         std::chrono::milliseconds(static_cast<long>(o.wait_s * 1000));
   dds::TakeListener<msg::RobotState> states([&](const msg::RobotState& s, const auto&) {
     std::lock_guard lock(mutex);
     applied[s.robot_id()] = s.disturbances_applied();
+    robot_time_s[s.robot_id()] = s.t_s();
   });
   CommandAudience audience(dds::topic::kDisturbance);
   auto participant = o.dds.participant("inject", &audience);
@@ -87,12 +89,14 @@ int runInject(const InjectOptions& o) {
   // The robot must exist: wait for its RobotState.
   // (fail() deletes the participant: never with `mutex` held, a callback may wait for it.)
   std::uint64_t before = 0;
+  double now_s = 0;  // the robot's simulated time when it was found [s]
   for (;;) {
     std::string seen;
     {
       std::lock_guard lock(mutex);
       if (auto it = applied.find(o.robot); it != applied.end()) {
         before = it->second;
+        now_s = robot_time_s[o.robot];
         break;
       }
       seen = robotList(applied);
@@ -105,6 +109,12 @@ int runInject(const InjectOptions& o) {
                                       formatSeconds(o.wait_s) + ")");
     }
     sleepUnlessInterrupted(std::chrono::milliseconds(20));
+  }
+  // The plant applies a change due in its past at once: say so (it is not an error).
+  if (o.at_s && *o.at_s < now_s) {
+    std::cerr << "nadc inject: warning: --at " << formatSeconds(*o.at_s) << " is in robot "
+              << o.robot << "'s past (its time is " << formatSeconds(now_s)
+              << "): the change applies at once\n";
   }
   // A command's writer leaves with this process: every reader that must get the sample (the
   // plant, any announced reader, a running `nadc record`) is matched before it is written,

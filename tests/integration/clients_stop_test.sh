@@ -126,6 +126,12 @@ timeout 30 "$nadc" inject payload --mass 5 --wait 10 --domain "$domain" \
   >"$work/logs/inject_one.log" 2>&1 || code=$?
 check "positive control: inject (--subscribers 1) to the plant succeeds (exit $code)" test "$code" -eq 0
 check_log inject_one "queued it" "the plant confirmed the disturbance"
+# A time in the robot's past is applied at once, with a warning (defect 6).
+code=0
+timeout 30 "$nadc" inject payload --mass 5 --at 0 --wait 10 --domain "$domain" \
+  >"$work/logs/inject_past.log" 2>&1 || code=$?
+check "inject --at 0 into a running robot succeeds (exit $code)" test "$code" -eq 0
+check_log inject_past "warning: --at 0 s is in robot 1's past" "inject --at in the past warns"
 
 # 4. A recorder just started (its participant exists; its readers may not have matched yet)
 # gets every command.
