@@ -59,7 +59,7 @@ RunRecorder::RunRecorder(const std::string& profile_file, int domain, bool realt
   auto* torque_topic = dds::topicOf<msg::WheelTorque>(*participant_, dds::topic::kWheelTorque);
   auto* health_topic = dds::topicOf<msg::HealthStatus>(*participant_, dds::topic::kHealth);
   participant_->reader(state_topic, qos.control_reader, state_listener_.get());
-  participant_->reader(ref_topic, qos.stream_reader, reference_listener_.get());
+  participant_->reader(ref_topic, qos.reference_reader, reference_listener_.get());
   participant_->reader(diag_topic, qos.stream_reader, diag_listener_.get());
   participant_->reader(torque_topic, qos.control_reader, torque_listener_.get());
   participant_->reader(health_topic, "realtime_reader", health_listener_.get());

@@ -80,7 +80,7 @@ ControllerApp::ControllerApp(const dds::ServiceOptions& options, ControllerKind 
   torque_writer_ = participant_->writer(torque_topic, qos.control_writer);
   diagnostics_writer_ = participant_->writer(diag_topic, qos.stream_writer);
   participant_->reader(state_topic, qos.control_reader, state_listener_.get());
-  participant_->reader(ref_topic, qos.stream_reader, reference_listener_.get());
+  participant_->reader(ref_topic, qos.reference_reader, reference_listener_.get());
   spdlog::info("{} controller ready ({} mode, domain {}{})",
                kind == ControllerKind::kAdaptive ? "adaptive" : "non-adaptive",
                realtime_ ? "realtime" : "lockstep", options.domain,

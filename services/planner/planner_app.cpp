@@ -74,7 +74,7 @@ PlannerApp::PlannerApp(const dds::ServiceOptions& options)
   auto* state_topic = dds::topicOf<msg::RobotState>(*participant_, dds::topic::kRobotState);
   auto* ref_topic = dds::topicOf<msg::Reference>(*participant_, dds::topic::kReference);
   auto* plan_topic = dds::topicOf<msg::PlanRequest>(*participant_, dds::topic::kPlanRequest);
-  reference_writer_ = participant_->writer(ref_topic, qos.stream_writer);
+  reference_writer_ = participant_->writer(ref_topic, qos.reference_writer);
   participant_->reader(state_topic, qos.control_reader, state_listener_.get());
   participant_->reader(plan_topic, qos.command_reader, plan_listener_.get());
   spdlog::info("robot {} planner ready ({} mode, domain {})", id,
@@ -135,6 +135,8 @@ void PlannerApp::run() {
   publish(0);
   publish(1);
   next_k_ = 2;
+  spdlog::info("robot {}: references 0 and 1 written, the next ones follow the states",
+               options_.robot_id);
   std::vector<Event> events;
   while (!stopping_.load()) {
     inbox_.drain(events, std::chrono::steady_clock::now() + std::chrono::milliseconds(200));

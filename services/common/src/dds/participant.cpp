@@ -222,11 +222,13 @@ QosProfiles qosProfiles(bool realtime) {
   if (realtime) {
     q.control_writer = "realtime_control_writer";
     q.control_reader = "realtime_control_reader";
+    q.reference_writer = "realtime_reference_writer";
+    q.reference_reader = "realtime_reference_reader";
     q.stream_writer = "realtime_writer";
     q.stream_reader = "realtime_reader";
   } else {
-    q.control_writer = q.stream_writer = "lockstep_writer";
-    q.control_reader = q.stream_reader = "lockstep_reader";
+    q.control_writer = q.reference_writer = q.stream_writer = "lockstep_writer";
+    q.control_reader = q.reference_reader = q.stream_reader = "lockstep_reader";
   }
   return q;
 }

@@ -110,10 +110,11 @@ bool waitForReaders(fdds::DataWriter* writer, int count, std::chrono::millisecon
 bool waitForWriters(fdds::DataReader* reader, int count, std::chrono::milliseconds timeout,
                     const std::function<bool()>& keep_waiting);
 
-/// The QoS profile names of a timing mode: control topics (RobotState, WheelTorque), other
-/// streaming topics, and commands.
+/// The QoS profile names of a timing mode: control topics (RobotState, WheelTorque), references
+/// (late readers get the last few, realtime too), other streaming topics, and commands.
 struct QosProfiles {
-  std::string control_writer, control_reader, stream_writer, stream_reader;
+  std::string control_writer, control_reader, reference_writer, reference_reader, stream_writer,
+      stream_reader;
   std::string command_writer{"command_writer"}, command_reader{"command_reader"};
 };
 QosProfiles qosProfiles(bool realtime);
