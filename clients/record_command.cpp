@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -79,7 +80,8 @@ int runRecord(const RecordOptions& o) {
       t = traces.try_emplace(s.robot_id, path.string(), nominal).first;
     }
     try {
-      t->second.add(topic.short_name, s.value);
+      t->second.add(topic.short_name, s.value,
+                    std::chrono::duration<double>(s.received.time_since_epoch()).count());
     } catch (const std::exception& e) {
       write_error = e.what();
     }

@@ -19,10 +19,21 @@ Vec2 vec2(const json& a) { return Vec2{at(a, 0), at(a, 1)}; }
 
 }  // namespace
 
-TraceAssembler::TraceAssembler(std::string path, const RobotParams& nominal, long window_steps)
-    : path_(std::move(path)), nominal_(nominal), window_(window_steps) {}
+TraceAssembler::TraceAssembler(std::string path, const RobotParams& nominal, long window_steps,
+                               double hold_s, std::size_t max_held)
+    : path_(std::move(path)),
+      nominal_(nominal),
+      window_(window_steps),
+      hold_s_(hold_s),
+      max_held_(max_held) {}
 
-void TraceAssembler::add(const std::string& short_name, const json& j) {
+TraceAssembler::Step& TraceAssembler::step(long k, double received_s) {
+  const auto [it, created] = steps_.try_emplace(k);
+  if (created) it->second.first_seen_s = received_s;
+  return it->second;
+}
+
+void TraceAssembler::add(const std::string& short_name, const json& j, double received_s) {
   if (!j.contains("k")) return;
   const long k = j["k"].get<long>();
   if (k <= written_k_) {  // its step is already written (or given up): too late
@@ -32,23 +43,23 @@ void TraceAssembler::add(const std::string& short_name, const json& j) {
     return;
   }
   if (short_name == "RobotState") {
-    Step& s = steps_[k];
+    Step& s = step(k, received_s);
     s.t_s = number(j["t_s"]);
     for (int i = 0; i < 7; ++i) s.true_state(i) = at(j["true_state"], static_cast<std::size_t>(i));
     s.tau_applied_Nm = vec2(j["tau_applied_Nm"]);
     if (k > newest_state_k_) {
       newest_state_k_ = k;
-      writeUpTo(k - window_);
     }
+    writeUpTo(newest_state_k_ - window_, received_s);
   } else if (short_name == "Reference") {
     const json& now = j["ref_now"];
     ReferencePoint rp;
     rp.pose = Vec3{at(now["pose"], 0), at(now["pose"], 1), at(now["pose"], 2)};
     rp.v_mps = number(now["v_mps"]);
     rp.omega_radps = number(now["omega_radps"]);
-    steps_[k].ref_now = rp;
+    step(k, received_s).ref_now = rp;
   } else if (short_name == "WheelTorque") {
-    Step& s = steps_[k];
+    Step& s = step(k, received_s);
     s.tau_Nm = vec2(j["tau_Nm"]);
     s.tau_cmd_Nm = vec2(j["tau_cmd_Nm"]);
   } else if (short_name == "EstimatorDiagnostics") {
@@ -60,15 +71,17 @@ void TraceAssembler::add(const std::string& short_name, const json& j) {
     out.G_hat(0, 0) = out.G_hat(1, 1) = number(j["g1"]);
     out.G_hat(0, 1) = out.G_hat(1, 0) = number(j["g2"]);
     out.nu_c_now = vec2(j["nu_c_now_radps"]);
-    steps_[k].diagnostics = out;
+    step(k, received_s).diagnostics = out;
   }
 }
 
-void TraceAssembler::finish() { writeUpTo(newest_state_k_ + 1); }
+void TraceAssembler::finish() { writeUpTo(newest_state_k_ + 1, INFINITY); }
 
-void TraceAssembler::writeUpTo(long k_last) {
+void TraceAssembler::writeUpTo(long k_last, double now_s) {
   while (!steps_.empty() && steps_.begin()->first <= k_last) {
     const auto it = steps_.begin();
+    const bool waited = now_s - it->second.first_seen_s >= hold_s_;
+    if (!it->second.whole() && !waited && steps_.size() <= max_held_) break;
     const auto next = steps_.find(it->first + 1);
     write(it->first, it->second, next == steps_.end() ? nullptr : &next->second);
     written_k_ = it->first;

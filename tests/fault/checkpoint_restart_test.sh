@@ -13,6 +13,9 @@
 #     25 % for the restart's own cost (up to one checkpoint period, 20 steps, of learning and one
 #     Kalman update skipped; measured -1..+8 % in 7 runs; a cold restart is 9-15x worse;
 #     tests/fault/checkpoint_windows.py).
+#   The recorder may lack the killed controller's last torques (the plant got them; a SIGKILL
+#   ends the writer before its repairs to a slower reader): the "before" window then ends at
+#   the last recorded step (lost_tail, at most one window; checkpoint_windows.py).
 #   cold (the positive control): the same with an empty dir. It relearns from scratch and must
 #     fail that very check, so the warm check can fail.
 source "$(dirname "$0")/../support/lib.sh"

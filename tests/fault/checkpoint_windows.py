@@ -10,7 +10,11 @@ same scenario and seed without a restart (`nadc sim`: a lockstep DDS run equals 
 so up to the restart the two traces are identical). Prints NAME=VALUE fields:
   compared    steps before the restart in both traces (the recorder may miss the first ones)
   mismatched  of those, rows whose physical columns differ from the reference (0 expected)
-  before      RMS over [restart_k - W, restart_k)         (the old controller)
+  lost_tail   rows just before restart_k missing from the trace: the killed controller's
+              last torques, which the plant got (the run went on) but which a slower reader
+              (the recorder, under load) had not yet received when SIGKILL ended the writer;
+              they can never arrive. At most one window of them is accepted.
+  before      RMS over [restart_k - lost_tail - W, restart_k - lost_tail) (the old controller)
   after       RMS over [restart_k + 1, restart_k + 1 + W) (the new one; row restart_k still
               shows the old controller's last torque)
   ref_before, ref_after   the same windows of the reference: how the error changes between
@@ -55,8 +59,16 @@ def load(trace_csv):
 
 def windows(trace_csv, restart_k, w, ref_csv, margin):
     run, ref = load(trace_csv), load(ref_csv)
+    lost_tail = 0
+    while restart_k - lost_tail - 1 not in run and lost_tail <= w:
+        lost_tail += 1
+    if lost_tail > w:
+        print(f"trace misses more than {w} rows before the restart", file=sys.stderr)
+        return 2
+    end_before = restart_k - lost_tail
     for name, rows in (("trace", run), ("reference", ref)):
-        missing = [k for k in range(restart_k - w, restart_k + 1 + w) if k not in rows]
+        missing = [k for k in range(end_before - w, restart_k + 1 + w)
+                   if k not in rows and not (name == "trace" and end_before <= k < restart_k)]
         if missing:
             print(f"{name} misses {len(missing)} rows of the windows, first {missing[0]}",
                   file=sys.stderr)
@@ -65,12 +77,13 @@ def windows(trace_csv, restart_k, w, ref_csv, margin):
     mismatched = sum(1 for k in common if any(run[k][c] != ref[k][c] for c in PHYSICAL))
     err = {k: float(r["err_norm"]) for k, r in run.items()}
     ref_err = {k: float(r["err_norm"]) for k, r in ref.items()}
-    before = rms(err, restart_k - w, restart_k)
+    before = rms(err, end_before - w, end_before)
     after = rms(err, restart_k + 1, restart_k + 1 + w)
-    ref_before = rms(ref_err, restart_k - w, restart_k)
+    ref_before = rms(ref_err, end_before - w, end_before)
     ref_after = rms(ref_err, restart_k + 1, restart_k + 1 + w)
     tolerance = ref_after / ref_before * (1.0 + margin)
-    print(f"restart_k={restart_k} compared={len(common)} mismatched={mismatched} before={before:.6f} after={after:.6f} "
+    print(f"restart_k={restart_k} compared={len(common)} mismatched={mismatched} lost_tail={lost_tail} "
+          f"before={before:.6f} after={after:.6f} "
           f"ref_before={ref_before:.6f} ref_after={ref_after:.6f} tolerance={tolerance:.3f} "
           f"limit={before * tolerance:.6f}")
     return 0

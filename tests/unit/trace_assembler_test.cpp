@@ -1,5 +1,7 @@
 // `nadc record`'s trace assembly: samples arriving out of order within the window give the
-// same file as in order, memory stays bounded, and a part later than the window is counted.
+// same file as in order, memory stays bounded, a part later than the window and the hold is
+// counted, and a part late by many steps but within the hold (a lockstep run, ~1000 steps/s,
+// and a writer discovered late) is still written.
 #include "trace_assembler.hpp"
 
 #include <gtest/gtest.h>
@@ -54,15 +56,26 @@ struct Assembled {
   std::size_t max_held;
 };
 
-Assembled assemble(const std::vector<Sample>& samples, const std::string& name) {
+// Samples are received at k·T_s of their step, the newest step seen so far: T_s = 0.05 is a
+// realtime run, 0.001 a lockstep one.
+struct Clock {
+  double T_s{0.05};
+  double hold_s{1.0};
+  std::size_t max_held{20000};
+};
+
+Assembled assemble(const std::vector<Sample>& samples, const std::string& name,
+                   const Clock& c = {}) {
   const std::string path =
       (std::filesystem::temp_directory_path() / (name + std::to_string(::getpid()) + ".csv"))
           .string();
   Assembled r{};
   {
-    TraceAssembler a(path, paperScenario().robot, 20);
+    TraceAssembler a(path, paperScenario().robot, 20, c.hold_s, c.max_held);
+    long newest_k = 0;
     for (const auto& [topic, j] : samples) {
-      a.add(topic, j);
+      newest_k = std::max(newest_k, j["k"].get<long>());
+      a.add(topic, j, c.T_s * static_cast<double>(newest_k));
       r.max_held = std::max(r.max_held, a.held());
     }
     a.finish();
@@ -103,21 +116,48 @@ TEST(TraceAssembler, ReorderingWithinTheWindowChangesNothing) {
   EXPECT_EQ(assemble(shuffled, "shuffled").text, assemble(inOrder(), "ordered").text);
 }
 
-TEST(TraceAssembler, APartLaterThanTheWindowIsCountedNotWritten) {
+// The samples in order, except the torque of step `k` after the state of step `after_k`
+// (never, with after_k < 0).
+std::vector<Sample> torqueLate(long k, long after_k) {
   std::vector<Sample> samples = inOrder();
-  // The torque of step 100 arrives after the state of step 150 (window 20).
-  const auto torque100 = std::find_if(samples.begin(), samples.end(), [](const Sample& s) {
-    return s.first == "WheelTorque" && s.second["k"] == 100;
+  const auto torque = std::find_if(samples.begin(), samples.end(), [k](const Sample& s) {
+    return s.first == "WheelTorque" && s.second["k"] == k;
   });
-  const Sample late = *torque100;
-  samples.erase(torque100);
-  const auto state150 = std::find_if(samples.begin(), samples.end(), [](const Sample& s) {
-    return s.first == "RobotState" && s.second["k"] == 150;
+  const Sample late = *torque;
+  samples.erase(torque);
+  if (after_k < 0) return samples;
+  const auto state = std::find_if(samples.begin(), samples.end(), [after_k](const Sample& s) {
+    return s.first == "RobotState" && s.second["k"] == after_k;
   });
-  samples.insert(state150 + 1, late);
-  const Assembled r = assemble(samples, "late");
+  samples.insert(state + 1, late);
+  return samples;
+}
+
+TEST(TraceAssembler, APartLaterThanTheWindowAndTheHoldIsCountedNotWritten) {
+  // Realtime: 50 steps late is 2.5 s, more than the 1 s hold (and the window of 20).
+  const Assembled r = assemble(torqueLate(100, 150), "late");
   EXPECT_EQ(r.rows, static_cast<std::uint64_t>(kSteps - 1));
   EXPECT_EQ(r.incomplete, 2u);  // the step without its torque, and the torque itself
+}
+
+TEST(TraceAssembler, APartManyStepsLateWithinTheHoldIsWritten) {
+  // Lockstep: 64 steps late (a restarted controller's writer discovered late) is 64 ms.
+  const Clock lockstep{0.001, 1.0};
+  const Assembled r = assemble(torqueLate(100, 164), "lockstep_late", lockstep);
+  EXPECT_EQ(r.rows, static_cast<std::uint64_t>(kSteps));
+  EXPECT_EQ(r.incomplete, 0u);
+  EXPECT_EQ(r.text, assemble(inOrder(), "lockstep_ordered", lockstep).text);
+  // The same at realtime steps (3.2 s late) is past the hold: given up.
+  EXPECT_EQ(assemble(torqueLate(100, 164), "realtime_late").incomplete, 2u);
+}
+
+TEST(TraceAssembler, AStepThatNeverCompletesHoldsAtMostMaxHeldSteps) {
+  Clock lockstep{0.001, 1.0, 60};
+  const Assembled r = assemble(torqueLate(100, -1), "never", lockstep);
+  EXPECT_EQ(r.rows, static_cast<std::uint64_t>(kSteps - 1));
+  EXPECT_EQ(r.incomplete, 1u);
+  EXPECT_LE(r.max_held, 62u);  // max_held, the newest state and the step after it
+  EXPECT_GT(r.max_held, 40u);  // it did wait (the window alone holds 22)
 }
 
 }  // namespace
