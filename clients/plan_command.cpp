@@ -12,6 +12,7 @@
 
 #include "commands.hpp"
 #include "dds_client.hpp"
+#include "nadc/dds/conversions.hpp"
 #include "nadc/dds/types.hpp"
 #include "nadc/reference/plan_spec.hpp"
 
@@ -82,10 +83,10 @@ namespace {
 // The plan the options ask for, or std::invalid_argument with the planner's reason.
 PlanSpec planSpecOf(const PlanOptions& o, const std::vector<msg::Waypoint>& points) {
   PlanSpec s;
-  if (o.kind == "figure8") s.kind = PlanKind::kFigureEight;
-  if (o.kind == "circle") s.kind = PlanKind::kCircle;
-  if (o.kind == "line") s.kind = PlanKind::kLine;
-  if (o.kind == "waypoints") s.kind = PlanKind::kWaypoints;
+  for (const PlanKind kind :
+       {PlanKind::kFigureEight, PlanKind::kCircle, PlanKind::kLine, PlanKind::kWaypoints}) {
+    if (o.kind == planKindName(kind)) s.kind = kind;
+  }
   s.speed_mps = o.speed_mps;
   s.accel_mps2 = o.accel_mps2;
   s.amplitude_x_m = o.amplitude_x_m;
@@ -103,8 +104,6 @@ PlanSpec planSpecOf(const PlanOptions& o, const std::vector<msg::Waypoint>& poin
 
 int runPlan(const PlanOptions& o) {
   installInterruptHandler();
-  msg::PlanRequest r;
-  r.robot_id(o.robot);
   std::vector<msg::Waypoint> points;
   if (o.kind == "waypoints") {
     if (o.points.empty())
@@ -114,20 +113,8 @@ int runPlan(const PlanOptions& o) {
     throw std::invalid_argument("--points is only for waypoints plans");
   }
   // Refused at once, before any DDS traffic, with the planner's own reason.
-  const PlanSpec spec = planSpecOf(o, points);
-  if (spec.kind == PlanKind::kFigureEight) r.kind(msg::PLAN_FIGURE8);
-  if (spec.kind == PlanKind::kCircle) r.kind(msg::PLAN_CIRCLE);
-  if (spec.kind == PlanKind::kLine) r.kind(msg::PLAN_LINE);
-  if (spec.kind == PlanKind::kWaypoints) r.kind(msg::PLAN_WAYPOINTS);
-  r.waypoints(points);
-  r.speed_mps(spec.speed_mps);
-  r.accel_mps2(spec.accel_mps2);
-  r.amplitude_x_m(spec.amplitude_x_m);
-  r.amplitude_y_m(spec.amplitude_y_m);
-  r.radius_m(spec.radius_m);
-  r.heading_rad(spec.heading_rad);
-  r.origin_x_m(spec.origin_x_m);
-  r.origin_y_m(spec.origin_y_m);
+  msg::PlanRequest r = dds::toMsg(planSpecOf(o, points));
+  r.robot_id(o.robot);
 
   std::mutex mutex;
   std::map<std::uint32_t, msg::Reference> newest;

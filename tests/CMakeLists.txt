@@ -59,6 +59,7 @@ add_subdirectory(app)
 # The tiers that start real services over DDS (each test in a private network namespace).
 if(NADC_WITH_DDS)
   nadc_unit_test(safe_type_support_test SOURCES unit/safe_type_support_test.cpp LIBS nadc_dds)
+  nadc_unit_test(plan_conversions_test SOURCES unit/plan_conversions_test.cpp LIBS nadc_dds)
   add_subdirectory(support/probe)  # nadc-test-probe, the probe of tests/support/lib.sh
   add_subdirectory(integration)
   add_subdirectory(fault)

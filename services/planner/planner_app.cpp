@@ -8,34 +8,6 @@
 
 namespace nadc::planner {
 
-PlanSpec planSpecOf(const msg::PlanRequest& p) {
-  PlanSpec s;
-  switch (p.kind()) {
-    case msg::PLAN_FIGURE8:
-      s.kind = PlanKind::kFigureEight;
-      break;
-    case msg::PLAN_CIRCLE:
-      s.kind = PlanKind::kCircle;
-      break;
-    case msg::PLAN_LINE:
-      s.kind = PlanKind::kLine;
-      break;
-    default:
-      s.kind = PlanKind::kWaypoints;
-      break;
-  }
-  s.speed_mps = p.speed_mps();
-  s.accel_mps2 = p.accel_mps2();
-  s.amplitude_x_m = p.amplitude_x_m();
-  s.amplitude_y_m = p.amplitude_y_m();
-  s.radius_m = p.radius_m();
-  s.heading_rad = p.heading_rad();
-  s.origin_x_m = p.origin_x_m();
-  s.origin_y_m = p.origin_y_m();
-  for (const msg::Waypoint& w : p.waypoints()) s.waypoints_m.emplace_back(w.x_m(), w.y_m());
-  return s;
-}
-
 namespace {
 
 // The fleet offset of robot `id`: the translation trajectoryForRobot applies at start-up.
@@ -104,12 +76,12 @@ void PlannerApp::acceptPlan(const msg::PlanRequest& p, long next_k) {
   const double start_s = static_cast<double>(next_k) * scenario_.timing.T_s;
   std::string why;
   std::optional<ActivePlan> plan;
+  std::optional<PlanSpec> spec;
   if (p.plan_id() == 0 || p.plan_id() <= plan_.id()) {
     why = "plan_id must be > 0 and increasing";
-  } else if (p.kind() != msg::PLAN_FIGURE8 && p.kind() != msg::PLAN_CIRCLE &&
-             p.kind() != msg::PLAN_LINE && p.kind() != msg::PLAN_WAYPOINTS) {
-    why = "unknown plan kind";
-  } else if (auto curve = makePlanCurve(planSpecOf(p), fleet_offset_m_, why)) {
+  } else if (!(spec = dds::toCore(p, why))) {
+    // why: the kind is unknown
+  } else if (auto curve = makePlanCurve(*spec, fleet_offset_m_, why)) {
     // The join's limits: the plan's own speed and acceleration limits (ω_max: a constant
     // until the scenario has a key for it).
     const JoinLimits limits{p.speed_mps(), p.accel_mps2(), kJoinTurnRate_radps};

@@ -21,9 +21,6 @@
 
 namespace nadc::planner {
 
-/// The plan a PlanRequest asks for (robot-area coordinates, before the fleet offset).
-PlanSpec planSpecOf(const msg::PlanRequest& request);
-
 class PlannerApp : public dds::Service {
  public:
   explicit PlannerApp(const dds::ServiceOptions& options);

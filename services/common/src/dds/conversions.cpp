@@ -1,6 +1,9 @@
 #include "nadc/dds/conversions.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <utility>
 
 namespace nadc::dds {
 
@@ -21,6 +24,14 @@ bool isValidPoint(const msg::ReferencePoint& p) {
          finiteWithin(p.pose()[2], kMaxAngle_rad) && finiteWithin(p.v_mps(), kMaxSpeed) &&
          finiteWithin(p.omega_radps(), kMaxSpeed);
 }
+
+// PlanKind ↔ msg::PlanKind, in one table.
+constexpr std::array<std::pair<PlanKind, msg::PlanKind>, 4> kPlanKinds{{
+    {PlanKind::kFigureEight, msg::PLAN_FIGURE8},
+    {PlanKind::kCircle, msg::PLAN_CIRCLE},
+    {PlanKind::kLine, msg::PLAN_LINE},
+    {PlanKind::kWaypoints, msg::PLAN_WAYPOINTS},
+}};
 
 }  // namespace
 
@@ -155,6 +166,51 @@ std::optional<DisturbanceEvent> toCore(const msg::Disturbance& d, double now_s, 
   }
   why = "unknown disturbance kind";
   return std::nullopt;
+}
+
+std::optional<PlanSpec> toCore(const msg::PlanRequest& p, std::string& why) {
+  const auto kind = std::find_if(kPlanKinds.begin(), kPlanKinds.end(),
+                                 [&p](const auto& pair) { return pair.second == p.kind(); });
+  if (kind == kPlanKinds.end()) {
+    why = "unknown plan kind";
+    return std::nullopt;
+  }
+  PlanSpec s;
+  s.kind = kind->first;
+  s.speed_mps = p.speed_mps();
+  s.accel_mps2 = p.accel_mps2();
+  s.amplitude_x_m = p.amplitude_x_m();
+  s.amplitude_y_m = p.amplitude_y_m();
+  s.radius_m = p.radius_m();
+  s.heading_rad = p.heading_rad();
+  s.origin_x_m = p.origin_x_m();
+  s.origin_y_m = p.origin_y_m();
+  for (const msg::Waypoint& w : p.waypoints()) s.waypoints_m.emplace_back(w.x_m(), w.y_m());
+  return s;
+}
+
+msg::PlanRequest toMsg(const PlanSpec& spec) {
+  msg::PlanRequest r;
+  for (const auto& [core_kind, msg_kind] : kPlanKinds) {
+    if (core_kind == spec.kind) r.kind(msg_kind);
+  }
+  r.speed_mps(spec.speed_mps);
+  r.accel_mps2(spec.accel_mps2);
+  r.amplitude_x_m(spec.amplitude_x_m);
+  r.amplitude_y_m(spec.amplitude_y_m);
+  r.radius_m(spec.radius_m);
+  r.heading_rad(spec.heading_rad);
+  r.origin_x_m(spec.origin_x_m);
+  r.origin_y_m(spec.origin_y_m);
+  std::vector<msg::Waypoint> points;
+  for (const Eigen::Vector2d& p : spec.waypoints_m) {
+    msg::Waypoint w;
+    w.x_m(p.x());
+    w.y_m(p.y());
+    points.push_back(w);
+  }
+  r.waypoints(points);
+  return r;
 }
 
 }  // namespace nadc::dds

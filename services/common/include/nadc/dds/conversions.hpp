@@ -9,6 +9,7 @@
 #include "disturbance.h"
 #include "nadc/control/dynamic_controller.hpp"
 #include "nadc/control/kinematic_controller.hpp"
+#include "nadc/reference/plan_spec.hpp"
 #include "nadc/reference/trajectory.hpp"
 #include "nadc/robot/plant.hpp"
 #include "nadc/robot/robot_simulator.hpp"
@@ -46,5 +47,13 @@ bool isValid(const msg::EstimatorDiagnostics& d);
 /// The core event of a Disturbance (`now_s`: the plant's current time, used when d.now);
 /// std::nullopt (with the reason in `why`) when a value is out of range.
 std::optional<DisturbanceEvent> toCore(const msg::Disturbance& d, double now_s, std::string& why);
+
+/// The plan a PlanRequest asks for (the robot's own area, before its fleet offset), or
+/// std::nullopt with the reason in `why` for an unknown kind; the values are checked by
+/// makePlanCurve/validatePlan (planner and client alike).
+std::optional<PlanSpec> toCore(const msg::PlanRequest& p, std::string& why);
+/// The PlanRequest of `spec`; robot_id and plan_id are the caller's. At most
+/// msg::WAYPOINTS_MAX waypoints (the caller checks).
+msg::PlanRequest toMsg(const PlanSpec& spec);
 
 }  // namespace nadc::dds
