@@ -17,7 +17,9 @@ Clock::duration seconds(double s) {
 std::string writerProfileOf(const std::string& name) {
   namespace topic = nadc::dds::topic;
   if (name == topic::kRobotState || name == topic::kWheelTorque) return "realtime_control_writer";
-  if (name == topic::kDisturbance || name == topic::kPlanRequest || name == topic::kHealth) {
+  if (name == topic::kReference) return "realtime_reference_writer";
+  if (name == topic::kDisturbance || name == topic::kPlanRequest || name == topic::kHealth ||
+      name == topic::kGateRequest || name == topic::kGateStatus) {
     return "command_writer";
   }
   return "realtime_writer";

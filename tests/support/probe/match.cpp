@@ -90,7 +90,9 @@ std::string serviceQos(const MatchOptions& o) {
   if (o.topic == topic::kRobotState || o.topic == topic::kWheelTorque) {
     return o.publish ? q.control_writer : q.control_reader;
   }
-  if (o.topic == topic::kDisturbance || o.topic == topic::kPlanRequest) {
+  if (o.topic == topic::kReference) return o.publish ? q.reference_writer : q.reference_reader;
+  if (o.topic == topic::kDisturbance || o.topic == topic::kPlanRequest ||
+      o.topic == topic::kGateRequest || o.topic == topic::kGateStatus) {
     return o.publish ? q.command_writer : q.command_reader;
   }
   return o.publish ? q.stream_writer : q.stream_reader;
