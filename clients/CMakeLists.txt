@@ -8,6 +8,6 @@ if(NADC_WITH_DDS)
   # The observability commands (topics, echo, hz, record, health, inject, plan).
   target_sources(nadc PRIVATE dds_client.cpp topic_catalog.cpp topics_command.cpp echo_command.cpp
                               hz_command.cpp record_command.cpp trace_assembler.cpp health_command.cpp
-                              inject_command.cpp plan_command.cpp)
+                              inject_command.cpp plan_command.cpp estop_command.cpp)
   target_compile_definitions(nadc PRIVATE NADC_WITH_DDS)
 endif()

@@ -14,7 +14,7 @@ void addPlotCommand(CLI::App& app, Action& action);
 #ifdef NADC_WITH_DDS
 /// `nadc up`: the services as child processes over loopback DDS.
 void addUpCommand(CLI::App& app, Action& action);
-/// The observability commands: topics, echo, hz, record, health, inject, plan.
+/// The observability and command commands: topics, echo, hz, record, health, inject, plan.
 void addTopicsCommand(CLI::App& app, Action& action);
 void addEchoCommand(CLI::App& app, Action& action);
 void addHzCommand(CLI::App& app, Action& action);
@@ -22,6 +22,8 @@ void addRecordCommand(CLI::App& app, Action& action);
 void addHealthCommand(CLI::App& app, Action& action);
 void addInjectCommand(CLI::App& app, Action& action);
 void addPlanCommand(CLI::App& app, Action& action);
+/// `nadc estop [--clear]`: an operator's E-stop of a robot, or its clear.
+void addEstopCommand(CLI::App& app, Action& action);
 #endif
 
 }  // namespace nadc::cli

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   nadc::cli::addRecordCommand(app, action);
   nadc::cli::addHealthCommand(app, action);
   nadc::cli::addInjectCommand(app, action);
+  nadc::cli::addEstopCommand(app, action);
   nadc::cli::addPlanCommand(app, action);
 #endif
   try {

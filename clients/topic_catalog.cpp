@@ -114,6 +114,8 @@ const std::vector<TopicInfo>& topicCatalog() {
       {dds::topic::kHealth, "HealthStatus", "nadc::msg::HealthStatus", "command_reader"},
       {dds::topic::kDisturbance, "Disturbance", "nadc::msg::Disturbance", "command_reader"},
       {dds::topic::kPlanRequest, "PlanRequest", "nadc::msg::PlanRequest", "command_reader"},
+      {dds::topic::kGateRequest, "GateRequest", "nadc::msg::GateRequest", "command_reader"},
+      {dds::topic::kGateStatus, "GateStatus", "nadc::msg::GateStatus", "command_reader"},
   };
   return topics;
 }
@@ -230,6 +232,30 @@ json toJson(const msg::PlanRequest& m) {
           {"waypoints", points}};
 }
 
+json toJson(const msg::GateRequest& m) {
+  return {{"robot_id", m.robot_id()},
+          {"action", m.action() == msg::GATE_REQUEST_ESTOP   ? "estop"
+                     : m.action() == msg::GATE_REQUEST_CLEAR ? "clear"
+                                                             : "?"},
+          {"request_id", m.request_id()},
+          {"reason", m.reason().to_string()}};
+}
+
+json toJson(const msg::GateStatus& m) {
+  static const char* levels[] = {"nominal", "degraded", "stop", "estop"};
+  const auto level = static_cast<std::size_t>(m.level());
+  return {{"robot_id", m.robot_id()},
+          {"k", m.k()},
+          {"t_s", m.t_s()},
+          {"level", level < 4 ? levels[level] : "?"},
+          {"level_reasons", m.level_reasons()},
+          {"estops", m.estops()},
+          {"estop_clears", m.estop_clears()},
+          {"braked_intervals", m.braked_intervals()},
+          {"last_request_id", m.last_request_id()},
+          {"last_request_done", m.last_request_done()}};
+}
+
 std::vector<std::pair<std::string, std::string>> flatten(const json& sample) {
   std::vector<std::pair<std::string, std::string>> out;
   flattenInto(sample, "", out);
@@ -285,6 +311,10 @@ TopicTap::TopicTap(dds::Participant& participant, const TopicInfo& topic, Callba
     made = makeReader<msg::Disturbance>(participant, topic, std::move(callback));
   } else if (topic.short_name == "PlanRequest") {
     made = makeReader<msg::PlanRequest>(participant, topic, std::move(callback));
+  } else if (topic.short_name == "GateRequest") {
+    made = makeReader<msg::GateRequest>(participant, topic, std::move(callback));
+  } else if (topic.short_name == "GateStatus") {
+    made = makeReader<msg::GateStatus>(participant, topic, std::move(callback));
   } else {
     throw std::invalid_argument("no reader for topic " + topic.name);
   }

@@ -35,6 +35,8 @@ nlohmann::ordered_json toJson(const msg::EstimatorDiagnostics& m);
 nlohmann::ordered_json toJson(const msg::HealthStatus& m);
 nlohmann::ordered_json toJson(const msg::Disturbance& m);
 nlohmann::ordered_json toJson(const msg::PlanRequest& m);
+nlohmann::ordered_json toJson(const msg::GateRequest& m);
+nlohmann::ordered_json toJson(const msg::GateStatus& m);
 
 /// CSV columns of a JSON sample: nested objects and number arrays become name_sub, name_0 …;
 /// arrays of objects become one JSON text cell.

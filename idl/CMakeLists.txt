@@ -4,7 +4,7 @@ find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
 
 set(NADC_IDL_FILES robot_state reference wheel_torque diagnostics health_status disturbance
-                   plan_request)
+                   plan_request gate_request gate_status)
 set(gen_dir ${CMAKE_CURRENT_BINARY_DIR}/gen)
 set(gen_sources)
 foreach(name IN LISTS NADC_IDL_FILES)

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <optional>
 #include <thread>
+#include <vector>
 
 #include "nadc/dds/conversions.hpp"
 
@@ -17,6 +18,11 @@ using Clock = std::chrono::steady_clock;
 Clock::duration seconds(double s) {
   return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
 }
+
+static_assert(msg::GATE_LEVEL_NOMINAL == static_cast<int>(GateLevel::kNominal) &&
+              msg::GATE_LEVEL_DEGRADED == static_cast<int>(GateLevel::kDegraded) &&
+              msg::GATE_LEVEL_STOP == static_cast<int>(GateLevel::kStop) &&
+              msg::GATE_LEVEL_ESTOP == static_cast<int>(GateLevel::kEstop));
 
 TorqueSample toSample(const msg::WheelTorque& w) {
   return TorqueSample{w.robot_id(), static_cast<std::int64_t>(w.k()), w.state_sent_ns(),
@@ -46,6 +52,11 @@ PlantApp::PlantApp(const dds::ServiceOptions& options)
         if (d.robot_id() == id || d.robot_id() == 0) disturbances_.push(d);
       });
 
+  gate_listener_ = std::make_unique<dds::TakeListener<msg::GateRequest>>(
+      [this, id](const msg::GateRequest& r, const dds::fdds::SampleInfo&) {
+        if (r.robot_id() == id) gate_requests_.push(r);
+      });
+
   const dds::QosProfiles qos = dds::qosProfiles(realtime_);
   participant_ = std::make_unique<dds::Participant>(dds::resolveProfileFile(options.profile),
                                                     options.domain, "plant_" + std::to_string(id));
@@ -55,6 +66,10 @@ PlantApp::PlantApp(const dds::ServiceOptions& options)
   state_writer_ = participant_->writer(state_topic, qos.control_writer);
   torque_reader_ = participant_->reader(torque_topic, qos.control_reader, torque_listener_.get());
   participant_->reader(disturbance_topic, qos.command_reader, disturbance_listener_.get());
+  participant_->reader(dds::topicOf<msg::GateRequest>(*participant_, dds::topic::kGateRequest),
+                       qos.command_reader, gate_listener_.get());
+  gate_writer_ = participant_->writer(
+      dds::topicOf<msg::GateStatus>(*participant_, dds::topic::kGateStatus), qos.command_writer);
   spdlog::info("robot {} ready ({} mode, T = {} s, {} steps, domain {})", id,
                realtime_ ? "realtime" : "lockstep", scenario_.timing.T_s, scenario_.steps(),
                options.domain);
@@ -94,6 +109,59 @@ void PlantApp::applyDisturbances() {
                  event->kind == DisturbanceEvent::Kind::kPayload ? "payload" : "friction fault",
                  event->time_s);
   }
+}
+
+void PlantApp::takeGateRequests() {
+  std::vector<msg::GateRequest> pending;
+  gate_requests_.drain(pending, Clock::now());
+  for (const msg::GateRequest& r : pending) {
+    if (r.action() != msg::GATE_REQUEST_ESTOP && r.action() != msg::GATE_REQUEST_CLEAR) {
+      spdlog::warn("gate request {} refused: unknown action", r.request_id());
+      refused_.fetch_add(1);
+      continue;
+    }
+    const bool estop = r.action() == msg::GATE_REQUEST_ESTOP;
+    const std::string reason = r.reason().to_string();
+    spdlog::warn("robot {}: operator {} (request {}){}{}", options_.robot_id,
+                 estop ? "E-stop" : "E-stop clear", r.request_id(), reason.empty() ? "" : ": ",
+                 reason);
+    gate_request_ = PendingGateRequest{r.request_id(), estop};
+    loop_.requestGate(estop);  // the newest request wins
+  }
+}
+
+void PlantApp::reportGate(const GateOutput& out, bool force) {
+  bool changed = force || reported_level_ != out.level;
+  if (gate_request_) {
+    last_request_id_ = gate_request_->id;
+    // An E-stop always latches; a clear is refused while something would trigger it again.
+    last_request_done_ = gate_request_->estop == (out.level == GateLevel::kEstop);
+    if (!last_request_done_) {
+      spdlog::warn("robot {}: request {} not done: the gate stays {}", options_.robot_id,
+                   last_request_id_, gateLevelName(out.level));
+    }
+    gate_request_.reset();
+    changed = true;
+  }
+  if (!changed) return;
+  if (reported_level_ && reported_level_ != out.level) {
+    spdlog::info("robot {}: gate {} -> {} at t = {:.2f} s", options_.robot_id,
+                 gateLevelName(*reported_level_), gateLevelName(out.level), loop_.time_s());
+  }
+  reported_level_ = out.level;
+  const GateCounters& c = loop_.gate().counters();
+  msg::GateStatus g;
+  g.robot_id(options_.robot_id);
+  g.k(loop_.step());
+  g.t_s(loop_.time_s());
+  g.level(static_cast<msg::GateLevelCode>(static_cast<std::uint32_t>(out.level)));
+  g.level_reasons(loop_.gate().levelReasons());
+  g.estops(c.estops);
+  g.estop_clears(c.estop_clears);
+  g.braked_intervals(c.braked_intervals);
+  g.last_request_id(last_request_id_);
+  g.last_request_done(last_request_done_);
+  gate_writer_->write(&g);
 }
 
 void PlantApp::publishState(const StateSample& state) {
@@ -140,6 +208,7 @@ void PlantApp::run() {
     const auto tick = t0 + k * period;
     if (realtime_) std::this_thread::sleep_until(tick);
     applyDisturbances();
+    takeGateRequests();
     publishState(loop_.sample(plant_now_s(), dds::steadyNowNs()));
     // Lockstep, and the first sample of a realtime run: wait for the answer (realtime: the
     // wall clock starts once the loop is closed, so start-up is never counted as stale).
@@ -154,7 +223,7 @@ void PlantApp::run() {
         if (!answer && !stopping_.load()) publishState(loop_.resend(dds::steadyNowNs()));
       }
       if (!answer) break;
-      loop_.integrateAnswer(toSample(answer->value));
+      reportGate(loop_.integrateAnswer(toSample(answer->value)), /*force=*/k == 0);
       if (realtime_) t0 = Clock::now() - k * period;
       continue;
     }
@@ -163,7 +232,7 @@ void PlantApp::run() {
     auto newest = torque_.waitFor(is_answer, tick + answer_budget);
     if (!newest) newest = torque_.peek();
     const TorqueSample command = newest ? toSample(newest->value) : TorqueSample{};
-    loop_.integrate(plant_now_s(), newest ? &command : nullptr);
+    reportGate(loop_.integrate(plant_now_s(), newest ? &command : nullptr));
   }
   const GateCounters& gate = loop_.gate().counters();
   spdlog::info(

@@ -75,7 +75,8 @@ GateOutput PlantLoop::integrateAnswer(const TorqueSample& answer) {
 GateOutput PlantLoop::integrateAt(double t_s, const TorqueSample* newest, bool waited) {
   if (!sampled_ || done_) return GateOutput{Vec2::Zero(), gate_.level(), kGateReasonNone, false, 0};
   const GateCommand command = newest ? gateCommand(*newest) : GateCommand{};
-  const GateOutput out = gate_.update(t_s, newest ? &command : nullptr);
+  const GateOutput out = gate_.update(t_s, newest ? &command : nullptr, pending_requests_);
+  pending_requests_ = GateRequests{};
   if (out.applied && realtime_ && !waited) applied_.add(out.age_s);
   sampled_ = false;
   if (robot_.step() < steps_) {

@@ -71,6 +71,10 @@ class PlantLoop {
   /// The waited path: integrates with the answer; plant time stood still while waiting.
   GateOutput integrateAnswer(const TorqueSample& answer);
 
+  /// An operator's E-stop (`estop`) or clear (`!estop`) for the next interval integrated; the
+  /// newest one wins if several come before it.
+  void requestGate(bool estop) { pending_requests_ = GateRequests{estop, !estop}; }
+
   const CommandGate& gate() const { return gate_; }
   std::uint64_t disturbancesApplied() const { return disturbances_applied_; }
   const RobotSimulator& robot() const { return robot_; }
@@ -97,9 +101,10 @@ class PlantLoop {
   long steps_;
   RobotSimulator robot_;
   CommandGate gate_;
-  Measurement measured_{};  ///< of the newest state
-  double sampled_s_{0};     ///< [s] plant time of the newest state
-  bool sampled_{false};     ///< the newest state is sampled, its interval not yet integrated
+  GateRequests pending_requests_{};  ///< for the next interval
+  Measurement measured_{};           ///< of the newest state
+  double sampled_s_{0};              ///< [s] plant time of the newest state
+  bool sampled_{false};  ///< the newest state is sampled, its interval not yet integrated
   bool done_{false};
   std::uint64_t disturbances_applied_{0};
   Ages applied_;

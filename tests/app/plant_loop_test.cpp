@@ -188,5 +188,32 @@ TEST_F(PlantLoopRealtime, no_command_at_all_brakes) {
   EXPECT_EQ(loop.gate().counters().stale_intervals, 1u);
 }
 
+TEST_F(PlantLoopRealtime, an_operator_estop_brakes_until_its_clear_and_the_newest_request_wins) {
+  start();
+  double t = T;
+  const auto step = [&](bool expect_applied) {
+    const StateSample s = loop.sample(t, ++sent_ns);
+    const TorqueSample w = answerTo(s, Vec2{1.0, 0.5});
+    const GateOutput out = loop.integrate(t, &w);
+    EXPECT_EQ(out.applied, expect_applied) << "t = " << t;
+    t += T;
+    return out;
+  };
+  step(true);
+  // GIVEN a clear then an E-stop before one interval  THEN the E-stop (the newer) holds
+  loop.requestGate(false);
+  loop.requestGate(true);
+  EXPECT_EQ(step(false).level, GateLevel::kEstop);
+  EXPECT_EQ(loop.robot().lastApplied(), Vec2::Zero());
+  // AND fresh on-time commands do not leave it: it is latched
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(step(false).level, GateLevel::kEstop);  // (20 steps in all)
+  // WHEN cleared  THEN Stop for that interval, then it drives again (stop hold 0)
+  loop.requestGate(false);
+  EXPECT_EQ(step(false).level, GateLevel::kStop);
+  EXPECT_NE(step(true).level, GateLevel::kEstop);
+  EXPECT_EQ(loop.gate().counters().estops, 1u);
+  EXPECT_EQ(loop.gate().counters().estop_clears, 1u);
+}
+
 }  // namespace
 }  // namespace nadc::plant

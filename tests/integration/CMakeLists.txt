@@ -22,6 +22,7 @@ nadc_dds_test(dds_lockstep_equals_sim lockstep_equals_sim.sh 180)
 nadc_dds_test(dds_robots_three robots_three.sh 180)
 nadc_dds_test(dds_realtime_tracking realtime_tracking.sh 90)
 nadc_dds_test(dds_late_reference_reader late_reference_test.sh 120)
+nadc_dds_test(dds_estop estop_test.sh 180)
 
 nadc_dds_test(dds_inject_changes_run inject_changes_run.sh 120)
 nadc_dds_test(dds_no_packet_leaves_loopback no_packet_leaves_loopback.sh 240)

@@ -34,7 +34,7 @@ check "governance does not verify against the identity CA" \
 
 topics=$(sed -n 's/.*inline constexpr const char\* k[A-Za-z]* = "\(nadc\/[A-Za-z]*\)";.*/\1/p' \
   "$NADC_SOURCE_DIR/services/common/include/nadc/dds/participant.hpp")
-check "participant.hpp names the 7 nadc topics" test "$(wc -l <<<"$topics")" -eq 7
+check "participant.hpp names the 9 nadc topics" test "$(wc -l <<<"$topics")" -eq 9
 governance_protects() { # every topic has a rule with access control on and ENCRYPT
   local t rule
   for t in $topics; do
@@ -109,7 +109,8 @@ only_controller_publishes_torque() {
   grep -q -x 'nadc/WheelTorque' <<<"$(published_by controller)"
 }
 check "only the controller's grant publishes nadc/WheelTorque" only_controller_publishes_torque
-check "the plant may publish only nadc/RobotState" test "$(published_by plant)" = "nadc/RobotState"
+check "the plant may publish only nadc/RobotState and nadc/GateStatus" \
+  test "$(published_by plant | sort | tr '\n' ' ')" = "nadc/GateStatus nadc/RobotState "
 check "the planner may publish only nadc/Reference" test "$(published_by planner)" = "nadc/Reference"
 
 # A PKI where one CA would sign both must be refused by the generator itself.

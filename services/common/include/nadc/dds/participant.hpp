@@ -59,6 +59,8 @@ inline constexpr const char* kDiagnostics = "nadc/EstimatorDiagnostics";
 inline constexpr const char* kHealth = "nadc/HealthStatus";
 inline constexpr const char* kDisturbance = "nadc/Disturbance";
 inline constexpr const char* kPlanRequest = "nadc/PlanRequest";
+inline constexpr const char* kGateRequest = "nadc/GateRequest";
+inline constexpr const char* kGateStatus = "nadc/GateStatus";
 }  // namespace topic
 
 class Participant {

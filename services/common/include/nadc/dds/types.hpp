@@ -9,6 +9,8 @@
 
 #include "diagnosticsPubSubTypes.h"
 #include "disturbancePubSubTypes.h"
+#include "gate_requestPubSubTypes.h"
+#include "gate_statusPubSubTypes.h"
 #include "health_statusPubSubTypes.h"
 #include "nadc/dds/participant.hpp"
 #include "nadc/dds/safe_type_support.hpp"
@@ -48,6 +50,14 @@ struct TypeOf<msg::Disturbance> {
 template <>
 struct TypeOf<msg::PlanRequest> {
   using type = SafeTypeSupport<msg::PlanRequestPubSubType>;
+};
+template <>
+struct TypeOf<msg::GateRequest> {
+  using type = SafeTypeSupport<msg::GateRequestPubSubType>;
+};
+template <>
+struct TypeOf<msg::GateStatus> {
+  using type = SafeTypeSupport<msg::GateStatusPubSubType>;
 };
 
 /// The topic of message type Msg on `participant` (type registered through SafeTypeSupport).
