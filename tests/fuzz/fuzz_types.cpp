@@ -31,14 +31,34 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size == 0) return 0;
   const std::uint8_t* body = data + 1;
   const std::size_t n = size - 1;
-  switch (data[0] % 7) {
-    case 0: roundTrip<nadc::msg::RobotState>(body, n); break;
-    case 1: roundTrip<nadc::msg::Reference>(body, n); break;
-    case 2: roundTrip<nadc::msg::WheelTorque>(body, n); break;
-    case 3: roundTrip<nadc::msg::EstimatorDiagnostics>(body, n); break;
-    case 4: roundTrip<nadc::msg::HealthStatus>(body, n); break;
-    case 5: roundTrip<nadc::msg::Disturbance>(body, n); break;
-    case 6: roundTrip<nadc::msg::PlanRequest>(body, n); break;
+  switch (data[0] % 9) {
+    case 0:
+      roundTrip<nadc::msg::RobotState>(body, n);
+      break;
+    case 1:
+      roundTrip<nadc::msg::Reference>(body, n);
+      break;
+    case 2:
+      roundTrip<nadc::msg::WheelTorque>(body, n);
+      break;
+    case 3:
+      roundTrip<nadc::msg::EstimatorDiagnostics>(body, n);
+      break;
+    case 4:
+      roundTrip<nadc::msg::HealthStatus>(body, n);
+      break;
+    case 5:
+      roundTrip<nadc::msg::Disturbance>(body, n);
+      break;
+    case 6:
+      roundTrip<nadc::msg::PlanRequest>(body, n);
+      break;
+    case 7:
+      roundTrip<nadc::msg::GateRequest>(body, n);
+      break;
+    case 8:
+      roundTrip<nadc::msg::GateStatus>(body, n);
+      break;
   }
   return 0;
 }

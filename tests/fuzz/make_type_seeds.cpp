@@ -51,5 +51,9 @@ int main(int argc, char** argv) {
   write(dir, 4, "health_status", health);
   write(dir, 5, "disturbance", nadc::msg::Disturbance{});
   write(dir, 6, "plan_request", nadc::msg::PlanRequest{});
+  nadc::msg::GateRequest gate_request;
+  gate_request.reason("person in the aisle");
+  write(dir, 7, "gate_request", gate_request);
+  write(dir, 8, "gate_status", nadc::msg::GateStatus{});
   return 0;
 }

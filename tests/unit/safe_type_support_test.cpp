@@ -83,6 +83,36 @@ TEST(SafeTypeSupport, WaypointsUpToTheirBound) {
   EXPECT_FALSE(accepted(plan(msg::WAYPOINTS_MAX + 1)));
 }
 
+TEST(SafeTypeSupport, GateRequestAndStatusRoundTrip) {
+  msg::GateRequest r;
+  r.robot_id(3);
+  r.action(msg::GATE_REQUEST_CLEAR);
+  r.request_id(77);
+  r.reason(std::string(128, 'x'));  // the IDL bound
+  auto payload = serialized(r);
+  TypeOf<msg::GateRequest>::type support;
+  msg::GateRequest out;
+  ASSERT_TRUE(support.deserialize(&payload, &out));
+  EXPECT_EQ(out, r);
+  payload.length /= 2;  // cut inside the reason
+  const auto before = malformedSampleCount().load();
+  EXPECT_FALSE(support.deserialize(&payload, &out));
+  EXPECT_EQ(malformedSampleCount().load(), before + 1);
+
+  msg::GateStatus g;
+  g.robot_id(3);
+  g.k(1234);
+  g.level(msg::GATE_LEVEL_ESTOP);
+  g.estops(2);
+  g.last_request_id(77);
+  g.last_request_done(true);
+  auto status_payload = serialized(g);
+  TypeOf<msg::GateStatus>::type status_support;
+  msg::GateStatus status_out;
+  ASSERT_TRUE(status_support.deserialize(&status_payload, &status_out));
+  EXPECT_EQ(status_out, g);
+}
+
 TEST(SafeTypeSupport, TruncatedPayloadIsDroppedAndCounted) {
   auto payload = serialized(diagnostics(10));
   payload.length = 40;  // cut inside the fixed part
