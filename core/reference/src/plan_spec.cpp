@@ -73,7 +73,7 @@ std::optional<PlanCurve> makePlanCurve(const PlanSpec& s, const Eigen::Vector2d&
         return refuse("point " + std::to_string(i + 1) + " (" + number(p.x()) + ", " +
                       number(p.y()) + ") is not finite within " + number(kPlanMaxExtent_m) + " m");
       }
-      points.push_back(p + offset_m);
+      points.emplace_back(p + offset_m);
     }
     std::string path_why;
     auto path =

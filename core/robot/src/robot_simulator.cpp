@@ -4,6 +4,9 @@
 
 namespace nadc {
 
+// PlantState is a fixed-size Eigen vector: nothing on the heap to move, and Eigen's rule is
+// to pass it by reference.
+// NOLINTNEXTLINE(modernize-pass-by-value)
 RobotSimulator::RobotSimulator(const RobotSimulatorConfig& config, const PlantState& initial,
                                std::uint64_t noise_seed)
     : config_(config),

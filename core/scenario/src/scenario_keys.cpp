@@ -76,8 +76,8 @@ std::optional<double> parseNumber(std::string_view text) {
 }
 
 template <typename Field>
-KeyEntry number(std::string name, Field field, double default_value, std::string unit, Bound lower,
-                Bound upper, std::string description) {
+KeyEntry number(const std::string& name, Field field, double default_value, std::string unit,
+                Bound lower, Bound upper, std::string description) {
   KeyEntry e;
   e.info = {name,
             "number",
@@ -102,8 +102,8 @@ KeyEntry number(std::string name, Field field, double default_value, std::string
 
 /// A non-negative integer in [lo, hi], checked when set (the field could not hold more).
 template <typename Field>
-KeyEntry integer(std::string name, Field field, std::uint64_t default_value, std::string unit,
-                 std::uint64_t lo, std::uint64_t hi, std::string description) {
+KeyEntry integer(const std::string& name, Field field, std::uint64_t default_value,
+                 std::string unit, std::uint64_t lo, std::uint64_t hi, std::string description) {
   using T = std::remove_reference_t<decltype(field(std::declval<Scenario&>()))>;
   std::string range = "[";  // appended piecewise: GCC 12 warns (-Wrestrict) on "[" + string
   range.append(std::to_string(lo)).append(", ").append(std::to_string(hi)).append("]");
@@ -136,7 +136,8 @@ KeyEntry integer(std::string name, Field field, std::uint64_t default_value, std
 }
 
 template <typename Field>
-KeyEntry boolean(std::string name, Field field, bool default_value, std::string description) {
+KeyEntry boolean(const std::string& name, Field field, bool default_value,
+                 std::string description) {
   KeyEntry e;
   e.info = {name, "bool",       default_value ? "true" : "false",
             "",   "true|false", std::move(description)};
@@ -185,8 +186,7 @@ KeyEntry choice(std::string name, Field field, std::vector<std::pair<std::string
   return e;
 }
 
-#define NADC_FIELD(expr) \
-  [](Scenario & s) -> auto& { return s.expr; }
+#define NADC_FIELD(expr) ([](Scenario & s) -> auto& { return s.expr; })
 
 std::vector<KeyEntry> makeTable() {
   std::vector<KeyEntry> t;
@@ -465,7 +465,8 @@ Schema makeSchema() {
     // A relation naming a key that is not a number is a defect of the table above.
     if (it == s.entries.end() || !other || !it->value || !other->value) std::abort();
     std::string& range = it->info.range;
-    range = (range == "finite" ? "finite, " : range + ", ") + relationText(r);
+    range += ", ";
+    range += relationText(r);
   }
   for (const auto& e : s.entries) s.keys.push_back(e.info);
   return s;
@@ -502,11 +503,10 @@ const ScenarioKey* findScenarioKey(std::string_view name) {
 
 bool isScenarioSection(std::string_view prefix) {
   if (prefix.empty()) return false;
-  for (const auto& key : scenarioKeys())
-    if (key.name.size() > prefix.size() && key.name.compare(0, prefix.size(), prefix) == 0 &&
-        key.name[prefix.size()] == '.')
-      return true;
-  return false;
+  return std::ranges::any_of(scenarioKeys(), [prefix](const ScenarioKey& key) {
+    return key.name.size() > prefix.size() && key.name.compare(0, prefix.size(), prefix) == 0 &&
+           key.name[prefix.size()] == '.';
+  });
 }
 
 void applyScenarioDefaults(Scenario& s) {

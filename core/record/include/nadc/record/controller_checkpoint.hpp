@@ -73,9 +73,9 @@ struct CheckpointCheck {
   bool ok() const { return error == CheckpointError::kNone; }
 };
 
-/// Decodes `bytes` and checks them against `expected`. `out` is written only when the whole
+/// Decodes `in` and checks it against `expected`. `out` is written only when the whole
 /// checkpoint is accepted.
-CheckpointCheck decodeCheckpoint(std::span<const std::uint8_t> bytes,
+CheckpointCheck decodeCheckpoint(std::span<const std::uint8_t> in,
                                  const CheckpointIdentity& expected, ControllerCheckpoint& out);
 
 }  // namespace nadc
