@@ -4,6 +4,7 @@
 // never crash, throw or read out of bounds (ASan); a sample it accepts must serialize again.
 #include <fastdds/rtps/common/SerializedPayload.h>
 
+#include <array>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -27,38 +28,19 @@ void roundTrip(const std::uint8_t* data, std::size_t size) {
 
 }  // namespace
 
+// The types, by the first input byte (its index here is the seed files' prefix byte:
+// make_type_seeds.cpp).
+using RoundTrip = void (*)(const std::uint8_t*, std::size_t);
+constexpr std::array<RoundTrip, 9> kTypes{
+    roundTrip<nadc::msg::RobotState>,   roundTrip<nadc::msg::Reference>,
+    roundTrip<nadc::msg::WheelTorque>,  roundTrip<nadc::msg::EstimatorDiagnostics>,
+    roundTrip<nadc::msg::HealthStatus>, roundTrip<nadc::msg::Disturbance>,
+    roundTrip<nadc::msg::PlanRequest>,  roundTrip<nadc::msg::GateRequest>,
+    roundTrip<nadc::msg::GateStatus>,
+};
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
-  const std::uint8_t* body = data + 1;
-  const std::size_t n = size - 1;
-  switch (data[0] % 9) {
-    case 0:
-      roundTrip<nadc::msg::RobotState>(body, n);
-      break;
-    case 1:
-      roundTrip<nadc::msg::Reference>(body, n);
-      break;
-    case 2:
-      roundTrip<nadc::msg::WheelTorque>(body, n);
-      break;
-    case 3:
-      roundTrip<nadc::msg::EstimatorDiagnostics>(body, n);
-      break;
-    case 4:
-      roundTrip<nadc::msg::HealthStatus>(body, n);
-      break;
-    case 5:
-      roundTrip<nadc::msg::Disturbance>(body, n);
-      break;
-    case 6:
-      roundTrip<nadc::msg::PlanRequest>(body, n);
-      break;
-    case 7:
-      roundTrip<nadc::msg::GateRequest>(body, n);
-      break;
-    case 8:
-      roundTrip<nadc::msg::GateStatus>(body, n);
-      break;
-  }
+  kTypes[data[0] % kTypes.size()](data + 1, size - 1);
   return 0;
 }
