@@ -27,14 +27,14 @@ double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 }  // namespace
 
 std::optional<WaypointTrajectory> WaypointTrajectory::make(
-    const std::vector<Eigen::Vector2d>& input, const WaypointLimits& limits, std::string& why) {
+    const std::vector<Eigen::Vector2d>& waypoints, const WaypointLimits& limits, std::string& why) {
   if (!(std::isfinite(limits.speed_mps) && limits.speed_mps > 0 &&
         std::isfinite(limits.accel_mps2) && limits.accel_mps2 > 0)) {
     why = "speed and acceleration limits must be finite and > 0";
     return std::nullopt;
   }
   std::vector<Eigen::Vector2d> pts;
-  for (const Eigen::Vector2d& p : input) {
+  for (const Eigen::Vector2d& p : waypoints) {
     if (!p.allFinite()) {
       why = "waypoints must be finite";
       return std::nullopt;
@@ -47,9 +47,9 @@ std::optional<WaypointTrajectory> WaypointTrajectory::make(
   }
   // Phantom end points continue the first and last segments straight.
   std::vector<Eigen::Vector2d> ext;
-  ext.push_back(2.0 * pts.front() - pts[1]);
+  ext.emplace_back(2.0 * pts.front() - pts[1]);
   ext.insert(ext.end(), pts.begin(), pts.end());
-  ext.push_back(2.0 * pts.back() - pts[pts.size() - 2]);
+  ext.emplace_back(2.0 * pts.back() - pts[pts.size() - 2]);
 
   WaypointTrajectory w;
   double heading_prev = 0;

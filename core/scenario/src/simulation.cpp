@@ -6,22 +6,22 @@
 
 namespace nadc {
 
-TraceRow makeTraceRow(long k, double t_s, const PlantState& x, const ReferencePoint& ref,
-                      const ControllerOutput& out, const Vec2& tau_applied,
-                      const RobotParams& nominal) {
+TraceRow makeTraceRow(long k, double t_s, const PlantState& true_state,
+                      const ReferencePoint& ref_now, const ControllerOutput& out,
+                      const Vec2& tau_applied_Nm, const RobotParams& nominal) {
   TraceRow r;
   r.k = k;
   r.t = t_s;
-  r.x = x(0);
-  r.y = x(1);
-  r.phi = x(2);
-  r.nu_r = x(5);
-  r.nu_l = x(6);
-  r.tau_r = tau_applied(0);
-  r.tau_l = tau_applied(1);
-  r.x_r = ref.pose(0);
-  r.y_r = ref.pose(1);
-  r.phi_r = ref.pose(2);
+  r.x = true_state(0);
+  r.y = true_state(1);
+  r.phi = true_state(2);
+  r.nu_r = true_state(5);
+  r.nu_l = true_state(6);
+  r.tau_r = tau_applied_Nm(0);
+  r.tau_l = tau_applied_Nm(1);
+  r.x_r = ref_now.pose(0);
+  r.y_r = ref_now.pose(1);
+  r.phi_r = ref_now.pose(2);
   r.err_norm = poseErrorNorm(r.x_r, r.y_r, r.phi_r, r.x, r.y, r.phi);
   r.innov_r = out.innovation_Nm(0);
   r.innov_l = out.innovation_Nm(1);
@@ -34,11 +34,11 @@ TraceRow makeTraceRow(long k, double t_s, const PlantState& x, const ReferencePo
   r.nu_c_l = out.nu_c_now(1);
   r.tau_cmd_r = out.tau_cmd_Nm(0);
   r.tau_cmd_l = out.tau_cmd_Nm(1);
-  const Vec2 body = bodyVelocity(nominal, Vec2{x(5), x(6)});
+  const Vec2 body = bodyVelocity(nominal, Vec2{true_state(5), true_state(6)});
   r.v = body(0);
   r.omega = body(1);
-  r.v_r = ref.v_mps;
-  r.omega_r = ref.omega_radps;
+  r.v_r = ref_now.v_mps;
+  r.omega_r = ref_now.omega_radps;
   return r;
 }
 
