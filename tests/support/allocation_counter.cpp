@@ -40,9 +40,11 @@ std::atomic<std::int64_t> g_free{0};
 void countNew() {
   if (g_counting.load(std::memory_order_relaxed)) g_new.fetch_add(1, std::memory_order_relaxed);
 }
+#if NADC_TEST_COUNT_MALLOC  // (only the malloc family below counts through it)
 void countMalloc() {
   if (g_counting.load(std::memory_order_relaxed)) g_malloc.fetch_add(1, std::memory_order_relaxed);
 }
+#endif
 void countFree(void* ptr) {
   if (ptr != nullptr && g_counting.load(std::memory_order_relaxed))
     g_free.fetch_add(1, std::memory_order_relaxed);
