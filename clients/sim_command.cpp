@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "fleet_outputs.hpp"
 #include "nadc/common/scenario_file.hpp"
 #include "nadc/scenario/simulation.hpp"
 #include "run_outputs.hpp"
@@ -12,26 +13,50 @@ namespace nadc::cli {
 
 void addSimCommand(CLI::App& app, Action& action) {
   auto options = std::make_shared<ScenarioOptions>();
+  auto robots = std::make_shared<int>(1);
   CLI::App* c = app.add_subcommand("sim", "Run the closed loop in one process (no DDS)");
-  c->footer("Example: nadc sim --controller both --out results/");
+  c->footer(
+      "Example: nadc sim --controller both --out results/\n"
+      "         nadc sim --robots 100 --out fleet/   (every robot as nadc up --robots 100 runs "
+      "it)");
   options->addTo(*c);
-  c->callback([options, &action] {
-    action = [options] {
+  c->add_option("--robots", *robots,
+                "number of robots (ids 1..N, each with its fleet offset and noise stream), one "
+                "after the other; with --out, robot_<id>/ per robot and the fleet outputs")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  c->callback([options, robots, &action] {
+    action = [options, robots] {
       const Scenario scenario = options->load();
-      TracesByController traces;
+      FleetTraces fleet;
       for (ControllerKind kind : options->controllers()) {
         const auto start = std::chrono::steady_clock::now();
-        traces[controllerName(kind)] = simulate(scenario, kind);
+        for (int id = 1; id <= *robots; ++id) {
+          const auto robot = static_cast<std::uint32_t>(id);
+          fleet[robot][controllerName(kind)] = simulate(scenario, kind, robot);
+        }
         const double ms =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                 .count();
-        std::cout << "simulated " << scenario.timing.duration_s << " s with the "
-                  << controllerName(kind) << " controller in " << ms << " ms\n";
+        std::cout << "simulated " << scenario.timing.duration_s << " s"
+                  << (*robots > 1 ? " x " + std::to_string(*robots) + " robots" : "")
+                  << " with the " << controllerName(kind) << " controller in " << ms << " ms\n";
       }
-      printResults(std::cout, traces, scenario);
+      if (*robots == 1) {
+        printResults(std::cout, fleet.begin()->second, scenario);
+      } else {
+        printFleetSummary(std::cout, fleet, scenario);
+      }
       if (!options->out_dir.empty()) {
-        writeRunOutputs(options->out_dir, traces, scenario);
-        std::cout << "wrote traces, metrics.json and fig4.png to " << options->out_dir << '\n';
+        if (*robots == 1) {
+          writeRunOutputs(options->out_dir, fleet.begin()->second, scenario);
+          std::cout << "wrote traces, metrics.json and fig4.png to " << options->out_dir << '\n';
+        } else {
+          writeFleetOutputs(options->out_dir, fleet, scenario);
+          std::cout << "wrote robot_<id>/ (traces, metrics.json, fig4.png), fleet.csv and "
+                       "fleet.png to "
+                    << options->out_dir << '\n';
+        }
       }
       return 0;
     };

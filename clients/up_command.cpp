@@ -1,5 +1,5 @@
-// `nadc up`: the whole system over loopback DDS — plant(s), controller, planner(s), monitor
-// as child processes, every topic recorded, the same outputs as `nadc sim`.
+// `nadc up`: the whole system over loopback DDS — plant, controller, planner, monitor as four
+// child processes for any number of robots, every topic recorded, the same outputs as `nadc sim`.
 #include <signal.h>
 
 #include <algorithm>
@@ -14,6 +14,7 @@
 
 #include "child_processes.hpp"
 #include "commands.hpp"
+#include "fleet_outputs.hpp"
 #include "nadc/common/scenario_file.hpp"
 #include "run_outputs.hpp"
 #include "run_recorder.hpp"
@@ -93,24 +94,20 @@ RunResult runSystem(const UpOptions& o, const Scenario& scenario, ControllerKind
     s.args.insert(s.args.end(), {"--log-level", log_level});
     return s;
   };
-  const int n_robots = o.robots;
   ChildProcesses children;
+  // One process per role, whatever the number of robots: nadc-plant simulates them all,
+  // nadc-planner plans for them all, the controller and the monitor serve every robot they see.
   // Readers each writer waits for before step 0 (lockstep QoS is transient-local, so these
-  // waits only make the start clean, nothing depends on them): RobotState: controller, a
-  // planner per robot, monitor, recorder; Reference: controller, monitor, recorder;
-  // WheelTorque besides the plants: monitor, recorder; diagnostics: monitor, recorder.
-  const std::string state_readers = std::to_string(n_robots + 3);
+  // waits only make the start clean, nothing depends on them): RobotState: controller,
+  // planner, monitor, recorder; Reference: controller, monitor, recorder; WheelTorque besides
+  // the plant: monitor, recorder; diagnostics: monitor, recorder.
+  const std::string robots = "1-" + std::to_string(o.robots);
   children.start(spec("nadc-monitor", "nadc-monitor", {}));
   children.start(spec(
       "nadc-controller", "nadc-controller",
       {"--controller", controllerName(kind), "--wait-readers", "2", "--torque-observers", "2"}));
-  for (std::uint32_t id : ids) {
-    const std::string sid = std::to_string(id);
-    children.start(
-        spec("nadc-planner-" + sid, "nadc-planner", {"--robot-id", sid, "--wait-readers", "3"}));
-    children.start(spec("nadc-plant-" + sid, "nadc-plant",
-                        {"--robot-id", sid, "--wait-readers", state_readers}));
-  }
+  children.start(spec("nadc-planner", "nadc-planner", {"--robots", robots, "--wait-readers", "3"}));
+  children.start(spec("nadc-plant", "nadc-plant", {"--robots", robots, "--wait-readers", "4"}));
 
   const long n = scenario.steps();
   const auto start = std::chrono::steady_clock::now();
@@ -181,8 +178,10 @@ void addUpCommand(CLI::App& app, Action& action) {
   c->add_option("--mode", o->mode, "lockstep (bit-exact, as fast as possible) or realtime")
       ->check(CLI::IsMember({"lockstep", "realtime"}))
       ->capture_default_str();
-  c->add_option("--robots", o->robots, "number of robots (ids 1..N)")
-      ->check(CLI::Range(1, 50))
+  c->add_option("--robots", o->robots,
+                "number of robots (ids 1..N), simulated by one plant process and planned by one "
+                "planner process")
+      ->check(CLI::Range(1, 1000))
       ->capture_default_str();
   c->add_option("--domain", o->domain, "DDS domain id")
       ->check(CLI::Range(0, 232))
@@ -201,7 +200,7 @@ void addUpCommand(CLI::App& app, Action& action) {
         log_dir = o->scenario.out_dir + "/logs";
         std::filesystem::create_directories(log_dir);
       }
-      std::map<std::uint32_t, TracesByController> by_robot;
+      FleetTraces by_robot;
       const std::vector<ControllerKind> kinds = o->scenario.controllers();
       for (std::size_t i = 0; i < kinds.size(); ++i) {
         const ControllerKind kind = kinds[i];
@@ -227,14 +226,28 @@ void addUpCommand(CLI::App& app, Action& action) {
         }
         for (auto& [id, rows] : r.traces) by_robot[id][controllerName(kind)] = std::move(rows);
       }
-      for (const auto& [id, traces] : by_robot) {
-        if (o->robots > 1) std::cout << "robot " << id << ":\n";
-        printResults(std::cout, traces, scenario);
-        if (o->scenario.out_dir.empty()) continue;
-        const std::string dir = o->robots > 1 ? o->scenario.out_dir + "/robot_" + std::to_string(id)
-                                              : o->scenario.out_dir;
-        writeRunOutputs(dir, traces, scenario);
-        std::cout << "wrote traces, metrics.json and fig4.png to " << dir << '\n';
+      if (o->robots == 1) {
+        printResults(std::cout, by_robot.begin()->second, scenario);
+      } else {
+        // A few robots: each one's table; a fleet: the distribution over its robots.
+        if (o->robots <= 10) {
+          for (const auto& [id, traces] : by_robot) {
+            std::cout << "robot " << id << ":\n";
+            printResults(std::cout, traces, scenario);
+          }
+        }
+        printFleetSummary(std::cout, by_robot, scenario);
+      }
+      if (!o->scenario.out_dir.empty()) {
+        if (o->robots == 1) {
+          writeRunOutputs(o->scenario.out_dir, by_robot.begin()->second, scenario);
+          std::cout << "wrote traces, metrics.json and fig4.png to " << o->scenario.out_dir << '\n';
+        } else {
+          writeFleetOutputs(o->scenario.out_dir, by_robot, scenario);
+          std::cout << "wrote robot_<id>/ (traces, metrics.json, fig4.png), fleet.csv and "
+                       "fleet.png to "
+                    << o->scenario.out_dir << '\n';
+        }
       }
       return g_interrupted ? 130 : 0;
     };

@@ -53,6 +53,7 @@ nadc_core_library(record DEPS nadc_control SOURCES
   record/src/trace.cpp)
 # The parameter schema, its validation, and the in-process closed loop.
 nadc_core_library(scenario DEPS nadc_control nadc_health nadc_record SOURCES
+  scenario/src/robot_set.cpp
   scenario/src/scenario.cpp
   scenario/src/scenario_keys.cpp
   scenario/src/simulation.cpp)

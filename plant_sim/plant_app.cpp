@@ -2,12 +2,13 @@
 
 #include <spdlog/spdlog.h>
 
-#include <chrono>
-#include <optional>
+#include <algorithm>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <thread>
-#include <vector>
 
+#include "nadc/common/scenario_file.hpp"
 #include "nadc/dds/conversions.hpp"
+#include "nadc/scenario/robot_set.hpp"
 
 namespace nadc::plant {
 
@@ -29,62 +30,126 @@ TorqueSample toSample(const msg::WheelTorque& w) {
                       Vec2{w.tau_Nm()[0], w.tau_Nm()[1]}};
 }
 
+/// How long a lockstep state waits for its answer before it is sent again.
+constexpr auto kResendAfter = std::chrono::milliseconds(500);
+
 }  // namespace
+
+/// Sees the other plant processes' claims on discovery (plant_claim.hpp).
+class PlantApp::ClaimListener : public dds::fdds::DomainParticipantListener {
+ public:
+  explicit ClaimListener(PlantApp& app) : app_(app) {}
+  void on_participant_discovery(
+      dds::fdds::DomainParticipant* self,
+      eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
+    if (info.status != Status::DISCOVERED_PARTICIPANT &&
+        info.status != Status::CHANGED_QOS_PARTICIPANT)
+      return;
+    const auto& data = info.info.m_userData.data_vec();
+    const auto other = decodeClaim(std::string_view(reinterpret_cast<const char*>(data.data()),
+                                                    data.size()));  // NOLINT: octets as text
+    if (!other) return;
+    const std::vector<std::uint32_t> shared = sharedRobots(app_.claim_, *other);
+    if (shared.empty()) return;
+    const std::string name = info.info.m_participantName.to_string();
+    if (givesWay(app_.claim_, *other, info.info.m_guid < self->guid())) {
+      std::lock_guard lock(app_.conflict_mutex_);
+      app_.conflict_ = "robots " + formatRobotSet(shared) + " are already simulated by " + name +
+                       " (robots " + formatRobotSet(other->robots) +
+                       "): every robot id must have one plant process only";
+    } else {
+      spdlog::error("{} (started later) also claims robots {}: it must refuse to run", name,
+                    formatRobotSet(shared));
+    }
+  }
+
+ private:
+  PlantApp& app_;
+};
 
 PlantApp::PlantApp(const dds::ServiceOptions& options)
     : scenario_(options.loadScenario()),
       options_(options),
       realtime_(scenario_.timing.mode == TimingMode::kRealtime),
-      loop_(scenario_, options.robot_id) {
-  const std::uint32_t id = options.robot_id;
+      ids_(options.robotIds()),
+      // Lockstep: at most one answer per robot is outstanding (plus repeats); realtime about
+      // one per period: a few per robot is never full.
+      torques_(std::max<std::size_t>(4096, 8 * ids_.size())) {
+  ids_text_ = formatRobotSet(ids_);
+  for (std::uint32_t id : ids_) robots_.push_back(std::make_unique<Robot>(scenario_, id));
+  claim_.robots = ids_;
+  claim_.started_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                          std::chrono::system_clock::now().time_since_epoch())
+                          .count();
   torque_listener_ = std::make_unique<dds::TakeListener<msg::WheelTorque>>(
       [this](const msg::WheelTorque& w, const dds::fdds::SampleInfo&) {
-        const Admission a = loop_.admit(toSample(w));
-        if (a == Admission::kOtherRobot) return;
-        if (a == Admission::kRefused || !dds::isValid(w)) {
+        Robot* r = find(w.robot_id());
+        if (r == nullptr) return;  // another plant's robot
+        const TorqueSample sample = toSample(w);
+        if (r->loop.admit(sample) != Admission::kAccepted || !dds::isValid(w)) {
           refused_.fetch_add(1);
           return;
         }
-        torque_.put(w);
+        torques_.push(sample);
       });
   disturbance_listener_ = std::make_unique<dds::TakeListener<msg::Disturbance>>(
-      [this, id](const msg::Disturbance& d, const dds::fdds::SampleInfo&) {
-        if (d.robot_id() == id || d.robot_id() == 0) disturbances_.push(d);
+      [this](const msg::Disturbance& d, const dds::fdds::SampleInfo&) {
+        if (d.robot_id() == 0 || find(d.robot_id()) != nullptr) disturbances_.push(d);
       });
-
   gate_listener_ = std::make_unique<dds::TakeListener<msg::GateRequest>>(
-      [this, id](const msg::GateRequest& r, const dds::fdds::SampleInfo&) {
-        if (r.robot_id() == id) gate_requests_.push(r);
+      [this](const msg::GateRequest& r, const dds::fdds::SampleInfo&) {
+        if (find(r.robot_id()) != nullptr) gate_requests_.push(r);
       });
+  claim_listener_ = std::make_unique<ClaimListener>(*this);
 
   const dds::QosProfiles qos = dds::qosProfiles(realtime_);
-  participant_ = std::make_unique<dds::Participant>(dds::resolveProfileFile(options.profile),
-                                                    options.domain, "plant_" + std::to_string(id));
+  const std::string name =
+      ids_.size() == 1 ? "plant_" + ids_text_ : "plant_" + std::to_string(ids_.front()) + "+";
+  participant_ =
+      std::make_unique<dds::Participant>(dds::resolveProfileFile(options.profile), options.domain,
+                                         name, claim_listener_.get(), encodeClaim(claim_));
   auto* state_topic = dds::topicOf<msg::RobotState>(*participant_, dds::topic::kRobotState);
   auto* torque_topic = dds::topicOf<msg::WheelTorque>(*participant_, dds::topic::kWheelTorque);
   auto* disturbance_topic = dds::topicOf<msg::Disturbance>(*participant_, dds::topic::kDisturbance);
   state_writer_ = participant_->writer(state_topic, qos.control_writer);
+  dds::requireInstances(state_writer_, qos.control_writer, ids_.size());
   torque_reader_ = participant_->reader(torque_topic, qos.control_reader, torque_listener_.get());
   participant_->reader(disturbance_topic, qos.command_reader, disturbance_listener_.get());
   participant_->reader(dds::topicOf<msg::GateRequest>(*participant_, dds::topic::kGateRequest),
                        qos.command_reader, gate_listener_.get());
   gate_writer_ = participant_->writer(
       dds::topicOf<msg::GateStatus>(*participant_, dds::topic::kGateStatus), qos.command_writer);
-  spdlog::info("robot {} ready ({} mode, T = {} s, {} steps, domain {})", id,
-               realtime_ ? "realtime" : "lockstep", scenario_.timing.T_s, scenario_.steps(),
-               options.domain);
+  dds::requireInstances(gate_writer_, qos.command_writer, ids_.size());
+  spdlog::info("robot{} {} ready ({} mode, T = {} s, {} steps, domain {})",
+               ids_.size() == 1 ? "" : "s", ids_text_, realtime_ ? "realtime" : "lockstep",
+               scenario_.timing.T_s, scenario_.steps(), options.domain);
 }
 
 PlantApp::~PlantApp() { participant_.reset(); }
 
 void PlantApp::stop() {
   stopping_.store(true);
-  torque_.interrupt();
+  torques_.interrupt();
   disturbances_.interrupt();
 }
 
+PlantApp::Robot* PlantApp::find(std::uint32_t id) {
+  const auto it = std::lower_bound(ids_.begin(), ids_.end(), id);
+  if (it == ids_.end() || *it != id) return nullptr;
+  return robots_[static_cast<std::size_t>(it - ids_.begin())].get();
+}
+
+void PlantApp::checkClaims() const {
+  std::lock_guard lock(conflict_mutex_);
+  if (!conflict_.empty()) throw ConfigError(conflict_);
+}
+
 bool PlantApp::waitForPeers() {
-  const auto keep = [this] { return !stopping_.load(); };
+  const auto keep = [this] {
+    checkClaims();
+    return !stopping_.load();
+  };
   const auto timeout = std::chrono::seconds(60);
   if (!dds::waitForWriters(torque_reader_, 1, timeout, keep)) return false;
   return dds::waitForReaders(state_writer_, options_.wait_readers, timeout, keep);
@@ -94,77 +159,97 @@ void PlantApp::applyDisturbances() {
   std::vector<msg::Disturbance> pending;
   disturbances_.drain(pending, Clock::now());
   for (const msg::Disturbance& d : pending) {
-    std::string why;
-    const auto event = dds::toCore(d, loop_.time_s(), why);
-    if (!event) {
-      spdlog::warn("disturbance {} refused: {}", d.request_id(), why);
-      refused_.fetch_add(1);
-      continue;
+    for (auto& r : robots_) {
+      if (d.robot_id() != 0 && d.robot_id() != r->loop.robotId()) continue;
+      std::string why;
+      const auto event = dds::toCore(d, r->loop.time_s(), why);
+      if (!event) {
+        spdlog::warn("disturbance {} refused: {}", d.request_id(), why);
+        refused_.fetch_add(1);
+        break;
+      }
+      if (!r->loop.inject(*event)) {
+        spdlog::warn("robot {}: disturbance {} refused: queue full", r->loop.robotId(),
+                     d.request_id());
+        continue;
+      }
+      spdlog::info("robot {}: disturbance {} ({}) queued for t = {} s", r->loop.robotId(),
+                   d.request_id(),
+                   event->kind == DisturbanceEvent::Kind::kPayload ? "payload" : "friction fault",
+                   event->time_s);
     }
-    if (!loop_.inject(*event)) {
-      spdlog::warn("disturbance {} refused: queue full", d.request_id());
-      continue;
-    }
-    spdlog::info("disturbance {} ({}) queued for t = {} s", d.request_id(),
-                 event->kind == DisturbanceEvent::Kind::kPayload ? "payload" : "friction fault",
-                 event->time_s);
   }
 }
 
 void PlantApp::takeGateRequests() {
   std::vector<msg::GateRequest> pending;
   gate_requests_.drain(pending, Clock::now());
-  for (const msg::GateRequest& r : pending) {
-    if (r.action() != msg::GATE_REQUEST_ESTOP && r.action() != msg::GATE_REQUEST_CLEAR) {
-      spdlog::warn("gate request {} refused: unknown action", r.request_id());
+  for (const msg::GateRequest& q : pending) {
+    Robot* r = find(q.robot_id());
+    if (r == nullptr) continue;
+    if (q.action() != msg::GATE_REQUEST_ESTOP && q.action() != msg::GATE_REQUEST_CLEAR) {
+      spdlog::warn("gate request {} refused: unknown action", q.request_id());
       refused_.fetch_add(1);
       continue;
     }
-    const bool estop = r.action() == msg::GATE_REQUEST_ESTOP;
-    const std::string reason = r.reason().to_string();
-    spdlog::warn("robot {}: operator {} (request {}){}{}", options_.robot_id,
-                 estop ? "E-stop" : "E-stop clear", r.request_id(), reason.empty() ? "" : ": ",
+    const bool estop = q.action() == msg::GATE_REQUEST_ESTOP;
+    const std::string reason = q.reason().to_string();
+    spdlog::warn("robot {}: operator {} (request {}){}{}", q.robot_id(),
+                 estop ? "E-stop" : "E-stop clear", q.request_id(), reason.empty() ? "" : ": ",
                  reason);
-    gate_request_ = PendingGateRequest{r.request_id(), estop};
-    loop_.requestGate(estop);  // the newest request wins
+    r->gate_request_id = q.request_id();
+    r->gate_request_estop = estop;
+    r->loop.requestGate(estop);  // the newest request wins
   }
 }
 
-void PlantApp::reportGate(const GateOutput& out, bool force) {
-  bool changed = force || reported_level_ != out.level;
-  if (gate_request_) {
-    last_request_id_ = gate_request_->id;
+void PlantApp::takeTorques(Clock::time_point deadline) {
+  torques_.drain(received_, deadline);
+  for (const TorqueSample& w : received_) {
+    Robot* r = find(w.robot_id);
+    const bool answers = r->loop.isAnswer(w);
+    if (r->answered && !answers) continue;  // keep the answer to the newest state
+    r->newest = w;
+    r->answered = answers;
+  }
+}
+
+void PlantApp::reportGate(Robot& r, const GateOutput& out, bool force) {
+  const std::uint32_t id = r.loop.robotId();
+  bool changed = force || r.reported_level != out.level;
+  if (r.gate_request_id) {
+    r.last_request_id = *r.gate_request_id;
     // An E-stop always latches; a clear is refused while something would trigger it again.
-    last_request_done_ = gate_request_->estop == (out.level == GateLevel::kEstop);
-    if (!last_request_done_) {
-      spdlog::warn("robot {}: request {} not done: the gate stays {}", options_.robot_id,
-                   last_request_id_, gateLevelName(out.level));
+    r.last_request_done = r.gate_request_estop == (out.level == GateLevel::kEstop);
+    if (!r.last_request_done) {
+      spdlog::warn("robot {}: request {} not done: the gate stays {}", id, r.last_request_id,
+                   gateLevelName(out.level));
     }
-    gate_request_.reset();
+    r.gate_request_id.reset();
     changed = true;
   }
   if (!changed) return;
-  if (reported_level_ && reported_level_ != out.level) {
-    spdlog::info("robot {}: gate {} -> {} at t = {:.2f} s", options_.robot_id,
-                 gateLevelName(*reported_level_), gateLevelName(out.level), loop_.time_s());
+  if (r.reported_level && r.reported_level != out.level) {
+    spdlog::info("robot {}: gate {} -> {} at t = {:.2f} s", id, gateLevelName(*r.reported_level),
+                 gateLevelName(out.level), r.loop.time_s());
   }
-  reported_level_ = out.level;
-  const GateCounters& c = loop_.gate().counters();
+  r.reported_level = out.level;
+  const GateCounters& c = r.loop.gate().counters();
   msg::GateStatus g;
-  g.robot_id(options_.robot_id);
-  g.k(loop_.step());
-  g.t_s(loop_.time_s());
+  g.robot_id(id);
+  g.k(r.loop.step());
+  g.t_s(r.loop.time_s());
   g.level(static_cast<msg::GateLevelCode>(static_cast<std::uint32_t>(out.level)));
-  g.level_reasons(loop_.gate().levelReasons());
+  g.level_reasons(r.loop.gate().levelReasons());
   g.estops(c.estops);
   g.estop_clears(c.estop_clears);
   g.braked_intervals(c.braked_intervals);
-  g.last_request_id(last_request_id_);
-  g.last_request_done(last_request_done_);
+  g.last_request_id(r.last_request_id);
+  g.last_request_done(r.last_request_done);
   gate_writer_->write(&g);
 }
 
-void PlantApp::publishState(const StateSample& state) {
+void PlantApp::publish(Robot& r, const StateSample& state) {
   msg::RobotState s = dds::makeRobotState(state.robot_id, state.k, state.t_s, state.measured,
                                           state.true_state, state.tau_applied_Nm);
   s.stale_intervals(state.stale_intervals);
@@ -172,14 +257,121 @@ void PlantApp::publishState(const StateSample& state) {
   s.disturbances_applied(state.disturbances_applied);
   s.realtime(state.realtime);
   s.sent_ns(state.sent_ns);
+  r.sent = Clock::now();
+  r.answered = false;
   state_writer_->write(&s);
 }
 
 void PlantApp::idleUntilStopped() {
-  while (!stopping_.load()) {
-    torque_.waitFor([](const msg::WheelTorque&) { return false; },
-                    Clock::now() + std::chrono::milliseconds(200));
+  std::vector<TorqueSample> ignored;
+  while (!stopping_.load()) torques_.drain(ignored, Clock::now() + std::chrono::milliseconds(200));
+}
+
+void PlantApp::logFinished(const Robot& r) const {
+  const GateCounters& gate = r.loop.gate().counters();
+  spdlog::info(
+      "robot {}: run finished at step {} (stale intervals {}, late commands {}, "
+      "refused samples {}, malformed samples {}; gate {}, braked intervals {}, E-stops {})",
+      r.loop.robotId(), r.loop.step(), gate.stale_intervals, gate.late_commands, refused_.load(),
+      dds::malformedSampleCount().load(), gateLevelName(r.loop.gate().level()),
+      gate.braked_intervals, gate.estops);
+  if (!realtime_) return;
+  const PlantLoop::Ages& applied = r.loop.appliedAges();
+  spdlog::info(
+      "robot {}: applied commands {}, age mean {:.1f} ms max {:.1f} ms (deadline {:.0f} ms)",
+      r.loop.robotId(), applied.count, applied.mean_s() * 1e3, applied.max_s * 1e3,
+      scenario_.timing.deadline_s * 1e3);
+}
+
+// Each robot on its own: state k published, its answer integrated, state k+1 published. A
+// state unanswered for kResendAfter is sent again (the controller drops duplicates): a
+// restarted controller answers only states sent after it started.
+void PlantApp::runLockstep() {
+  applyDisturbances();
+  takeGateRequests();
+  for (auto& r : robots_) publish(*r, r->loop.sample(0.0, dds::steadyNowNs()));
+  std::size_t running = robots_.size();
+  std::vector<Robot*> advanced;
+  while (running > 0 && !stopping_.load()) {
+    takeTorques(Clock::now() + kResendAfter);
+    checkClaims();
+    advanced.clear();
+    const auto now = Clock::now();
+    for (auto& r : robots_) {
+      if (r->loop.finished()) continue;
+      if (r->answered) {
+        const long k = r->loop.step();
+        reportGate(*r, r->loop.integrateAnswer(*r->newest), /*force=*/k == 0);
+        if (r->loop.finished()) {
+          --running;
+          logFinished(*r);
+        } else {
+          advanced.push_back(r.get());
+        }
+      } else if (now - r->sent >= kResendAfter) {
+        publish(*r, r->loop.resend(dds::steadyNowNs()));
+      }
+    }
+    if (advanced.empty()) continue;
+    // Between the interval integrated and the next state, as for one robot: what arrived
+    // meanwhile applies from that state on.
+    applyDisturbances();
+    takeGateRequests();
+    for (Robot* r : advanced) publish(*r, r->loop.sample(0.0, dds::steadyNowNs()));
   }
+}
+
+// Every robot on one clock. State 0 of each waits for its answer (the wall clock starts once
+// every robot's loop is closed, so start-up is never counted as stale); then every period
+// each robot is sampled, and integrated with the answer to its sample if it comes within the
+// budget, else with its newest command, as its gate decides (zero torque when stale or bogus).
+void PlantApp::runRealtime() {
+  const auto period = seconds(scenario_.timing.T_s);
+  // The integration itself is instantaneous, so up to 80 % of the period can be spent waiting.
+  const auto answer_budget = std::min(period * 4 / 5, seconds(scenario_.timing.deadline_s));
+  const auto epoch = Clock::now();
+  const auto plant_now_s = [epoch] {
+    return std::chrono::duration<double>(Clock::now() - epoch).count();
+  };
+  applyDisturbances();
+  takeGateRequests();
+  for (auto& r : robots_) publish(*r, r->loop.sample(plant_now_s(), dds::steadyNowNs()));
+  std::size_t closed = 0;
+  while (closed < robots_.size() && !stopping_.load()) {
+    takeTorques(Clock::now() + kResendAfter);
+    checkClaims();
+    const auto now = Clock::now();
+    for (auto& r : robots_) {
+      if (r->loop.step() > 0 || r->loop.finished()) continue;
+      if (r->answered) {
+        reportGate(*r, r->loop.integrateAnswer(*r->newest), /*force=*/true);
+        ++closed;
+      } else if (now - r->sent >= kResendAfter) {
+        // Repeat the same sample until it is answered: a reader whose side of the match
+        // completed after the first sample never got it (realtime topics are volatile).
+        publish(*r, r->loop.resend(dds::steadyNowNs()));
+      }
+    }
+  }
+  const auto t0 = Clock::now();
+  for (long k = 1; !robots_.front()->loop.finished() && !stopping_.load(); ++k) {
+    const auto tick = t0 + k * period;
+    std::this_thread::sleep_until(tick);
+    applyDisturbances();
+    takeGateRequests();
+    checkClaims();
+    for (auto& r : robots_) publish(*r, r->loop.sample(plant_now_s(), dds::steadyNowNs()));
+    const auto budget_end = tick + answer_budget;
+    for (std::size_t answered = 0; answered < robots_.size() && Clock::now() < budget_end;) {
+      takeTorques(budget_end);
+      answered = 0;
+      for (const auto& r : robots_) answered += r->answered ? 1 : 0;
+    }
+    for (auto& r : robots_) {
+      reportGate(*r, r->loop.integrate(plant_now_s(), r->newest ? &*r->newest : nullptr));
+    }
+  }
+  for (const auto& r : robots_) logFinished(*r);
 }
 
 void PlantApp::run() {
@@ -187,68 +379,13 @@ void PlantApp::run() {
     if (stopping_.load()) return;
     throw dds::DdsError("no controller (or not every reader) matched within 60 s");
   }
-  const std::uint32_t id = options_.robot_id;
-  const auto period = seconds(scenario_.timing.T_s);
-  const auto deadline = seconds(scenario_.timing.deadline_s);
-  // Realtime: how long after sampling the plant waits for the answer to this very sample
-  // before it integrates with the newest command it has.
-  // The integration itself is instantaneous, so up to 80 % of the period can be spent waiting.
-  const auto answer_budget = std::min(period * 4 / 5, deadline);
-  spdlog::info("robot {}: every peer matched, starting", id);
-
-  // Realtime plant time: seconds on the steady clock since the run started.
-  const auto epoch = Clock::now();
-  const auto plant_now_s = [epoch] {
-    return std::chrono::duration<double>(Clock::now() - epoch).count();
-  };
-  const auto is_answer = [this](const msg::WheelTorque& w) { return loop_.isAnswer(toSample(w)); };
-  auto t0 = epoch;
-  while (!loop_.finished() && !stopping_.load()) {
-    const long k = loop_.step();
-    const auto tick = t0 + k * period;
-    if (realtime_) std::this_thread::sleep_until(tick);
-    applyDisturbances();
-    takeGateRequests();
-    publishState(loop_.sample(plant_now_s(), dds::steadyNowNs()));
-    // Lockstep, and the first sample of a realtime run: wait for the answer (realtime: the
-    // wall clock starts once the loop is closed, so start-up is never counted as stale).
-    if (loop_.waitsForAnswer()) {
-      std::optional<dds::LatestValue<msg::WheelTorque>::Stamped> answer;
-      while (!answer && !stopping_.load()) {
-        answer = torque_.waitFor(is_answer, Clock::now() + std::chrono::milliseconds(500));
-        // Repeat the same sample (the controller drops duplicates) until it is answered.
-        // Realtime topics are volatile: a reader whose side of the match completed after the
-        // first sample never gets it, and the loop would never close. Lockstep: a restarted
-        // controller answers only states sent after it started.
-        if (!answer && !stopping_.load()) publishState(loop_.resend(dds::steadyNowNs()));
-      }
-      if (!answer) break;
-      reportGate(loop_.integrateAnswer(toSample(answer->value)), /*force=*/k == 0);
-      if (realtime_) t0 = Clock::now() - k * period;
-      continue;
-    }
-    // Realtime: the answer to this sample if it comes within the budget, else the newest
-    // command; the gate decides whether it is applied (zero torque when stale or bogus).
-    auto newest = torque_.waitFor(is_answer, tick + answer_budget);
-    if (!newest) newest = torque_.peek();
-    const TorqueSample command = newest ? toSample(newest->value) : TorqueSample{};
-    reportGate(loop_.integrate(plant_now_s(), newest ? &command : nullptr));
-  }
-  const GateCounters& gate = loop_.gate().counters();
-  spdlog::info(
-      "robot {}: run finished at step {} (stale intervals {}, late commands {}, "
-      "refused samples {}, malformed samples {}; gate {}, braked intervals {}, E-stops {})",
-      id, loop_.step(), gate.stale_intervals, gate.late_commands, refused_.load(),
-      dds::malformedSampleCount().load(), gateLevelName(loop_.gate().level()),
-      gate.braked_intervals, gate.estops);
+  spdlog::info("robot{} {}: every peer matched, starting", ids_.size() == 1 ? "" : "s", ids_text_);
   if (realtime_) {
-    const PlantLoop::Ages& applied = loop_.appliedAges();
-    spdlog::info(
-        "robot {}: applied commands {}, age mean {:.1f} ms max {:.1f} ms (deadline {:.0f} ms)", id,
-        applied.count, applied.mean_s() * 1e3, applied.max_s * 1e3,
-        std::chrono::duration<double, std::milli>(deadline).count());
+    runRealtime();
+  } else {
+    runLockstep();
   }
-  idleUntilStopped();
+  if (!stopping_.load()) idleUntilStopped();
 }
 
 }  // namespace nadc::plant

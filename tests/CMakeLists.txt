@@ -34,6 +34,7 @@ nadc_unit_test(dynamic_controller_test SOURCES unit/dynamic_controller_test.cpp)
 nadc_unit_test(trajectory_test SOURCES unit/trajectory_test.cpp)
 nadc_unit_test(plan_transition_test SOURCES unit/plan_transition_test.cpp)
 nadc_unit_test(scenario_test SOURCES unit/scenario_test.cpp LIBS nadc_config)
+nadc_unit_test(robot_set_test SOURCES unit/robot_set_test.cpp)
 # `nadc sim`/`up` command-line values (clients/scenario_options.cpp; CLI11 is header-only).
 nadc_unit_test(scenario_options_test SOURCES unit/scenario_options_test.cpp
                ${PROJECT_SOURCE_DIR}/clients/scenario_options.cpp LIBS nadc_config)

@@ -50,11 +50,11 @@
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
       </qos>
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>1000000</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>100000</depth></historyQos>
         <resourceLimitsQos>
-          <max_samples>64000000</max_samples>
-          <max_instances>64</max_instances>
-          <max_samples_per_instance>1000000</max_samples_per_instance>
+          <max_samples>100000000</max_samples>
+          <max_instances>1000</max_instances>
+          <max_samples_per_instance>100000</max_samples_per_instance>
           <allocated_samples>4096</allocated_samples>
         </resourceLimitsQos>
       </topic>
@@ -72,9 +72,9 @@
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
-          <max_samples>64000000</max_samples>
-          <max_instances>64</max_instances>
-          <max_samples_per_instance>1000000</max_samples_per_instance>
+          <max_samples>100000000</max_samples>
+          <max_instances>1000</max_instances>
+          <max_samples_per_instance>100000</max_samples_per_instance>
           <allocated_samples>4096</allocated_samples>
         </resourceLimitsQos>
       </topic>
@@ -104,8 +104,8 @@
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
         <resourceLimitsQos>
-          <max_samples>4096</max_samples>
-          <max_instances>64</max_instances>
+          <max_samples>64000</max_samples>
+          <max_instances>1000</max_instances>
           <max_samples_per_instance>64</max_samples_per_instance>
           <allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
@@ -131,8 +131,8 @@
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
         <resourceLimitsQos>
-          <max_samples>4096</max_samples>
-          <max_instances>64</max_instances>
+          <max_samples>64000</max_samples>
+          <max_instances>1000</max_instances>
           <max_samples_per_instance>64</max_samples_per_instance>
           <allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
@@ -153,8 +153,8 @@
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>200</depth></historyQos>
         <resourceLimitsQos>
-          <max_samples>12800</max_samples>
-          <max_instances>64</max_instances>
+          <max_samples>200000</max_samples>
+          <max_instances>1000</max_instances>
           <max_samples_per_instance>200</max_samples_per_instance>
           <allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
@@ -175,8 +175,8 @@
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>200</depth></historyQos>
         <resourceLimitsQos>
-          <max_samples>12800</max_samples>
-          <max_instances>64</max_instances>
+          <max_samples>200000</max_samples>
+          <max_instances>1000</max_instances>
           <max_samples_per_instance>200</max_samples_per_instance>
           <allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
@@ -201,8 +201,8 @@
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
         <resourceLimitsQos>
-          <max_samples>512</max_samples>
-          <max_instances>64</max_instances>
+          <max_samples>8000</max_samples>
+          <max_instances>1000</max_instances>
           <max_samples_per_instance>8</max_samples_per_instance>
           <allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
@@ -221,8 +221,8 @@
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>200</depth></historyQos>
         <resourceLimitsQos>
-          <max_samples>12800</max_samples>
-          <max_instances>64</max_instances>
+          <max_samples>200000</max_samples>
+          <max_instances>1000</max_instances>
           <max_samples_per_instance>200</max_samples_per_instance>
           <allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
@@ -242,8 +242,8 @@
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
         <resourceLimitsQos>
-          <max_samples>1024</max_samples>
-          <max_instances>64</max_instances>
+          <max_samples>16000</max_samples>
+          <max_instances>1000</max_instances>
           <max_samples_per_instance>16</max_samples_per_instance>
           <allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
@@ -258,8 +258,8 @@
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
         <resourceLimitsQos>
-          <max_samples>1024</max_samples>
-          <max_instances>64</max_instances>
+          <max_samples>16000</max_samples>
+          <max_instances>1000</max_instances>
           <max_samples_per_instance>16</max_samples_per_instance>
           <allocated_samples>64</allocated_samples>
         </resourceLimitsQos>

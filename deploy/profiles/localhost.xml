@@ -12,6 +12,11 @@
   - QoS of the topics: lockstep (reliable, transient-local with a history deeper than any
     run, so a reader that matched late still gets every sample: nothing is lost whatever the
     discovery order; the services also wait for their readers before step 0) and realtime (reliable keep-last with DEADLINE and LIVELINESS on control topics).
+  - resource limits sized for a fleet: every keyed topic has one instance per robot, so
+    max_instances = 1000 (the largest fleet a deployment serves) and max_samples = 1000 x
+    max_samples_per_instance (Fast DDS requires it); lockstep keeps 100 000 steps per robot
+    (5000 s at T = 50 ms) for a late reader. nadc-plant and nadc-planner refuse a robot set larger than their
+    writer's max_instances; a reader that rejects a sample at a limit logs which limit.
   Every nadc participant is created from "nadc_participant" (create_participant_with_profile).
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
@@ -21,6 +26,12 @@
         <transport_id>nadc_udp_loopback</transport_id>
         <type>UDPv4</type>
         <maxInitialPeersRange>40</maxInitialPeersRange>
+        <!-- A fleet's burst (a RobotState per robot, then its torques and diagnostics)
+             overflowed the default 208 KiB socket buffers: lost datagrams waited for the next
+             heartbeat's repair. 10 robots in lockstep ran 3x faster with 4 MiB (the kernel
+             caps it at net.core.rmem_max / wmem_max). -->
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>
@@ -61,11 +72,11 @@
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
       </qos>
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>1000000</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>100000</depth></historyQos>
         <resourceLimitsQos>
-          <max_samples>64000000</max_samples>
-          <max_instances>64</max_instances>
-          <max_samples_per_instance>1000000</max_samples_per_instance>
+          <max_samples>100000000</max_samples>
+          <max_instances>1000</max_instances>
+          <max_samples_per_instance>100000</max_samples_per_instance>
           <allocated_samples>4096</allocated_samples>
         </resourceLimitsQos>
       </topic>
@@ -82,9 +93,9 @@
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
-          <max_samples>64000000</max_samples>
-          <max_instances>64</max_instances>
-          <max_samples_per_instance>1000000</max_samples_per_instance>
+          <max_samples>100000000</max_samples>
+          <max_instances>1000</max_instances>
+          <max_samples_per_instance>100000</max_samples_per_instance>
           <allocated_samples>4096</allocated_samples>
         </resourceLimitsQos>
       </topic>
@@ -113,8 +124,8 @@
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
         <resourceLimitsQos>
-          <max_samples>4096</max_samples>
-          <max_instances>64</max_instances>
+          <max_samples>64000</max_samples>
+          <max_instances>1000</max_instances>
           <max_samples_per_instance>64</max_samples_per_instance>
           <allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
@@ -139,8 +150,8 @@
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
         <resourceLimitsQos>
-          <max_samples>4096</max_samples>
-          <max_instances>64</max_instances>
+          <max_samples>64000</max_samples>
+          <max_instances>1000</max_instances>
           <max_samples_per_instance>64</max_samples_per_instance>
           <allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
@@ -160,8 +171,8 @@
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>200</depth></historyQos>
         <resourceLimitsQos>
-          <max_samples>12800</max_samples>
-          <max_instances>64</max_instances>
+          <max_samples>200000</max_samples>
+          <max_instances>1000</max_instances>
           <max_samples_per_instance>200</max_samples_per_instance>
           <allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
@@ -181,8 +192,8 @@
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>200</depth></historyQos>
         <resourceLimitsQos>
-          <max_samples>12800</max_samples>
-          <max_instances>64</max_instances>
+          <max_samples>200000</max_samples>
+          <max_instances>1000</max_instances>
           <max_samples_per_instance>200</max_samples_per_instance>
           <allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
@@ -206,8 +217,8 @@
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>8</depth></historyQos>
         <resourceLimitsQos>
-          <max_samples>512</max_samples>
-          <max_instances>64</max_instances>
+          <max_samples>8000</max_samples>
+          <max_instances>1000</max_instances>
           <max_samples_per_instance>8</max_samples_per_instance>
           <allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
@@ -225,8 +236,8 @@
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>200</depth></historyQos>
         <resourceLimitsQos>
-          <max_samples>12800</max_samples>
-          <max_instances>64</max_instances>
+          <max_samples>200000</max_samples>
+          <max_instances>1000</max_instances>
           <max_samples_per_instance>200</max_samples_per_instance>
           <allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
@@ -245,8 +256,8 @@
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
         <resourceLimitsQos>
-          <max_samples>1024</max_samples>
-          <max_instances>64</max_instances>
+          <max_samples>16000</max_samples>
+          <max_instances>1000</max_instances>
           <max_samples_per_instance>16</max_samples_per_instance>
           <allocated_samples>64</allocated_samples>
         </resourceLimitsQos>
@@ -260,8 +271,8 @@
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
         <resourceLimitsQos>
-          <max_samples>1024</max_samples>
-          <max_instances>64</max_instances>
+          <max_samples>16000</max_samples>
+          <max_instances>1000</max_instances>
           <max_samples_per_instance>16</max_samples_per_instance>
           <allocated_samples>64</allocated_samples>
         </resourceLimitsQos>

@@ -98,12 +98,12 @@ void ControllerApp::stop() {
 
 void ControllerApp::waitForReaders(std::uint32_t id) {
   // Lockstep: nothing may be lost, so the first answer to a new robot waits until the torque
-  // writer has matched one reader per robot (plus the observers) and the diagnostics writer every
-  // recorder.
+  // writer has matched one reader per plant process (plus the observers) and the diagnostics
+  // writer every recorder.
   if (realtime_) return;
   const auto keep = [this] { return !stopping_.load(); };
   const auto timeout = std::chrono::seconds(10);
-  if (!dds::waitForReaders(torque_writer_, static_cast<int>(core_->robots()) + torque_observers_,
+  if (!dds::waitForReaders(torque_writer_, static_cast<int>(runs_.plants()) + torque_observers_,
                            timeout, keep) ||
       !dds::waitForReaders(diagnostics_writer_, options_.wait_readers, timeout, keep)) {
     spdlog::warn("robot {}: not every reader matched within 10 s", id);

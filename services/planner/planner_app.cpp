@@ -2,9 +2,11 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 
 #include "nadc/dds/conversions.hpp"
+#include "nadc/scenario/robot_set.hpp"
 
 namespace nadc::planner {
 
@@ -19,37 +21,49 @@ Eigen::Vector2d fleetOffset(const Scenario& scenario, std::uint32_t id) {
 
 }  // namespace
 
+PlannerApp::Robot::Robot(const Scenario& scenario, std::uint32_t robot_id)
+    : id(robot_id),
+      plan(trajectoryForRobot(scenario, robot_id)),
+      fleet_offset_m(fleetOffset(scenario, robot_id)) {}
+
 PlannerApp::PlannerApp(const dds::ServiceOptions& options)
     : scenario_(options.loadScenario()),
       options_(options),
       realtime_(scenario_.timing.mode == TimingMode::kRealtime),
-      plan_(trajectoryForRobot(scenario_, options.robot_id)),
-      fleet_offset_m_(fleetOffset(scenario_, options.robot_id)) {
-  const std::uint32_t id = options.robot_id;
+      ids_(options.robotIds()),
+      // A state per robot and step; the loop drains it every few states.
+      inbox_(std::max<std::size_t>(4096, 16 * ids_.size())) {
+  robots_.reserve(ids_.size());
+  for (std::uint32_t id : ids_) robots_.emplace_back(scenario_, id);
   state_listener_ = std::make_unique<dds::TakeListener<msg::RobotState>>(
-      [this, id](const msg::RobotState& s, const dds::fdds::SampleInfo& info) {
-        if (s.robot_id() != id) return;
+      [this](const msg::RobotState& s, const dds::fdds::SampleInfo& info) {
+        if (find(s.robot_id()) == nullptr) return;
         if (!dds::isValid(s)) {
           refused_.fetch_add(1);
           return;
         }
-        if (runs_.isNewRun(id, info)) inbox_.push(dds::NewPlantRun{id, static_cast<long>(s.k())});
+        if (runs_.isNewRun(s.robot_id(), info)) {
+          inbox_.push(dds::NewPlantRun{s.robot_id(), static_cast<long>(s.k())});
+        }
         inbox_.push(s);
       });
   plan_listener_ = std::make_unique<dds::TakeListener<msg::PlanRequest>>(
-      [this, id](const msg::PlanRequest& p, const dds::fdds::SampleInfo&) {
-        if (p.robot_id() == id) inbox_.push(p);
+      [this](const msg::PlanRequest& p, const dds::fdds::SampleInfo&) {
+        if (find(p.robot_id()) != nullptr) inbox_.push(p);
       });
   const dds::QosProfiles qos = dds::qosProfiles(realtime_);
+  const std::string set = formatRobotSet(ids_);
   participant_ = std::make_unique<dds::Participant>(
-      dds::resolveProfileFile(options.profile), options.domain, "planner_" + std::to_string(id));
+      dds::resolveProfileFile(options.profile), options.domain,
+      ids_.size() == 1 ? "planner_" + set : "planner_" + std::to_string(ids_.front()) + "+");
   auto* state_topic = dds::topicOf<msg::RobotState>(*participant_, dds::topic::kRobotState);
   auto* ref_topic = dds::topicOf<msg::Reference>(*participant_, dds::topic::kReference);
   auto* plan_topic = dds::topicOf<msg::PlanRequest>(*participant_, dds::topic::kPlanRequest);
   reference_writer_ = participant_->writer(ref_topic, qos.reference_writer);
+  dds::requireInstances(reference_writer_, qos.reference_writer, ids_.size());
   participant_->reader(state_topic, qos.control_reader, state_listener_.get());
   participant_->reader(plan_topic, qos.command_reader, plan_listener_.get());
-  spdlog::info("robot {} planner ready ({} mode, domain {})", id,
+  spdlog::info("robot{} {} planner ready ({} mode, domain {})", ids_.size() == 1 ? "" : "s", set,
                realtime_ ? "realtime" : "lockstep", options.domain);
 }
 
@@ -60,41 +74,66 @@ void PlannerApp::stop() {
   inbox_.interrupt();
 }
 
-void PlannerApp::publish(long k) {
+PlannerApp::Robot* PlannerApp::find(std::uint32_t id) {
+  const auto it = std::lower_bound(ids_.begin(), ids_.end(), id);
+  if (it == ids_.end() || *it != id) return nullptr;
+  return &robots_[static_cast<std::size_t>(it - ids_.begin())];
+}
+
+void PlannerApp::publish(const Robot& robot, long k) {
   const double T = scenario_.timing.T_s;
   msg::Reference r;
-  r.robot_id(options_.robot_id);
+  r.robot_id(robot.id);
   r.k(k);
   // The same expressions as the in-process loop: t = k·T as a double product.
-  r.ref_now(dds::toMsg(plan_.at(static_cast<double>(k) * T)));
-  r.ref_next(dds::toMsg(plan_.at(static_cast<double>(k + 1) * T)));
-  r.plan_id(plan_.id());
+  r.ref_now(dds::toMsg(robot.plan.at(static_cast<double>(k) * T)));
+  r.ref_next(dds::toMsg(robot.plan.at(static_cast<double>(k + 1) * T)));
+  r.plan_id(robot.plan.id());
   reference_writer_->write(&r);
 }
 
-void PlannerApp::acceptPlan(const msg::PlanRequest& p, long next_k) {
-  const double start_s = static_cast<double>(next_k) * scenario_.timing.T_s;
+void PlannerApp::acceptPlan(Robot& r, const msg::PlanRequest& p) {
+  const double start_s = static_cast<double>(r.next_k) * scenario_.timing.T_s;
   std::string why;
   std::optional<ActivePlan> plan;
-  std::optional<PlanSpec> spec;
-  if (p.plan_id() == 0 || p.plan_id() <= plan_.id()) {
+  if (p.plan_id() == 0 || p.plan_id() <= r.plan.id()) {
     why = "plan_id must be > 0 and increasing";
-  } else if (!(spec = dds::toCore(p, why))) {
-    // why: the kind is unknown
-  } else if (auto curve = makePlanCurve(*spec, fleet_offset_m_, why)) {
-    // The join's limits: the plan's own speed and acceleration limits (ω_max: a constant
-    // until the scenario has a key for it).
-    const JoinLimits limits{p.speed_mps(), p.accel_mps2(), kJoinTurnRate_radps};
-    plan = ActivePlan::joined(plan_, start_s, p.plan_id(), std::move(*curve), limits, why);
+  } else if (const auto spec = dds::toCore(p, why)) {
+    if (auto curve = makePlanCurve(*spec, r.fleet_offset_m, why)) {
+      // The join's limits: the plan's own speed and acceleration limits (ω_max: a constant
+      // until the scenario has a key for it).
+      const JoinLimits limits{p.speed_mps(), p.accel_mps2(), kJoinTurnRate_radps};
+      plan = ActivePlan::joined(r.plan, start_s, p.plan_id(), std::move(*curve), limits, why);
+    }
   }
   if (!plan) {
-    spdlog::warn("plan {} refused: {}", p.plan_id(), why);
+    spdlog::warn("robot {}: plan {} refused: {}", r.id, p.plan_id(), why);
     refused_.fetch_add(1);
     return;
   }
-  plan_ = std::move(*plan);
-  spdlog::info("plan {} accepted, from reference {} (t = {} s), joined in {:.2f} s", plan_.id(),
-               next_k, start_s, plan_.joinDuration_s());
+  r.plan = std::move(*plan);
+  spdlog::info("robot {}: plan {} accepted, from reference {} (t = {} s), joined in {:.2f} s", r.id,
+               r.plan.id(), r.next_k, start_s, r.plan.joinDuration_s());
+}
+
+void PlannerApp::handle(const Event& e) {
+  if (const auto* p = std::get_if<msg::PlanRequest>(&e)) {
+    acceptPlan(*find(p->robot_id()), *p);
+    return;
+  }
+  if (const auto* n = std::get_if<dds::NewPlantRun>(&e)) {
+    Robot& r = *find(n->robot_id);
+    r.next_k = n->k;
+    if (r.plan.id() != 0) r.plan.restartAt(static_cast<double>(n->k) * scenario_.timing.T_s);
+    spdlog::info(
+        "robot {}: new plant run from k = {}: references from there, plan {} from its start", r.id,
+        n->k, r.plan.id());
+    return;
+  }
+  const auto& s = std::get<msg::RobotState>(e);
+  Robot& r = *find(s.robot_id());
+  // On state k, the reference of step k+2 (so k+1 is always already there).
+  while (r.next_k <= static_cast<long>(s.k()) + 2) publish(r, r.next_k++);
 }
 
 void PlannerApp::run() {
@@ -104,32 +143,22 @@ void PlannerApp::run() {
     if (stopping_.load()) return;
     throw dds::DdsError("not every Reference reader matched within 60 s");
   }
-  publish(0);
-  publish(1);
-  next_k_ = 2;
-  spdlog::info("robot {}: references 0 and 1 written, the next ones follow the states",
-               options_.robot_id);
+  for (Robot& r : robots_) {
+    publish(r, 0);
+    publish(r, 1);
+    r.next_k = 2;
+  }
+  spdlog::info("robot{} {}: references 0 and 1 written, the next ones follow the states",
+               ids_.size() == 1 ? "" : "s", formatRobotSet(ids_));
   std::vector<Event> events;
   while (!stopping_.load()) {
     inbox_.drain(events, std::chrono::steady_clock::now() + std::chrono::milliseconds(200));
-    for (const Event& e : events) {
-      if (const auto* p = std::get_if<msg::PlanRequest>(&e)) {
-        acceptPlan(*p, next_k_);
-        continue;
-      }
-      if (const auto* n = std::get_if<dds::NewPlantRun>(&e)) {
-        next_k_ = n->k;
-        if (plan_.id() != 0) plan_.restartAt(static_cast<double>(n->k) * scenario_.timing.T_s);
-        spdlog::info("new plant run from k = {}: references from there, plan {} from its start",
-                     n->k, plan_.id());
-        continue;
-      }
-      const auto& s = std::get<msg::RobotState>(e);
-      // On state k, the reference of step k+2 (so k+1 is always already there).
-      while (next_k_ <= static_cast<long>(s.k()) + 2) publish(next_k_++);
-    }
+    for (const Event& e : events) handle(e);
   }
-  spdlog::info("published references 0..{}, refused samples {}", next_k_ - 1, refused_.load());
+  for (const Robot& r : robots_) {
+    spdlog::info("robot {}: published references 0..{}", r.id, r.next_k - 1);
+  }
+  spdlog::info("refused samples {}, inbox overflows {}", refused_.load(), inbox_.overflowed());
 }
 
 }  // namespace nadc::planner

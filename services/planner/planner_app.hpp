@@ -1,6 +1,8 @@
 #pragma once
-// The planner service for one robot: Reference 0 and 1 at start, then Reference k+2 when it
-// sees RobotState k, so the controller always has the reference of its step (one ahead).
+// The planner service for a set of robots (--robots 1-200, or the one robot of --robot-id), with
+// one participant and one Reference writer (an instance per robot). For each robot: Reference 0
+// and 1 at start, then Reference k+2 when it sees its RobotState k, so the controller always has
+// the reference of its step (one ahead).
 // Reference j carries p_r, v_r, ω_r at t_j and at t_{j+1}. A PlanRequest replaces the plan
 // from the next reference it publishes: the new plan, translated by the robot's fleet offset,
 // starts there with a join from where the reference is (ActivePlan), so it never jumps. A
@@ -9,6 +11,7 @@
 #include <atomic>
 #include <memory>
 #include <variant>
+#include <vector>
 
 #include "nadc/dds/mailbox.hpp"
 #include "nadc/dds/participant.hpp"
@@ -30,17 +33,27 @@ class PlannerApp : public dds::Service {
 
  private:
   using Event = std::variant<msg::RobotState, msg::PlanRequest, dds::NewPlantRun>;
-  void publish(long k);
-  void acceptPlan(const msg::PlanRequest& request, long next_k);
+  /// What the planner keeps of one robot.
+  struct Robot {
+    Robot(const Scenario& scenario, std::uint32_t id);
+    std::uint32_t id;
+    ActivePlan plan;
+    Eigen::Vector2d fleet_offset_m;  ///< [m] this robot's translation (trajectoryForRobot)
+    long next_k{0};                  ///< the next reference index to publish
+  };
+  /// The robot of `id` (nullptr: another planner's).
+  Robot* find(std::uint32_t id);
+  void publish(const Robot& r, long k);
+  void acceptPlan(Robot& r, const msg::PlanRequest& request);
+  void handle(const Event& event);
 
   Scenario scenario_;
   dds::ServiceOptions options_;
   bool realtime_;
-  ActivePlan plan_;
-  Eigen::Vector2d fleet_offset_m_;  ///< [m] this robot's translation (trajectoryForRobot)
-  long next_k_{0};                  ///< the next reference index to publish
+  std::vector<std::uint32_t> ids_;  ///< sorted; index i is robots_[i]
+  std::vector<Robot> robots_;       ///< fixed after construction
   std::atomic<bool> stopping_{false};
-  dds::Mailbox<Event> inbox_{4096};
+  dds::Mailbox<Event> inbox_;
   std::atomic<std::uint64_t> refused_{0};
   dds::PlantRuns runs_;
 

@@ -15,5 +15,6 @@ function(nadc_app_test name)
 endfunction()
 
 nadc_app_test(plant_loop_test SOURCES plant_loop_test.cpp LIBS nadc_plant_loop)
+nadc_app_test(plant_claim_test SOURCES plant_claim_test.cpp LIBS nadc_plant_loop)
 nadc_app_test(controller_core_test SOURCES controller_core_test.cpp LIBS nadc_controller_core
               nadc_plant_loop)

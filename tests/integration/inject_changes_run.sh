@@ -17,8 +17,8 @@ run_probe send_payload send --hold 1 payload || fail "send payload"
 sleep 1
 run_probe send_plan send --hold 1 waypoints || fail "send plan"
 wait $UP || { cat "$work/up.txt"; tail -n 20 "$work"/up/logs/*.log; fail "nadc up failed"; }
-grep -q "disturbance 1 (payload) queued" "$work/up/logs/nadc-plant-1.log" || fail "plant did not take the disturbance"
-grep -q "plan 1 accepted" "$work/up/logs/nadc-planner-1.log" || fail "planner did not take the plan"
+grep -q "robot 1: disturbance 1 (payload) queued" "$work/up/logs/nadc-plant.log" || fail "plant did not take the disturbance"
+grep -q "robot 1: plan 1 accepted" "$work/up/logs/nadc-planner.log" || fail "planner did not take the plan"
 python3 - "$work/sim/trace_adaptive.csv" "$work/up/trace_adaptive.csv" <<'PY' || fail "the changes did not show"
 import csv, sys
 sim = {r["k"]: r for r in csv.DictReader(open(sys.argv[1]))}

@@ -83,10 +83,10 @@ allowed = 0.5 * (2 * a_max) * (1 / k1 + 2 * T) ** 2
 def trace(robot):
     return [{k: float(v) for k, v in r.items()} for r in csv.DictReader(open(f"{up}/robot_{robot}/trace_adaptive.csv"))]
 def switches(robot):  # [(plan id, switch time, join duration)]
-    log = re.sub(r"\x1b\[[0-9;]*m", "", open(f"{up}/logs/nadc-planner-{robot}.log").read())
+    log = re.sub(r"\x1b\[[0-9;]*m", "", open(f"{up}/logs/nadc-planner.log").read())
     # (an old planner, which logs no join, reads as a join of 0 s: the test then judges it too)
     return [(int(a), float(b), float(c or 0)) for a, b, c in
-            re.findall(r"plan (\d+) accepted, from reference \d+ \(t = ([0-9.]+) s\)(?:, joined in ([0-9.]+) s)?", log)]
+            re.findall(rf"robot {robot}: plan (\d+) accepted, from reference \d+ \(t = ([0-9.]+) s\)(?:, joined in ([0-9.]+) s)?", log)]
 ok = True
 def expect(cond, what):
     global ok

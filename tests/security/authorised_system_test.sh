@@ -40,6 +40,7 @@ check "the observer counted ${received:-no} samples of the $((steps + 1)) states
 for s in plant planner controller monitor; do stop_and_check "$s"; done
 check_log controller "robot 1: $((steps + 1)) steps, 0 rejected inputs, 0 without their reference" \
   "the controller answered every state (k = 0..$steps), none without its reference"
-check_log planner "published references 0\.\.10[0-9], refused samples 0" \
+check_log planner "robot 1: published references 0\.\.10[0-9]" \
   "the planner published every reference (one step ahead)"
+check_log planner "refused samples 0," "the planner refused no sample"
 finish

@@ -1,5 +1,6 @@
 #include "nadc/dds/participant.hpp"
 
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <array>
@@ -62,7 +63,7 @@ std::string resolveProfileFile(const std::string& requested) {
 }
 
 Participant::Participant(const std::string& profile_file, int domain, const std::string& name,
-                         fdds::DomainParticipantListener* listener) {
+                         fdds::DomainParticipantListener* listener, const std::string& user_data) {
   loadProfilesOnce(profile_file);
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos;
@@ -73,6 +74,7 @@ Participant::Participant(const std::string& profile_file, int domain, const std:
   }
   // Announced in discovery: `nadc topics` and command clients tell e.g. a recorder by it.
   qos.name(participantName(name));
+  if (!user_data.empty()) qos.user_data().data_vec().assign(user_data.begin(), user_data.end());
   // The listener from the start: discovery callbacks begin as soon as the participant exists.
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(domain), qos, listener,
                                              fdds::StatusMask::none());
@@ -178,6 +180,47 @@ fdds::DataReader* Participant::reader(fdds::Topic* t, const std::string& profile
     throw DdsError("cannot create reader of " + t->get_name() + " from profile " + profile);
   }
   return r;
+}
+
+void requireInstances(fdds::DataWriter* writer, const std::string& profile, std::size_t robots) {
+  const std::int32_t limit = writer->get_qos().resource_limits().max_instances;
+  if (limit > 0 && robots > static_cast<std::size_t>(limit)) {
+    throw DdsError(std::to_string(robots) +
+                   " robots exceed max_instances = " + std::to_string(limit) + " of the " +
+                   writer->get_topic()->get_name() + " writer (profile " + profile +
+                   "): serve fewer robots per process or " + "raise the limit in the profile");
+  }
+}
+
+void logRejectedSamples(fdds::DataReader* reader, const fdds::SampleRejectedStatus& status) {
+  static std::mutex mutex;
+  static std::map<fdds::DataReader*, std::chrono::steady_clock::time_point> last;
+  const auto now = std::chrono::steady_clock::now();
+  {
+    std::lock_guard lock(mutex);
+    auto [it, first] = last.try_emplace(reader, now);
+    if (!first && now - it->second < std::chrono::seconds(1)) return;
+    it->second = now;
+  }
+  const auto& limits = reader->get_qos().resource_limits();
+  std::string limit = "a resource limit";
+  switch (status.last_reason) {
+    case fdds::REJECTED_BY_INSTANCES_LIMIT:
+      limit = "max_instances = " + std::to_string(limits.max_instances);
+      break;
+    case fdds::REJECTED_BY_SAMPLES_LIMIT:
+      limit = "max_samples = " + std::to_string(limits.max_samples);
+      break;
+    case fdds::REJECTED_BY_SAMPLES_PER_INSTANCE_LIMIT:
+      limit = "max_samples_per_instance = " + std::to_string(limits.max_samples_per_instance);
+      break;
+    default:
+      break;
+  }
+  spdlog::error(
+      "{} reader rejected {} sample(s) so far: {} reached (the profile's resource "
+      "limits are smaller than this fleet)",
+      reader->get_topicdescription()->get_name(), status.total_count, limit);
 }
 
 namespace {

@@ -20,6 +20,7 @@
 
 #include "nadc/common/scenario_file.hpp"
 #include "nadc/dds/participant.hpp"
+#include "nadc/scenario/robot_set.hpp"
 
 namespace nadc::dds {
 
@@ -30,9 +31,14 @@ void ServiceOptions::addTo(CLI::App& app, bool with_robot_id, int default_wait_r
   app.add_option("--set", overrides, "override one scenario key, e.g. --set controller.kd=0.3")
       ->type_name("KEY=VALUE");
   if (with_robot_id) {
-    app.add_option("--robot-id", robot_id, "robot id (>= 1)")
-        ->check(CLI::Range(1u, 1000000u))
-        ->capture_default_str();
+    auto* one = app.add_option("--robot-id", robot_id, "robot id (>= 1)")
+                    ->check(CLI::Range(1u, kMaxRobotId))
+                    ->capture_default_str();
+    app.add_option("--robots", robots,
+                   "the robots this process serves, e.g. 1-200 or 1,3,10-12 (instead of "
+                   "--robot-id); at most the max_instances of the profile's writers")
+        ->type_name("SET")
+        ->excludes(one);
   }
   app.add_option("--domain", domain, "DDS domain id")
       ->check(CLI::Range(0, 232))
@@ -55,6 +61,16 @@ Scenario ServiceOptions::loadScenario() const {
   std::vector<std::string> all = overrides;
   if (!mode.empty()) all.push_back("timing.mode=" + mode);
   return nadc::loadScenario(scenario_file, all);
+}
+
+std::vector<std::uint32_t> ServiceOptions::robotIds() const {
+  if (robots.empty()) return {robot_id};
+  std::string why;
+  // The profile's max_instances is the real limit (checked when the writers exist); this one
+  // only bounds what a typo could allocate.
+  auto ids = parseRobotSet(robots, kMaxRobotId, why);
+  if (!ids) throw ConfigError("--robots: " + why);
+  return *ids;
 }
 
 namespace {

@@ -67,9 +67,11 @@ class Participant {
  public:
   /// Loads `profile_file` (once per process) and creates the participant from
   /// kParticipantProfile on `domain`, announced as participantName(name), with `listener`
-  /// (discovery callbacks only: StatusMask::none()) from its creation on. Throws DdsError.
+  /// (discovery callbacks only: StatusMask::none()) from its creation on, with `user_data` in
+  /// its USER_DATA QoS (what other participants see of it on discovery). Throws DdsError.
   Participant(const std::string& profile_file, int domain, const std::string& name,
-              fdds::DomainParticipantListener* listener = nullptr);
+              fdds::DomainParticipantListener* listener = nullptr,
+              const std::string& user_data = {});
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
@@ -101,6 +103,14 @@ class Participant {
   std::chrono::nanoseconds assert_period_{0};
   std::thread asserter_;
 };
+
+/// Throws DdsError when a writer made from `profile` cannot hold one instance per robot of a
+/// fleet of `robots` (its max_instances), naming the limit.
+void requireInstances(fdds::DataWriter* writer, const std::string& profile, std::size_t robots);
+
+/// Logs (at most once a second per reader) that `reader` rejected samples at a resource limit,
+/// naming the limit and its value: silent loss would look like a dead writer.
+void logRejectedSamples(fdds::DataReader* reader, const fdds::SampleRejectedStatus& status);
 
 /// The readers a writer is matched with now.
 int matchedReaders(fdds::DataWriter* writer);

@@ -8,6 +8,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <map>
 #include <mutex>
+#include <set>
 
 namespace nadc::dds {
 
@@ -28,6 +29,15 @@ class PlantRuns {
     if (first || it->second == info.publication_handle) return false;
     it->second = info.publication_handle;
     return true;
+  }
+
+  /// The plant processes (RobotState writers) of the robots seen, each counted once: a
+  /// process may simulate many robots.
+  std::size_t plants() {
+    std::lock_guard lock(mutex_);
+    std::set<eprosima::fastdds::dds::InstanceHandle_t> distinct;
+    for (const auto& [id, writer] : writers_) distinct.insert(writer);
+    return distinct.size();
   }
 
  private:

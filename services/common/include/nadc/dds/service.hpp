@@ -16,6 +16,7 @@ struct ServiceOptions {
   std::string scenario_file;
   std::vector<std::string> overrides;
   std::uint32_t robot_id{1};
+  std::string robots;  ///< --robots SET (robot_set.hpp); empty: the one robot of --robot-id
   int domain{0};
   std::string profile;
   std::string mode;  ///< empty: the scenario's timing.mode
@@ -26,6 +27,8 @@ struct ServiceOptions {
   void addTo(CLI::App& app, bool with_robot_id, int default_wait_readers);
   /// The scenario after file, --set and --mode (throws ConfigError).
   Scenario loadScenario() const;
+  /// The robots this process serves: --robots, else --robot-id (throws ConfigError).
+  std::vector<std::uint32_t> robotIds() const;
 };
 
 /// A service: constructor sets up everything or throws; run() blocks until stop() or until

@@ -81,6 +81,11 @@ class TakeListener : public fdds::DataReaderListener {
     }
   }
 
+  void on_sample_rejected(fdds::DataReader* reader,
+                          const fdds::SampleRejectedStatus& status) override {
+    logRejectedSamples(reader, status);
+  }
+
  private:
   std::function<void(const Msg&, const fdds::SampleInfo&)> on_sample_;
   Msg sample_;

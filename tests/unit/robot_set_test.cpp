@@ -1,0 +1,59 @@
+// Robot sets as the command lines give them (--robots of nadc-plant, nadc-planner, nadc sim).
+#include "nadc/scenario/robot_set.hpp"
+
+#include <gtest/gtest.h>
+
+namespace nadc {
+namespace {
+
+std::vector<std::uint32_t> parsed(const std::string& text, std::size_t max = 1000) {
+  std::string why;
+  const auto ids = parseRobotSet(text, max, why);
+  EXPECT_TRUE(ids) << text << ": " << why;
+  return ids ? *ids : std::vector<std::uint32_t>{};
+}
+
+std::string refused(const std::string& text, std::size_t max = 1000) {
+  std::string why;
+  EXPECT_FALSE(parseRobotSet(text, max, why)) << text;
+  return why;
+}
+
+TEST(RobotSet, SingleIdsRangesAndListsAreSortedSets) {
+  EXPECT_EQ(parsed("7"), (std::vector<std::uint32_t>{7}));
+  EXPECT_EQ(parsed("1-4"), (std::vector<std::uint32_t>{1, 2, 3, 4}));
+  EXPECT_EQ(parsed("10-11,3,5"), (std::vector<std::uint32_t>{3, 5, 10, 11}));
+  EXPECT_EQ(parsed("1-200").size(), 200u);
+  EXPECT_EQ(parsed("1000000"), (std::vector<std::uint32_t>{1000000}));
+}
+
+TEST(RobotSet, BadTextIsRefusedNamingThePart) {
+  EXPECT_NE(refused("").find("empty"), std::string::npos);
+  EXPECT_NE(refused("0").find("'0'"), std::string::npos);  // 0 means "every robot"
+  EXPECT_NE(refused("1,x").find("'x'"), std::string::npos);
+  EXPECT_NE(refused("1-").find("'1-'"), std::string::npos);
+  EXPECT_NE(refused("-3").find("'-3'"), std::string::npos);
+  EXPECT_NE(refused("1,,2").find("''"), std::string::npos);
+  EXPECT_NE(refused("5-2").find("ends before it starts"), std::string::npos);
+  EXPECT_NE(refused("1000001").find("1000001"), std::string::npos);
+  EXPECT_NE(refused("4294967297").find("4294967297"), std::string::npos);
+  EXPECT_NE(refused("1-3,2").find("robot 2 is in"), std::string::npos);
+}
+
+TEST(RobotSet, MoreThanTheFleetLimitIsRefused) {
+  EXPECT_EQ(parsed("1-10", 10).size(), 10u);
+  EXPECT_NE(refused("1-11", 10).find("more than 10 robots"), std::string::npos);
+  EXPECT_NE(refused("1-6,20-24", 10).find("more than 10"), std::string::npos);
+  EXPECT_NE(refused("1-1000000", 1000).find("more than 1000"), std::string::npos);
+}
+
+TEST(RobotSet, FormatFoldsRangesAndRoundTrips) {
+  EXPECT_EQ(formatRobotSet({1, 2, 3, 7}), "1-3,7");
+  EXPECT_EQ(formatRobotSet({1, 2, 5}), "1,2,5");
+  EXPECT_EQ(formatRobotSet({4}), "4");
+  for (const std::string text : {"1-3,7", "1,2,5", "9", "1-200", "2,4-6,8-10"})
+    EXPECT_EQ(formatRobotSet(parsed(text)), text);
+}
+
+}  // namespace
+}  // namespace nadc
