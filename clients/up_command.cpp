@@ -111,9 +111,10 @@ RunResult runSystem(const UpOptions& o, const Scenario& scenario, ControllerKind
 
   const long n = scenario.steps();
   const auto start = std::chrono::steady_clock::now();
-  // Lockstep ends when every row is recorded; realtime after the duration plus a margin.
-  const double limit_s =
-      (realtime ? scenario.timing.duration_s : 0.0) + 60.0 + 0.01 * static_cast<double>(n);
+  // Lockstep ends when every row is recorded; realtime after the duration plus a margin. The
+  // margin: start-up, and 5 ms per robot-step (lockstep runs take well under 1 ms each).
+  const double limit_s = (realtime ? scenario.timing.duration_s : 0.0) + 60.0 +
+                         0.005 * static_cast<double>(n) * static_cast<double>(o.robots);
   auto last_print = start;
   // Realtime: once every plant is done, what has not arrived 1 s later is reported missing.
   std::optional<std::chrono::steady_clock::time_point> plants_done;

@@ -106,6 +106,7 @@ PlantApp::PlantApp(const dds::ServiceOptions& options)
   const dds::QosProfiles qos = dds::qosProfiles(realtime_);
   const std::string name =
       ids_.size() == 1 ? "plant_" + ids_text_ : "plant_" + std::to_string(ids_.front()) + "+";
+  created_ = Clock::now();
   participant_ =
       std::make_unique<dds::Participant>(dds::resolveProfileFile(options.profile), options.domain,
                                          name, claim_listener_.get(), encodeClaim(claim_));
@@ -151,8 +152,21 @@ bool PlantApp::waitForPeers() {
     return !stopping_.load();
   };
   const auto timeout = std::chrono::seconds(60);
-  if (!dds::waitForWriters(torque_reader_, 1, timeout, keep)) return false;
-  return dds::waitForReaders(state_writer_, options_.wait_readers, timeout, keep);
+  if (!dds::waitForWriters(torque_reader_, 1, timeout, keep) ||
+      !dds::waitForReaders(state_writer_, options_.wait_readers, timeout, keep)) {
+    return false;
+  }
+  // Another plant's claim comes with its participant's announcements, which a running
+  // participant repeats every announcement period of the profile (leaseAnnouncement; an answer
+  // to a newcomer's first announcement may wait for it): a process that overlaps one already
+  // running refuses before it publishes a state of a robot that is not its own.
+  const auto& discovery = participant_->get()->get_qos().wire_protocol().builtin.discovery_config;
+  const auto settled =
+      created_ + std::chrono::nanoseconds(discovery.leaseDuration_announcementperiod.to_ns()) +
+      std::chrono::milliseconds(200);
+  while (Clock::now() < settled && keep())
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  return keep();
 }
 
 void PlantApp::applyDisturbances() {

@@ -84,6 +84,7 @@ class PlantApp : public dds::Service {
   std::vector<TorqueSample> received_;     ///< takeTorques' buffer
   std::atomic<std::uint64_t> refused_{0};  ///< invalid samples refused at the adapter
   PlantClaim claim_;
+  Clock::time_point created_;  ///< of the participant
   mutable std::mutex conflict_mutex_;
   std::string conflict_;  ///< why this process must not run (set by the claim listener)
 

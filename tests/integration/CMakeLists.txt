@@ -57,3 +57,8 @@ set_tests_properties(dds_shutdown_lockstep PROPERTIES LABELS dds TIMEOUT 600)
 add_test(NAME dds_clients_stop COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/clients_stop_test.sh)
 set_tests_properties(dds_clients_stop PROPERTIES LABELS dds TIMEOUT 300 ENVIRONMENT
   "NADC_BIN_DIR=${CMAKE_BINARY_DIR}/bin;NADC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+
+# Fleets (labels dds and fleet): one process per role serves every robot.
+nadc_dds_test(fleet_lockstep fleet_lockstep_test.sh 900)
+nadc_dds_test(fleet_mixed fleet_mixed_test.sh 300)
+set_tests_properties(fleet_lockstep fleet_mixed PROPERTIES LABELS "dds;fleet")

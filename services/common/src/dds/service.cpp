@@ -190,6 +190,9 @@ int serviceMain(int argc, char** argv, CLI::App& cli, const ServiceOptions& opti
   int code = 0;
   try {
     service->run();
+  } catch (const ConfigError& e) {  // found once running, e.g. a robot another process has
+    spdlog::error("configuration: {}", e.what());
+    code = 2;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     code = 1;

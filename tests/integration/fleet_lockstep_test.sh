@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# fleet test (lockstep): `nadc up --robots N` serves the whole fleet with 4 service processes
+# (plant, planner, controller, monitor), and every robot's trace equals, bit for bit, the
+# in-process run of that robot (`nadc sim --robots N`: same scenario, fleet offset and noise
+# seed), so one process per role changes nothing a robot sees.
+# Usage: fleet_lockstep_test.sh BIN_DIR [ROBOTS] [DURATION_S]
+source "$(dirname "$0")/../support/lib.sh"
+enter_private_netns "$@"
+setup_work
+robots=${2:-100} duration=${3:-20}
+steps=$(awk -v d="$duration" 'BEGIN { printf "%d", d / 0.05 + 0.5 }')
+"$NADC_BIN_DIR/nadc" sim --robots "$robots" --duration "$duration" --controller adaptive \
+  --out "$work/sim" >"$work/sim.txt" || { cat "$work/sim.txt"; fail "nadc sim --robots failed"; }
+t0=$(date +%s.%N)
+timeout 900 $(weighted) "$NADC_BIN_DIR/nadc" up --robots "$robots" --duration "$duration" \
+  --controller adaptive --domain "$domain" --quiet --out "$work/up" >"$work/up.txt" 2>&1 || {
+  cat "$work/up.txt"; tail -n 20 "$work"/up/logs/*.log; fail "nadc up --robots $robots failed"; }
+wall=$(awk -v t0="$t0" -v t1="$(date +%s.%N)" 'BEGIN { printf "%.1f", t1 - t0 }')
+grep -E '^ran ' "$work/up.txt" | sed 's/^/  /'
+echo "  $((robots * (steps + 1))) robot-steps in $wall s wall (nadc up, start-up included)"
+services=$(cd "$work/up/logs" && ls -- *.log | tr '\n' ' ')
+check "4 service processes served $robots robots: $services" \
+  test "$(ls "$work/up/logs" | wc -l)" -eq 4
+check "the plant process simulated every robot" \
+  test "$(grep -c 'run finished at step' "$work/up/logs/nadc-plant.log")" -eq "$robots"
+differ=() short=()
+for i in $(seq 1 "$robots"); do
+  f="$work/up/robot_$i/trace_adaptive.csv"
+  [ "$(wc -l <"$f" 2>/dev/null || echo 0)" -eq $((steps + 2)) ] || short+=("$i")
+  cmp -s "$work/sim/robot_$i/trace_adaptive.csv" "$f" || differ+=("$i")
+done
+check "every robot's trace has its $((steps + 1)) rows (short: ${short[*]:-none})" test ${#short[@]} -eq 0
+check "every robot's trace equals its in-process run bit for bit (differ: ${differ[*]:-none})" \
+  test ${#differ[@]} -eq 0
+check "fleet.csv has a row per robot and window" \
+  test "$(grep -c ',adaptive,' "$work/up/fleet.csv")" -ge "$robots"
+check "fleet.png drawn" test -s "$work/up/fleet.png"
+finish
