@@ -16,6 +16,7 @@
 #include "commands.hpp"
 #include "fleet_outputs.hpp"
 #include "nadc/common/scenario_file.hpp"
+#include "nadc/scenario/robot_set.hpp"
 #include "run_outputs.hpp"
 #include "run_recorder.hpp"
 #include "scenario_options.hpp"
@@ -31,6 +32,7 @@ struct UpOptions {
   ScenarioOptions scenario;
   std::string mode{"lockstep"};
   int robots{1};
+  int controllers{1};  ///< controller shards
   int domain{0};
   std::string profile;
   bool quiet{false};
@@ -98,16 +100,27 @@ RunResult runSystem(const UpOptions& o, const Scenario& scenario, ControllerKind
   // One process per role, whatever the number of robots: nadc-plant simulates them all,
   // nadc-planner plans for them all, the controller and the monitor serve every robot they see.
   // Readers each writer waits for before step 0 (lockstep QoS is transient-local, so these
-  // waits only make the start clean, nothing depends on them): RobotState: controller,
-  // planner, monitor, recorder; Reference: controller, monitor, recorder; WheelTorque besides
-  // the plant: monitor, recorder; diagnostics: monitor, recorder.
+  // waits only make the start clean, nothing depends on them): RobotState: the controllers,
+  // planner, monitor, recorder; Reference: the controllers, monitor, recorder; WheelTorque
+  // besides the plant: monitor, recorder; diagnostics: monitor, recorder.
   const std::string robots = "1-" + std::to_string(o.robots);
   children.start(spec("nadc-monitor", "nadc-monitor", {}));
-  children.start(spec(
-      "nadc-controller", "nadc-controller",
-      {"--controller", controllerName(kind), "--wait-readers", "2", "--torque-observers", "2"}));
-  children.start(spec("nadc-planner", "nadc-planner", {"--robots", robots, "--wait-readers", "3"}));
-  children.start(spec("nadc-plant", "nadc-plant", {"--robots", robots, "--wait-readers", "4"}));
+  for (int i = 0; i < o.controllers; ++i) {
+    std::vector<std::string> args{
+        "--controller", controllerName(kind), "--wait-readers", "2", "--torque-observers", "2"};
+    std::string name = "nadc-controller";
+    if (o.controllers > 1) {
+      args.insert(args.end(), {"--shard", std::to_string(i) + "/" + std::to_string(o.controllers)});
+      name += "-shard" + std::to_string(i);
+    }
+    children.start(spec(name, "nadc-controller", args));
+  }
+  const std::string reference_readers = std::to_string(o.controllers + 2);
+  const std::string state_readers = std::to_string(o.controllers + 3);
+  children.start(spec("nadc-planner", "nadc-planner",
+                      {"--robots", robots, "--wait-readers", reference_readers}));
+  children.start(
+      spec("nadc-plant", "nadc-plant", {"--robots", robots, "--wait-readers", state_readers}));
 
   const long n = scenario.steps();
   const auto start = std::chrono::steady_clock::now();
@@ -183,6 +196,10 @@ void addUpCommand(CLI::App& app, Action& action) {
                 "number of robots (ids 1..N), simulated by one plant process and planned by one "
                 "planner process")
       ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  c->add_option("--controllers", o->controllers,
+                "controller shards: controller I serves the robots with robot_id mod K = I")
+      ->check(CLI::Range(1, static_cast<int>(kMaxShards)))
       ->capture_default_str();
   c->add_option("--domain", o->domain, "DDS domain id")
       ->check(CLI::Range(0, 232))

@@ -33,6 +33,15 @@ TorqueSample toSample(const msg::WheelTorque& w) {
 /// How long a lockstep state waits for its answer before it is sent again.
 constexpr auto kResendAfter = std::chrono::milliseconds(500);
 
+/// Lockstep flow control: after this many states the plant waits until every RobotState
+/// reader acknowledged them. Without it a slow reader (a monitor, a recorder) of a fleet falls
+/// behind without bound, and Fast DDS 2.9.1 then pays O(lag) per sample: a writer's ReaderProxy
+/// keeps the reader's unacknowledged changes in a ResourceLimitedVector that grows by one
+/// element at a time beyond allocated_samples (resource_limits_from_history with increment 1),
+/// copying the whole vector on every write — 100 robots ran 5x slower as the run went on. Well
+/// below allocated_samples (4096), so that vector never grows.
+constexpr long kAckEveryStates = 1024;
+
 }  // namespace
 
 /// Sees the other plant processes' claims on discovery (plant_claim.hpp).
@@ -306,6 +315,7 @@ void PlantApp::runLockstep() {
   for (auto& r : robots_) publish(*r, r->loop.sample(0.0, dds::steadyNowNs()));
   std::size_t running = robots_.size();
   std::vector<Robot*> advanced;
+  long unacknowledged = static_cast<long>(robots_.size());  ///< states since the last wait
   while (running > 0 && !stopping_.load()) {
     takeTorques(Clock::now() + kResendAfter);
     checkClaims();
@@ -332,6 +342,11 @@ void PlantApp::runLockstep() {
     applyDisturbances();
     takeGateRequests();
     for (Robot* r : advanced) publish(*r, r->loop.sample(0.0, dds::steadyNowNs()));
+    unacknowledged += static_cast<long>(advanced.size());
+    if (unacknowledged >= kAckEveryStates) {
+      state_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
+      unacknowledged = 0;
+    }
   }
 }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "nadc/dds/conversions.hpp"
+#include "nadc/dds/shard_filter.hpp"
 
 namespace nadc::controller {
 
@@ -30,7 +31,8 @@ ReferenceSample toSample(const msg::Reference& r) {
 }  // namespace
 
 ControllerApp::ControllerApp(const dds::ServiceOptions& options, ControllerKind kind,
-                             int torque_observers, const CheckpointOptions& checkpoints)
+                             int torque_observers, const CheckpointOptions& checkpoints,
+                             std::optional<Shard> shard)
     : scenario_(options.loadScenario()),
       options_(options),
       realtime_(scenario_.timing.mode == TimingMode::kRealtime),
@@ -79,11 +81,18 @@ ControllerApp::ControllerApp(const dds::ServiceOptions& options, ControllerKind 
       dds::topicOf<msg::EstimatorDiagnostics>(*participant_, dds::topic::kDiagnostics);
   torque_writer_ = participant_->writer(torque_topic, qos.control_writer);
   diagnostics_writer_ = participant_->writer(diag_topic, qos.stream_writer);
-  participant_->reader(state_topic, qos.control_reader, state_listener_.get());
-  participant_->reader(ref_topic, qos.reference_reader, reference_listener_.get());
-  spdlog::info("{} controller ready ({} mode, domain {}{})",
+  const auto served = [&](dds::fdds::Topic* topic) -> dds::fdds::TopicDescription* {
+    if (!shard) return topic;
+    return dds::shardTopic(participant_->get(), topic, *shard);
+  };
+  participant_->reader(served(state_topic), qos.control_reader, state_listener_.get());
+  participant_->reader(served(ref_topic), qos.reference_reader, reference_listener_.get());
+  spdlog::info("{} controller ready ({} mode, domain {}{}{})",
                kind == ControllerKind::kAdaptive ? "adaptive" : "non-adaptive",
                realtime_ ? "realtime" : "lockstep", options.domain,
+               shard ? fmt::format(", shard {}/{}: robots with robot_id mod {} = {}", shard->index,
+                                   shard->count, shard->count, shard->index)
+                     : std::string(),
                checkpoints_ ? fmt::format(", checkpoints every {} steps in {}",
                                           core_->checkpointEverySteps(), checkpoints.dir)
                             : std::string());

@@ -5,6 +5,7 @@
 // Listeners only validate and queue; the loop thread steps.
 #include <atomic>
 #include <memory>
+#include <optional>
 #include <variant>
 
 #include "checkpoint_store.hpp"
@@ -14,6 +15,7 @@
 #include "nadc/dds/plant_runs.hpp"
 #include "nadc/dds/service.hpp"
 #include "nadc/dds/types.hpp"
+#include "nadc/scenario/robot_set.hpp"
 #include "nadc/scenario/scenario.hpp"
 
 namespace nadc::controller {
@@ -25,8 +27,9 @@ struct CheckpointOptions {
 
 class ControllerApp : public dds::Service {
  public:
+  /// `shard`: serve only the robots of that shard (their samples are filtered by the writers).
   ControllerApp(const dds::ServiceOptions& options, ControllerKind kind, int torque_observers,
-                const CheckpointOptions& checkpoints);
+                const CheckpointOptions& checkpoints, std::optional<Shard> shard = std::nullopt);
   ~ControllerApp() override;
   void run() override;
   void stop() override;

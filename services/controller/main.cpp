@@ -22,10 +22,24 @@ int main(int argc, char** argv) {
                  "sim time between two checkpoints of a robot [s]")
       ->check(CLI::Range(0.001, 3600.0))
       ->capture_default_str();
+  std::string shard_text;
+  cli.add_option("--shard", shard_text,
+                 "serve only shard I of N of the fleet: the robots with robot_id mod N = I "
+                 "(the other shards' samples are filtered out by their writers)")
+      ->type_name("I/N")
+      ->check([](const std::string& text) {
+        std::string why;
+        return nadc::parseShard(text, why) ? std::string() : why;
+      });
   return nadc::dds::serviceMain(argc, argv, cli, options, "controller", [&] {
+    std::optional<nadc::Shard> shard;
+    if (!shard_text.empty()) {
+      std::string why;
+      shard = nadc::parseShard(shard_text, why);
+    }
     return std::make_unique<nadc::controller::ControllerApp>(
         options,
         kind == "adaptive" ? nadc::ControllerKind::kAdaptive : nadc::ControllerKind::kNonAdaptive,
-        torque_observers, checkpoints);
+        torque_observers, checkpoints, shard);
   });
 }

@@ -61,4 +61,5 @@ set_tests_properties(dds_clients_stop PROPERTIES LABELS dds TIMEOUT 300 ENVIRONM
 # Fleets (labels dds and fleet): one process per role serves every robot.
 nadc_dds_test(fleet_lockstep fleet_lockstep_test.sh 900)
 nadc_dds_test(fleet_mixed fleet_mixed_test.sh 300)
-set_tests_properties(fleet_lockstep fleet_mixed PROPERTIES LABELS "dds;fleet")
+nadc_dds_test(fleet_shards fleet_shards_test.sh 300)
+set_tests_properties(fleet_lockstep fleet_mixed fleet_shards PROPERTIES LABELS "dds;fleet")

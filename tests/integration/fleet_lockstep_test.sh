@@ -2,7 +2,8 @@
 # fleet test (lockstep): `nadc up --robots N` serves the whole fleet with 4 service processes
 # (plant, planner, controller, monitor), and every robot's trace equals, bit for bit, the
 # in-process run of that robot (`nadc sim --robots N`: same scenario, fleet offset and noise
-# seed), so one process per role changes nothing a robot sees.
+# seed), so one process per role changes nothing a robot sees; likewise with two controller
+# shards (`--controllers 2`, 20 robots).
 # Usage: fleet_lockstep_test.sh BIN_DIR [ROBOTS] [DURATION_S]
 source "$(dirname "$0")/../support/lib.sh"
 enter_private_netns "$@"
@@ -35,4 +36,20 @@ check "every robot's trace equals its in-process run bit for bit (differ: ${diff
 check "fleet.csv has a row per robot and window" \
   test "$(grep -c ',adaptive,' "$work/up/fleet.csv")" -ge "$robots"
 check "fleet.png drawn" test -s "$work/up/fleet.png"
+
+# Two controller shards (robot_id mod 2): every robot is served by exactly one controller, so
+# the traces are again the in-process runs, bit for bit.
+timeout 600 $(weighted) "$NADC_BIN_DIR/nadc" up --robots 20 --controllers 2 --duration "$duration" \
+  --controller adaptive --domain "$domain" --quiet --out "$work/shards" >"$work/shards.txt" 2>&1 || {
+  cat "$work/shards.txt"; tail -n 20 "$work"/shards/logs/*.log; fail "nadc up --controllers 2 failed"; }
+differ=()
+for i in $(seq 1 20); do
+  cmp -s "$work/sim/robot_$i/trace_adaptive.csv" "$work/shards/robot_$i/trace_adaptive.csv" || differ+=("$i")
+done
+check "2 controller shards: every robot's trace equals its in-process run (differ: ${differ[*]:-none})" \
+  test ${#differ[@]} -eq 0
+for i in 0 1; do
+  check "shard $i served 10 robots" \
+    test "$(grep -c 'serving robot' "$work/shards/logs/nadc-controller-shard$i.log")" -eq 10
+done
 finish

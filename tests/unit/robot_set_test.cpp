@@ -55,5 +55,27 @@ TEST(RobotSet, FormatFoldsRangesAndRoundTrips) {
     EXPECT_EQ(formatRobotSet(parsed(text)), text);
 }
 
+TEST(Shard, ParsesIOfNAndOwnsRobotIdModN) {
+  std::string why;
+  const auto s = parseShard("1/3", why);
+  ASSERT_TRUE(s) << why;
+  EXPECT_EQ(s->index, 1u);
+  EXPECT_EQ(s->count, 3u);
+  EXPECT_TRUE(s->owns(1) && s->owns(4) && s->owns(7));
+  EXPECT_FALSE(s->owns(3) || s->owns(5) || s->owns(6));
+  // Every robot is in exactly one shard.
+  for (std::uint32_t id = 1; id <= 100; ++id) {
+    int owners = 0;
+    for (std::uint32_t i = 0; i < 3; ++i) owners += Shard{i, 3}.owns(id) ? 1 : 0;
+    EXPECT_EQ(owners, 1) << id;
+  }
+  for (const char* bad : {"", "1", "2/2", "0/0", "0/65", "a/2", "1/2/3", "-1/2", "1/"}) {
+    EXPECT_FALSE(parseShard(bad, why)) << bad;
+    EXPECT_NE(why.find('\''), std::string::npos) << why;
+  }
+  parseShard("2/2", why);
+  EXPECT_NE(why.find("below N"), std::string::npos) << why;
+}
+
 }  // namespace
 }  // namespace nadc

@@ -16,6 +16,13 @@ std::optional<std::uint32_t> parseId(std::string_view s) {
   return v;
 }
 
+/// 'text' (built by append, not "'" + string: GCC 12's false -Wrestrict).
+std::string quoted(std::string_view text) {
+  std::string q(1, '\'');
+  q.append(text).push_back('\'');
+  return q;
+}
+
 }  // namespace
 
 std::optional<std::vector<std::uint32_t>> parseRobotSet(const std::string& text,
@@ -32,20 +39,18 @@ std::optional<std::vector<std::uint32_t>> parseRobotSet(const std::string& text,
     const std::size_t dash = part.find('-');
     const auto first = parseId(part.substr(0, dash));
     const auto last = dash == std::string_view::npos ? first : parseId(part.substr(dash + 1));
-    std::string quoted(1, '\'');  // (not "'" + string: GCC 12's false -Wrestrict)
-    quoted.append(part).push_back('\'');
     if (!first || !last) {
-      why = quoted + " is not a robot id or a range a-b of ids (1 to " +
+      why = quoted(part) + " is not a robot id or a range a-b of ids (1 to " +
             std::to_string(kMaxRobotId) + ")";
       return std::nullopt;
     }
     if (*last < *first) {
-      why = quoted + " is a range that ends before it starts";
+      why = quoted(part) + " is a range that ends before it starts";
       return std::nullopt;
     }
     if (ids.size() + (*last - *first) >= max_count) {
-      why = std::string(1, '\'').append(text).append("' has more than ") +
-            std::to_string(max_count) + " robots (the fleet limit)";
+      why = quoted(text) + " has more than " + std::to_string(max_count) +
+            " robots (the fleet limit)";
       return std::nullopt;
     }
     for (std::uint32_t id = *first; id <= *last; ++id) ids.push_back(id);
@@ -55,7 +60,7 @@ std::optional<std::vector<std::uint32_t>> parseRobotSet(const std::string& text,
   std::sort(ids.begin(), ids.end());
   const auto dup = std::adjacent_find(ids.begin(), ids.end());
   if (dup != ids.end()) {
-    why = "robot " + std::to_string(*dup) + " is in '" + text + "' more than once";
+    why = "robot " + std::to_string(*dup) + " is in " + quoted(text) + " more than once";
     return std::nullopt;
   }
   return ids;
@@ -75,6 +80,31 @@ std::string formatRobotSet(const std::vector<std::uint32_t>& ids) {
     i = j + 1;
   }
   return out;
+}
+
+std::optional<Shard> parseShard(const std::string& text, std::string& why) {
+  const std::size_t slash = text.find('/');
+  std::uint32_t index = 0, count = 0;
+  const auto number = [](std::string_view s, std::uint32_t& v) {
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    return !s.empty() && ec == std::errc() && end == s.data() + s.size();
+  };
+  const std::string_view all(text);
+  if (slash == std::string::npos || !number(all.substr(0, slash), index) ||
+      !number(all.substr(slash + 1), count)) {
+    why = quoted(text) + " is not I/N (shard I of N, e.g. 0/2)";
+    return std::nullopt;
+  }
+  if (count < 1 || count > kMaxShards) {
+    why = quoted(text) + ": N must be 1 to " + std::to_string(kMaxShards);
+    return std::nullopt;
+  }
+  if (index >= count) {
+    why = quoted(text) + ": the shard index I must be below N (0 to " + std::to_string(count - 1) +
+          ")";
+    return std::nullopt;
+  }
+  return Shard{index, count};
 }
 
 }  // namespace nadc

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "nadc/dds/safe_type_support.hpp"
+#include "nadc/dds/shard_filter.hpp"
 
 namespace nadc::dds {
 
@@ -82,6 +83,8 @@ Participant::Participant(const std::string& profile_file, int domain, const std:
     throw DdsError("cannot create participant '" + name + "' from profile " + kParticipantProfile +
                    " of " + profile_file);
   }
+  // Every participant knows the shard filter class: its writers then filter for shards.
+  registerShardFilter(participant_);
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (publisher_ == nullptr || subscriber_ == nullptr) {
@@ -172,7 +175,7 @@ void Participant::stopAsserting() {
   if (asserter_.joinable()) asserter_.join();
 }
 
-fdds::DataReader* Participant::reader(fdds::Topic* t, const std::string& profile,
+fdds::DataReader* Participant::reader(fdds::TopicDescription* t, const std::string& profile,
                                       fdds::DataReaderListener* listener,
                                       const fdds::StatusMask& mask) {
   fdds::DataReader* r = subscriber_->create_datareader_with_profile(t, profile, listener, mask);

@@ -19,4 +19,15 @@ std::optional<std::vector<std::uint32_t>> parseRobotSet(const std::string& text,
 /// The set as text, ranges folded: {1,2,3,7} → "1-3,7".
 std::string formatRobotSet(const std::vector<std::uint32_t>& ids);
 
+/// Shard I of N of a fleet: the robots with robot_id mod N = I (a controller serves one).
+struct Shard {
+  std::uint32_t index{0};
+  std::uint32_t count{1};
+  bool owns(std::uint32_t robot_id) const { return robot_id % count == index; }
+};
+inline constexpr std::uint32_t kMaxShards = 64;
+
+/// "I/N" with 0 ≤ I < N ≤ kMaxShards; nullopt (and `why`) otherwise.
+std::optional<Shard> parseShard(const std::string& text, std::string& why);
+
 }  // namespace nadc

@@ -81,7 +81,8 @@ class Participant {
   fdds::DataWriter* writer(fdds::Topic* topic, const std::string& profile,
                            fdds::DataWriterListener* listener = nullptr,
                            const fdds::StatusMask& mask = fdds::StatusMask::all());
-  fdds::DataReader* reader(fdds::Topic* topic, const std::string& profile,
+  /// A reader of a topic or of a content-filtered topic (shard_filter.hpp).
+  fdds::DataReader* reader(fdds::TopicDescription* topic, const std::string& profile,
                            fdds::DataReaderListener* listener,
                            const fdds::StatusMask& mask = fdds::StatusMask::all());
 
