@@ -10,4 +10,10 @@ if(NADC_WITH_DDS)
             ${CMAKE_CURRENT_SOURCE_DIR}/dds_bench.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
     DEPENDS nadc nadc-plant nadc-controller nadc-planner nadc-monitor nadc_dds_pingpong
     USES_TERMINAL)
+  # Fleet benchmark (issue 10): lockstep robot-steps per second for N = 1, 10, 100.
+  add_custom_target(fleet_bench
+    COMMAND ${PROJECT_SOURCE_DIR}/tests/support/netns_run.sh sh
+            ${CMAKE_CURRENT_SOURCE_DIR}/fleet_bench.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+    DEPENDS nadc nadc-plant nadc-controller nadc-planner nadc-monitor
+    USES_TERMINAL)
 endif()
