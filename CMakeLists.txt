@@ -37,6 +37,9 @@ endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 add_subdirectory(core)
+# The MuJoCo plant engine and the engine factory: used by nadc sim (clients) as well as by
+# nadc-plant, so it is built with or without DDS.
+add_subdirectory(plant_sim/mujoco)
 add_subdirectory(services/common)
 if(NADC_WITH_DDS)
   add_subdirectory(idl)

@@ -11,3 +11,7 @@ if(NADC_WITH_DDS)
     DEPENDS nadc nadc-plant nadc-controller nadc-planner nadc-monitor nadc_dds_pingpong
     USES_TERMINAL)
 endif()
+# The MuJoCo plant engine's step and interval (issue 12).
+add_executable(nadc-bench-mujoco mujoco_bench.cpp)
+target_link_libraries(nadc-bench-mujoco PRIVATE nadc_mujoco_plant benchmark::benchmark
+                                                nadc_warnings)

@@ -10,6 +10,7 @@
 #include "nadc/common/metrics_json.hpp"
 #include "nadc/common/scenario_file.hpp"
 #include "nadc/common/trace_csv.hpp"
+#include "nadc/mujoco/plant_engine_factory.hpp"
 #include "nadc/scenario/scenario_keys.hpp"
 
 namespace nadc::cli {
@@ -121,6 +122,7 @@ void writeRunOutputs(const std::string& dir, const TracesByController& traces,
     out << json.dump(2) << '\n';
     if (!out) throw std::runtime_error("cannot write metrics.json in " + dir);
   }
+  mujoco::writePlantModel(scenario, dir);  // robot.xml, for MuJoCo's viewer
   plotFig4(adaptive_csv, nonadaptive_csv, (std::filesystem::path(dir) / "fig4.png").string(),
            "nadc: neuro-adaptive vs non-adaptive dynamic control (Bugeja and Fabri 2006, Fig. 4)");
 }

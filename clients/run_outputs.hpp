@@ -20,7 +20,8 @@ using TracesByController = std::map<std::string, std::vector<TraceRow>>;  // "ad
 void printResults(std::ostream& out, const TracesByController& traces, const Scenario& scenario);
 void printResults(std::ostream& out, const TracesByController& traces,
                   const DisturbanceSchedule& disturbances, double duration_s);
-/// Writes traces, metrics.json (with the scenario) and fig4.png into dir; throws on failure.
+/// Writes traces, metrics.json (with the scenario), fig4.png and, with plant.engine = mujoco,
+/// the robot.xml it ran into dir; throws on failure.
 void writeRunOutputs(const std::string& dir, const TracesByController& traces,
                      const Scenario& scenario);
 

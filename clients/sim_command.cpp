@@ -4,6 +4,7 @@
 
 #include "commands.hpp"
 #include "nadc/common/scenario_file.hpp"
+#include "nadc/mujoco/plant_engine_factory.hpp"
 #include "nadc/scenario/simulation.hpp"
 #include "run_outputs.hpp"
 #include "scenario_options.hpp"
@@ -21,7 +22,7 @@ void addSimCommand(CLI::App& app, Action& action) {
       TracesByController traces;
       for (ControllerKind kind : options->controllers()) {
         const auto start = std::chrono::steady_clock::now();
-        traces[controllerName(kind)] = simulate(scenario, kind);
+        traces[controllerName(kind)] = simulate(scenario, kind, 1, mujoco::makePlantEngine);
         const double ms =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                 .count();

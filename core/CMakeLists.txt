@@ -25,6 +25,7 @@ nadc_core_library(robot DEPS nadc_base SOURCES
   robot/src/actuator.cpp
   robot/src/disturbance.cpp
   robot/src/plant.cpp
+  robot/src/plant_engine.cpp
   robot/src/robot_model.cpp
   robot/src/robot_simulator.cpp)
 # What the robot is to track: reference points, analytic trajectories, waypoint paths.

@@ -2,13 +2,15 @@
 
 #include <cmath>
 
+#include "nadc/mujoco/plant_engine_factory.hpp"
+
 namespace nadc::plant {
 
 PlantLoop::PlantLoop(const Scenario& scenario, std::uint32_t robot_id)
     : robot_id_(robot_id),
       realtime_(scenario.timing.mode == TimingMode::kRealtime),
       steps_(scenario.steps()),
-      robot_(simulatorConfig(scenario), initialPlantState(scenario, robot_id),
+      robot_(simulatorConfig(scenario), mujoco::makePlantEngine(scenario, robot_id),
              noiseSeed(scenario, robot_id)),
       gate_(commandGateConfig(scenario)) {}
 

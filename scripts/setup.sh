@@ -11,6 +11,7 @@ packages=(
   libgtest-dev googletest libbenchmark-dev
   gnuplot-nox iproute2 tcpdump util-linux procps
   clang libclang-rt-14-dev
+  libmujoco-dev  # plant.engine: mujoco (plant_sim/mujoco)
   curl  # dds tests of nadc-monitor query /healthz and /metrics
 )
 missing=()

@@ -52,7 +52,10 @@ nadc_unit_test(trace_assembler_test SOURCES unit/trace_assembler_test.cpp
 target_include_directories(trace_assembler_test PRIVATE ${PROJECT_SOURCE_DIR}/clients)
 nadc_unit_test(metrics_windows_test SOURCES unit/metrics_windows_test.cpp)
 nadc_unit_test(fig4_trace_check_test SOURCES unit/fig4_trace_check_test.cpp ${PROJECT_SOURCE_DIR}/clients/fig4_plot.cpp LIBS nadc_outputs)
-nadc_unit_test(run_outputs_test SOURCES unit/run_outputs_test.cpp ${PROJECT_SOURCE_DIR}/clients/run_outputs.cpp ${PROJECT_SOURCE_DIR}/clients/fig4_plot.cpp LIBS nadc_outputs nadc_config)
+nadc_unit_test(run_outputs_test SOURCES unit/run_outputs_test.cpp ${PROJECT_SOURCE_DIR}/clients/run_outputs.cpp ${PROJECT_SOURCE_DIR}/clients/fig4_plot.cpp LIBS nadc_outputs nadc_config nadc_mujoco_plant)
+# The MuJoCo plant engine against the analytic plant (plant_sim/mujoco).
+nadc_unit_test(mujoco_plant_test SOURCES unit/mujoco_plant_test.cpp LIBS nadc_mujoco_plant
+               nadc_mujoco_lib)
 add_subdirectory(unit/health)
 # The middle tier: the services' logic with fake I/O (ctest label "app"; no DDS, no processes).
 add_subdirectory(app)

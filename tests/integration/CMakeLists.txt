@@ -19,6 +19,7 @@ function(nadc_dds_test name script timeout)
 endfunction()
 
 nadc_dds_test(dds_lockstep_equals_sim lockstep_equals_sim.sh 180)
+nadc_dds_test(dds_lockstep_equals_sim_mujoco lockstep_equals_sim_mujoco.sh 240)
 nadc_dds_test(dds_robots_three robots_three.sh 180)
 nadc_dds_test(dds_realtime_tracking realtime_tracking.sh 90)
 nadc_dds_test(dds_late_reference_reader late_reference_test.sh 120)

@@ -9,15 +9,7 @@ setup_work
 timeout 120 $(weighted) "$NADC_BIN_DIR/nadc" up --deterministic --duration 20 --controller both --domain "$domain" \
   --quiet --out "$work/up" > "$work/up.txt" || { cat "$work/up.txt"; cat "$work"/up/logs/*.log; fail "nadc up failed"; }
 cat "$work/up.txt"
-for c in adaptive nonadaptive; do
-  rows=$(wc -l < "$work/up/trace_$c.csv")
-  # Positive control: a real trace (header + k = 0 … 400), not two empty files.
-  [ "$rows" -eq 402 ] || fail "$c: nadc up trace has $rows lines, expected 402"
-  cmp "$work/sim/trace_$c.csv" "$work/up/trace_$c.csv" || {
-    diff "$work/sim/trace_$c.csv" "$work/up/trace_$c.csv" | head -5
-    fail "$c: DDS lockstep trace differs from nadc sim"; }
-  ok "$c trace identical to nadc sim ($rows lines)"
-done
+same_traces "$work/sim" "$work/up" 402  # header + k = 0 … N
 # Negative control of the comparison itself: a different seed-free change must differ.
 "$NADC_BIN_DIR/nadc" sim --deterministic --duration 20 --controller adaptive --set controller.kd=0.4 \
   --out "$work/sim_kd" > /dev/null

@@ -455,6 +455,21 @@ finish() {
   [ "$failures" -eq 0 ]
 }
 
+# same_traces SIM_DIR UP_DIR ROWS: for both controllers, the trace of `nadc up` has ROWS lines
+# (the positive control: a real trace, not two empty files) and equals `nadc sim`'s, byte for
+# byte; fatal otherwise.
+same_traces() {
+  local c rows
+  for c in adaptive nonadaptive; do
+    rows=$(wc -l < "$2/trace_$c.csv")
+    [ "$rows" -eq "$3" ] || fail "$c: nadc up trace has $rows lines, expected $3"
+    cmp "$1/trace_$c.csv" "$2/trace_$c.csv" || {
+      diff "$1/trace_$c.csv" "$2/trace_$c.csv" | head -5
+      fail "$c: DDS lockstep trace differs from nadc sim"; }
+    ok "$c trace identical to nadc sim ($rows lines)"
+  done
+}
+
 # fail MESSAGE: a fatal failure (the rest of the test cannot run): counted, shown with the end
 # of every log of the test, exit 1.
 fail() {

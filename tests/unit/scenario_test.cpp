@@ -288,9 +288,13 @@ TEST(ScenarioYaml, written_scenario_reads_back_to_identical_values) {
       std::snprintf(text, sizeof text, "%.17g", 0.1 * index + 1.0 / 3.0);
       value = text;
     } else if (key.type == "integer") {
-      value = key.name == "seed" ? "18446744073709551557" : std::to_string(1000 + index);
+      value = key.name == "seed"            ? "18446744073709551557"
+              : key.name == "plant.casters" ? "1"  // its range is [1, 2]
+                                            : std::to_string(1000 + index);
     } else if (key.type == "bool") {
       value = current == "true" ? "false" : "true";
+    } else if (key.type == "path") {
+      value = "my robots/\"r\" \\ " + std::to_string(index) + ".xml";  // quotes, backslash
     } else {
       ASSERT_EQ(key.type.rfind("one of ", 0), 0u) << key.name << ": " << key.type;
       // The first option that is not the current one.
@@ -351,7 +355,7 @@ TEST(ScenarioSchema, every_key_has_a_type_a_default_a_range_and_a_description) {
   std::vector<std::string> names;
   for (const ScenarioKey& key : scenarioKeys()) {
     EXPECT_FALSE(key.type.empty()) << key.name;
-    EXPECT_FALSE(key.default_value.empty()) << key.name;
+    if (key.type != "path") EXPECT_FALSE(key.default_value.empty()) << key.name;  // "": none
     EXPECT_FALSE(key.range.empty()) << key.name;
     EXPECT_FALSE(key.description.empty()) << key.name;
     EXPECT_EQ(key.description.find('['), std::string::npos)

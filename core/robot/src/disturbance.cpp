@@ -39,17 +39,10 @@ bool DisturbanceQueue::push(const DisturbanceEvent& event) {
   return true;
 }
 
-bool DisturbanceQueue::applyDue(long step, double T_s, RobotParams& params) {
-  std::size_t due = 0;
-  while (due < size_ && firstStepAtOrAfter(events_[due].time_s, T_s) <= step) {
-    params = events_[due].applyTo(params);
-    ++due;
-  }
-  if (due == 0) return false;
-  std::copy(events_.begin() + static_cast<long>(due), events_.begin() + static_cast<long>(size_),
+void DisturbanceQueue::dropFirst(std::size_t n) {
+  std::copy(events_.begin() + static_cast<long>(n), events_.begin() + static_cast<long>(size_),
             events_.begin());
-  size_ -= due;
-  return true;
+  size_ -= n;
 }
 
 DisturbanceQueue scheduledEvents(const DisturbanceSchedule& schedule) {

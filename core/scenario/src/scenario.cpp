@@ -1,6 +1,7 @@
 #include "nadc/scenario/scenario.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 #include "nadc/base/random.hpp"
 #include "nadc/scenario/scenario_keys.hpp"
@@ -52,6 +53,15 @@ RobotSimulatorConfig simulatorConfig(const Scenario& s) {
   c.substep_s = s.timing.substep_s;
   c.torque_limit_Nm = s.torque_limit_Nm;
   return c;
+}
+
+std::unique_ptr<PlantEngine> analyticPlantEngine(const Scenario& s, std::uint32_t robot_id) {
+  if (s.plant.kind != PlantEngineKind::kModel)
+    throw std::invalid_argument(
+        "plant.engine = " + *getScenarioValue(s, "plant.engine") +
+        ": not the analytic model, and this program runs no other engine (makePlantEngine does)");
+  return std::make_unique<AnalyticPlant>(s.robot, initialPlantState(s, robot_id),
+                                         s.timing.substep_s);
 }
 
 TrajectoryConfig trajectoryForRobot(const Scenario& s, std::uint32_t robot_id) {

@@ -19,7 +19,7 @@
 namespace nadc {
 namespace {
 
-enum class Kind { kNumber, kInteger, kBool, kChoice };
+enum class Kind { kNumber, kInteger, kBool, kChoice, kPath };
 
 /// One side of a range: none, open (strict) or closed.
 struct Bound {
@@ -186,6 +186,21 @@ KeyEntry choice(std::string name, Field field, std::vector<std::pair<std::string
   return e;
 }
 
+/// A file path (any text; empty: none). Whether the file exists is checked by its user.
+template <typename Field>
+KeyEntry path(const std::string& name, Field field, std::string description) {
+  KeyEntry e;
+  e.info = {name, "path", "", "", "a file path, empty for none", std::move(description)};
+  e.kind = Kind::kPath;
+  e.set_default = [field](Scenario& s) { field(s).clear(); };
+  e.set = [field](Scenario& s, std::string_view value) -> std::optional<std::string> {
+    field(s) = std::string(value);
+    return std::nullopt;
+  };
+  e.get = [field](const Scenario& s) { return field(const_cast<Scenario&>(s)); };
+  return e;
+}
+
 #define NADC_FIELD(expr) ([](Scenario & s) -> auto& { return s.expr; })
 
 std::vector<KeyEntry> makeTable() {
@@ -216,6 +231,28 @@ std::vector<KeyEntry> makeTable() {
                      "viscous friction, right wheel"));
   t.push_back(number("robot.friction_l", NADC_FIELD(robot.friction[4]), 0.5, "N m s", ge(0), kNone,
                      "viscous friction, left wheel"));
+  // The engine that runs the robot; the rest of plant.* is what only MuJoCo can express
+  // (plant_sim/mujoco/README.md: the generated robot and a user's MJCF contract).
+  t.push_back(choice<PlantEngineKind>(
+      "plant.engine", NADC_FIELD(plant.kind),
+      {{"model", PlantEngineKind::kModel}, {"mujoco", PlantEngineKind::kMujoco}},
+      "the robot: the analytic model (4), (6) by RK4, or MuJoCo (contacts, casters, slip)"));
+  t.push_back(path("plant.mjcf", NADC_FIELD(plant.mjcf_path),
+                   "mujoco: a user's MJCF robot (contract: plant_sim/mujoco/README.md); empty: "
+                   "generated from robot.*"));
+  t.push_back(number("plant.floor_friction", NADC_FIELD(plant.floor_friction), 1.0, "", gt(0),
+                     kNone, "mujoco: wheel-floor sliding friction coefficient"));
+  t.push_back(number("plant.caster_friction", NADC_FIELD(plant.caster_friction), 0.0, "", ge(0),
+                     kNone, "mujoco: caster-floor sliding friction coefficient, 0 = frictionless"));
+  t.push_back(integer("plant.casters", NADC_FIELD(plant.casters), 2, "", 1, 2,
+                      "mujoco: passive ball casters, 1 (ahead of P_o) or 2 (ahead and behind)"));
+  t.push_back(number("plant.caster_offset_m", NADC_FIELD(plant.caster_offset_m), 0.4, "m", gt(0),
+                     kNone, "mujoco: P_o to each caster along the heading"));
+  t.push_back(number("plant.contact_time_constant_s", NADC_FIELD(plant.contact_time_constant_s),
+                     0.005, "s", gt(0), kNone,
+                     "mujoco: contact softness, solref time constant (>= 2 physics steps)"));
+  t.push_back(number("plant.contact_damping_ratio", NADC_FIELD(plant.contact_damping_ratio), 1.0,
+                     "", gt(0), kNone, "mujoco: contact softness, solref damping ratio"));
   // The paper's disturbances: both at t = 10 s.
   t.push_back(boolean("disturbance.payload_enabled", NADC_FIELD(disturbances.payload_enabled), true,
                       "add the payload during the run"));

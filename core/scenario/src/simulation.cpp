@@ -42,10 +42,11 @@ TraceRow makeTraceRow(long k, double t_s, const PlantState& true_state,
   return r;
 }
 
-ClosedLoop::ClosedLoop(const Scenario& scenario, std::uint32_t robot_id)
+ClosedLoop::ClosedLoop(const Scenario& scenario, std::uint32_t robot_id,
+                       const PlantEngineFactory& make_plant)
     : nominal_(scenario.robot),
       trajectory_(trajectoryForRobot(scenario, robot_id)),
-      robot_(simulatorConfig(scenario), initialPlantState(scenario, robot_id),
+      robot_(simulatorConfig(scenario), make_plant(scenario, robot_id),
              noiseSeed(scenario, robot_id)),
       T_s_(scenario.timing.T_s),
       steps_(scenario.steps()),
@@ -68,8 +69,8 @@ TraceRow ClosedLoop::step(const DynamicController& controller, ControllerState& 
 }
 
 std::vector<TraceRow> simulate(const Scenario& scenario, ControllerKind kind,
-                               std::uint32_t robot_id) {
-  ClosedLoop loop(scenario, robot_id);
+                               std::uint32_t robot_id, const PlantEngineFactory& make_plant) {
+  ClosedLoop loop(scenario, robot_id, make_plant);
   const DynamicController controller(controllerConfig(scenario, kind));
   auto state = std::make_unique<ControllerState>();  // ~80 kB: P lives on the heap
   controller.initialise(*state, weightSeed(scenario, robot_id));

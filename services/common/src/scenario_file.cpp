@@ -30,6 +30,7 @@ std::string expected(const ScenarioKey& key) {
   if (key.type == "number") return "a number";
   if (key.type == "integer") return "an integer";
   if (key.type == "bool") return "true or false";
+  if (key.type == "path") return "a file path";
   return key.type;
 }
 
@@ -49,9 +50,10 @@ void applyNode(Scenario& s, const YAML::Node& node, const std::string& prefix,
     const YAML::Node& value = item.second;
     if (const ScenarioKey* k = findScenarioKey(key)) {
       // A leaf: one scalar of the key's type. A quoted scalar is a string (YAML tag "!"),
-      // accepted only where a name is expected (the choices).
+      // accepted only where a name or a path is expected (the choices, the paths).
       const bool quoted = value.IsScalar() && value.Tag() == "!";
-      if (!value.IsScalar() || (quoted && k->type.rfind("one of ", 0) != 0))
+      const bool text = k->type.rfind("one of ", 0) == 0 || k->type == "path";
+      if (!value.IsScalar() || (quoted && !text))
         throw ConfigError(where(source, item.first) + ": " + key + ": expected " + expected(*k) +
                           ", got " +
                           (quoted ? "the string \"" + value.Scalar() + "\"" : describe(value)));
@@ -68,6 +70,16 @@ void applyNode(Scenario& s, const YAML::Node& node, const std::string& prefix,
       throw ConfigError(where(source, item.first) + ": unknown key '" + key + "'");
     }
   }
+}
+
+/// A double-quoted YAML scalar.
+std::string yamlQuoted(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + '"';
 }
 
 }  // namespace
@@ -131,9 +143,10 @@ std::string scenarioToYaml(const Scenario& s) {
       section = head;
       out << (head.empty() ? "" : "\n" + head + ":\n");
     }
-    out << (head.empty() ? "" : "  ") << leaf << ": " << *getScenarioValue(s, key.name) << "  # "
-        << key.description << (key.unit.empty() ? "" : " [" + key.unit + "]") << " (" << key.type
-        << ")\n";
+    std::string value = *getScenarioValue(s, key.name);
+    if (key.type == "path") value = yamlQuoted(value);  // "" (none) would read as no value
+    out << (head.empty() ? "" : "  ") << leaf << ": " << value << "  # " << key.description
+        << (key.unit.empty() ? "" : " [" + key.unit + "]") << " (" << key.type << ")\n";
   }
   return out.str();
 }

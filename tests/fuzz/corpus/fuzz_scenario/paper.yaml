@@ -18,6 +18,16 @@ robot:
   friction_r: 0.5  # viscous friction, right wheel [N m s] (number)
   friction_l: 0.5  # viscous friction, left wheel [N m s] (number)
 
+plant:
+  engine: model  # the robot: the analytic model (4), (6) by RK4, or MuJoCo (contacts, casters, slip) (one of model|mujoco)
+  mjcf: ""  # mujoco: a user's MJCF robot (contract: plant_sim/mujoco/README.md); empty: generated from robot.* (path)
+  floor_friction: 1  # mujoco: wheel-floor sliding friction coefficient (number)
+  caster_friction: 0  # mujoco: caster-floor sliding friction coefficient, 0 = frictionless (number)
+  casters: 2  # mujoco: passive ball casters, 1 (ahead of P_o) or 2 (ahead and behind) (integer)
+  caster_offset_m: 0.4  # mujoco: P_o to each caster along the heading [m] (number)
+  contact_time_constant_s: 0.005  # mujoco: contact softness, solref time constant (>= 2 physics steps) [s] (number)
+  contact_damping_ratio: 1  # mujoco: contact softness, solref damping ratio (number)
+
 disturbance:
   payload_enabled: true  # add the payload during the run (bool)
   payload_mass_kg: 15  # payload point mass [kg] (number)

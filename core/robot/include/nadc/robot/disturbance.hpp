@@ -52,6 +52,9 @@ struct DisturbanceSchedule {
   double fault_time_s{};  ///< [s]
 };
 
+/// First step index k whose interval start k·T is at or after time_s.
+long firstStepAtOrAfter(double time_s, double T_s);
+
 /// A fixed-capacity, time-ordered queue of pending events (no allocation when used).
 class DisturbanceQueue {
  public:
@@ -61,18 +64,31 @@ class DisturbanceQueue {
   bool push(const DisturbanceEvent& event);
   /// Applies, in time order, every pending event due at the interval starting at step·T.
   /// Returns true when the parameters changed.
-  bool applyDue(long step, double T_s, RobotParams& params);
+  bool applyDue(long step, double T_s, RobotParams& params) {
+    return applyDue(step, T_s, params, [](const DisturbanceEvent&, const RobotParams&) {});
+  }
+  /// The same, calling on_applied(event, params with it applied) after each event.
+  template <typename OnApplied>
+  bool applyDue(long step, double T_s, RobotParams& params, OnApplied&& on_applied) {
+    std::size_t due = 0;
+    while (due < size_ && firstStepAtOrAfter(events_[due].time_s, T_s) <= step) {
+      params = events_[due].applyTo(params);
+      on_applied(events_[due], params);
+      ++due;
+    }
+    if (due == 0) return false;
+    dropFirst(due);
+    return true;
+  }
   std::size_t size() const { return size_; }
 
  private:
+  void dropFirst(std::size_t n);
   std::array<DisturbanceEvent, kCapacity> events_{};
   std::size_t size_{0};
 };
 
 /// The schedule's events in a queue.
 DisturbanceQueue scheduledEvents(const DisturbanceSchedule& schedule);
-
-/// First step index k whose interval start k·T is at or after time_s.
-long firstStepAtOrAfter(double time_s, double T_s);
 
 }  // namespace nadc

@@ -1,11 +1,14 @@
 #pragma once
-// The simulated robot as a sampled-data system: continuous plant, actuator saturation,
-// zero-order-held torque, scheduled and injected disturbances, noisy sampling.
+// The simulated robot as a sampled-data system: continuous plant (an engine:
+// plant_engine.hpp), actuator saturation, zero-order-held torque, scheduled and injected
+// disturbances, noisy sampling.
 #include <cstdint>
+#include <memory>
 
 #include "nadc/base/random.hpp"
 #include "nadc/robot/disturbance.hpp"
 #include "nadc/robot/plant.hpp"
+#include "nadc/robot/plant_engine.hpp"
 
 namespace nadc {
 
@@ -34,7 +37,11 @@ struct Measurement {
 
 class RobotSimulator {
  public:
+  /// The analytic plant (AnalyticPlant) from `initial`.
   RobotSimulator(const RobotSimulatorConfig& config, const PlantState& initial,
+                 std::uint64_t noise_seed);
+  /// Another engine (not null), already at the initial state.
+  RobotSimulator(const RobotSimulatorConfig& config, std::unique_ptr<PlantEngine> plant,
                  std::uint64_t noise_seed);
 
   /// The noisy sample of the current state (advances the noise stream).
@@ -45,7 +52,8 @@ class RobotSimulator {
   /// Queues a disturbance; false when the queue is full.
   bool inject(const DisturbanceEvent& event) { return pending_.push(event); }
 
-  const PlantState& state() const { return state_; }
+  const PlantState& state() const { return plant_->state(); }
+  /// The analytic model's parameters with the disturbances applied so far.
   const RobotParams& params() const { return params_; }
   long step() const { return step_; }
   double time_s() const { return static_cast<double>(step_) * config_.T_s; }
@@ -56,9 +64,8 @@ class RobotSimulator {
  private:
   RobotSimulatorConfig config_;
   RobotParams params_;
-  RobotDynamics dynamics_;
+  std::unique_ptr<PlantEngine> plant_;
   DisturbanceQueue pending_;
-  PlantState state_;
   Vec2 last_applied_{0, 0};
   long step_{0};
   GaussianRng rng_;

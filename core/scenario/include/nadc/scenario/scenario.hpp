@@ -2,6 +2,8 @@
 // Every parameter of a run. Each field is a scenario key of the schema (scenario_keys.cpp),
 // which declares its default (docs/MODEL.md's "default scenario", the paper's), unit and range.
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -38,7 +40,8 @@ struct Scenario {
   /// Every key at the schema's default (the paper scenario).
   Scenario();
 
-  RobotParams robot{};  ///< the true robot at t = 0, and the model of (32)
+  RobotParams robot{};        ///< the true robot at t = 0, and the model of (32)
+  PlantEngineConfig plant{};  ///< which engine runs the robot (keys plant.*)
   DisturbanceSchedule disturbances{};
   MeasurementNoise noise{};
   TrajectoryConfig trajectory{};
@@ -75,6 +78,13 @@ ControllerConfig controllerConfig(const Scenario& scenario, ControllerKind kind)
 CommandGateConfig commandGateConfig(const Scenario& scenario);
 /// The simulated robot of a scenario (deterministic mode: no measurement noise).
 RobotSimulatorConfig simulatorConfig(const Scenario& scenario);
+/// Makes robot i's plant engine at initialPlantState(scenario, i). The one function that
+/// knows every engine is makePlantEngine (plant_sim/mujoco/plant_engine_factory.hpp).
+using PlantEngineFactory =
+    std::function<std::unique_ptr<PlantEngine>(const Scenario&, std::uint32_t robot_id)>;
+/// The analytic engine (plant.engine = model); throws std::invalid_argument naming the key
+/// for any other engine (the core has no other).
+std::unique_ptr<PlantEngine> analyticPlantEngine(const Scenario& scenario, std::uint32_t robot_id);
 /// Robot i's trajectory (translated by the fleet spacing; robot ids start at 1).
 TrajectoryConfig trajectoryForRobot(const Scenario& scenario, std::uint32_t robot_id);
 /// Robot i's initial plant state: p_r(0) + start offset, at rest.

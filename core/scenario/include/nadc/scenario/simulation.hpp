@@ -21,7 +21,9 @@ TraceRow makeTraceRow(long k, double t_s, const PlantState& true_state,
 /// stepped with a controller and state the caller owns (so a test can swap them mid-run).
 class ClosedLoop {
  public:
-  ClosedLoop(const Scenario& scenario, std::uint32_t robot_id);
+  /// The robot runs in the engine make_plant makes (the analytic one by default).
+  ClosedLoop(const Scenario& scenario, std::uint32_t robot_id,
+             const PlantEngineFactory& make_plant = analyticPlantEngine);
 
   /// Step k: sample, control, advance (the last step, k = N, does not advance); its trace row.
   TraceRow step(const DynamicController& controller, ControllerState& state);
@@ -38,8 +40,10 @@ class ClosedLoop {
   ReferencePoint ref_now_;
 };
 
-/// Runs robot `robot_id` of the scenario with the given controller; rows k = 0 … N.
+/// Runs robot `robot_id` of the scenario with the given controller, the robot in the engine
+/// make_plant makes; rows k = 0 … N.
 std::vector<TraceRow> simulate(const Scenario& scenario, ControllerKind kind,
-                               std::uint32_t robot_id = 1);
+                               std::uint32_t robot_id = 1,
+                               const PlantEngineFactory& make_plant = analyticPlantEngine);
 
 }  // namespace nadc
