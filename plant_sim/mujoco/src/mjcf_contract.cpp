@@ -18,9 +18,13 @@ bool finite(const mjtNum* v, int n) {
   return true;
 }
 
-std::string nameOf(const mjModel& m, int type, int id) {
-  const char* n = mj_id2name(&m, type, id);
-  return n ? std::string("'") + n + "'" : "#" + std::to_string(id);
+/// "body 'name'" or "body #id". Built by appending: GCC 12 warns (-Wrestrict, bug 105329) on
+/// "literal" + std::string.
+std::string bodyName(const mjModel& m, int id) {
+  const char* n = mj_id2name(&m, mjOBJ_BODY, id);
+  std::string out = "body ";
+  if (n) return out.append("'").append(n).append("'");
+  return out.append("#").append(std::to_string(id));
 }
 
 }  // namespace
@@ -85,11 +89,9 @@ RobotIndices checkContract(const mjModel& m, double torque_limit_Nm, const std::
     const bool moving = m.body_weldid[b] == b;  // the root of a rigid group moves on a joint
     if (!finite(m.body_mass + b, 1) || !finite(m.body_inertia + 3 * b, 3) ||
         !finite(m.body_ipos + 3 * b, 3)) {
-      why.push_back("body " + nameOf(m, mjOBJ_BODY, b) +
-                    ": mass, inertia or centre of mass not "
-                    "finite");
+      why.push_back(bodyName(m, b) + ": mass, inertia or centre of mass not finite");
     } else if (moving && m.body_subtreemass[b] <= 0.0) {
-      why.push_back("body " + nameOf(m, mjOBJ_BODY, b) + ": moves but has no mass");
+      why.push_back(bodyName(m, b) + ": moves but has no mass");
     }
   }
   if (!finite(m.dof_damping, m.nv)) why.push_back("a joint damping is not finite");
