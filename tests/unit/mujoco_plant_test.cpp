@@ -3,10 +3,12 @@
 // (frictionless casters), no pitching (a caster ahead and one behind).
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
+#include <unistd.h>
 
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <regex>
 #include <string>
 #include <vector>
@@ -238,6 +240,32 @@ TEST(MjcfContract, a_chassis_without_a_free_joint_is_refused) {
   EXPECT_NE(why.find("body 'chassis' must be a child of the world with one joint, a free joint"),
             std::string::npos)
       << why;
+}
+
+TEST(PlantEngineFactory, a_users_mjcf_file_is_run_and_a_missing_one_is_refused_naming_it) {
+  // GIVEN the generated robot written to a file, named by plant.mjcf
+  Scenario s = noSlipScenario();
+  s.plant.kind = PlantEngineKind::kMujoco;
+  const std::string dir = ::testing::TempDir() + "nadc_mjcf_" + std::to_string(::getpid());
+  const std::string file = mujoco::writePlantModel(s, dir);
+  s.plant.mjcf_path = file;
+  // WHEN the factory makes the robot from it and drives it
+  auto plant = mujoco::makePlantEngine(s, 1);
+  plant->advance(Vec2{5.0, 5.0}, s.timing.T_s);
+  // THEN it moved forward (positive wheel velocities roll P_o ahead)
+  EXPECT_GT(plant->state()(5), 0.0);
+  EXPECT_GT(plant->state()(6), 0.0);
+  // AND writePlantModel copies the user's file
+  EXPECT_EQ(mujoco::writePlantModel(s, dir + "/copy"), dir + "/copy/robot.xml");
+  // AND a file that is not there is refused with its name
+  s.plant.mjcf_path = dir + "/none.xml";
+  try {
+    mujoco::makePlantEngine(s, 1);
+    FAIL() << "accepted";
+  } catch (const mujoco::MujocoModelError& e) {
+    EXPECT_NE(std::string(e.what()).find(dir + "/none.xml"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
 }
 
 TEST(PlantEngineFactory, the_model_engine_is_the_analytic_plant_bit_for_bit) {
