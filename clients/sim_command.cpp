@@ -5,6 +5,7 @@
 #include "commands.hpp"
 #include "fleet_outputs.hpp"
 #include "nadc/common/scenario_file.hpp"
+#include "nadc/mujoco/plant_engine_factory.hpp"
 #include "nadc/scenario/simulation.hpp"
 #include "run_outputs.hpp"
 #include "scenario_options.hpp"
@@ -33,7 +34,8 @@ void addSimCommand(CLI::App& app, Action& action) {
         const auto start = std::chrono::steady_clock::now();
         for (int id = 1; id <= *robots; ++id) {
           const auto robot = static_cast<std::uint32_t>(id);
-          fleet[robot][controllerName(kind)] = simulate(scenario, kind, robot);
+          fleet[robot][controllerName(kind)] =
+              simulate(scenario, kind, robot, mujoco::makePlantEngine);
         }
         const double ms =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)

@@ -19,8 +19,9 @@ ErrorWindow window(WindowRole role, double t0, double t1, double duration_s) {
   w.t_begin_s = t0;
   w.t_end_s = std::min(t1, duration_s);
   w.end_inclusive = t1 >= duration_s - kEdge_s;  // the last window includes t = end
-  w.name = "[" + formatNumber(w.t_begin_s) + "," + formatNumber(w.t_end_s) +
-           (w.end_inclusive ? "]" : ")");
+  // Appended, not "[" + string: GCC 12's false -Wrestrict on that (GCC bug 105329).
+  w.name.assign(1, '[').append(formatNumber(w.t_begin_s)).append(1, ',');
+  w.name.append(formatNumber(w.t_end_s)).append(1, w.end_inclusive ? ']' : ')');
   return w;
 }
 
