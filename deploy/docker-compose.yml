@@ -1,17 +1,25 @@
 # nadc on docker compose: one container per service on one bridge network, realtime mode.
+# The images build from source (deploy/docker/Dockerfile, the repository root as context):
 #
-#   deploy/docker/stage-context.sh build/bin          # binaries → build/docker-context
-#   docker-compose -f deploy/docker-compose.yml build
-#   docker-compose -f deploy/docker-compose.yml up -d
+#   docker compose -f deploy/docker-compose.yml up --build -d     # or docker-compose (v1)
 #   curl -s http://127.0.0.1:9464/healthz             # the monitor, published on the host
 #   docker-compose -f deploy/docker-compose.yml down
 # See deploy/README.md. Variables (all optional):
-#   NADC_DOCKER_CONTEXT  build context made by stage-context.sh (default ../build/docker-context)
 #   NADC_TAG             image tag                                (default latest)
+#   NADC_CCACHE          image whose /var/cache/nadc/ccache seeds the builder's compiler cache
+#                        (default: none; deploy/README.md, "Fast rebuilds")
+#   NADC_JOBS            parallel compile jobs of the build       (default: every CPU)
 #   NADC_SCENARIO        scenario file mounted into every service (default ./docker/scenario.yaml)
 #   NADC_DOMAIN          DDS domain id                            (default 0)
 #   NADC_HTTP_PUBLISH    host address:port of the monitor's HTTP  (default 127.0.0.1:9464)
 #   NADC_RECORD_NAME     folder of the recorder in the records volume (default latest)
+
+x-build: &build  # every image: a target of deploy/docker/Dockerfile
+  context: ..
+  dockerfile: deploy/docker/Dockerfile
+  args:
+    NADC_CCACHE: ${NADC_CCACHE:-ccache-empty}
+    NADC_JOBS: ${NADC_JOBS:-}
 
 x-service: &service
   init: true                # tini as PID 1: signals reach the service, `down` is quick
@@ -25,7 +33,7 @@ services:
   plant:
     <<: *service
     image: nadc/plant:${NADC_TAG:-latest}
-    build: {context: "${NADC_DOCKER_CONTEXT:-../build/docker-context}", target: plant}
+    build: {<<: *build, target: plant}
     # Step 0 waits until RobotState has its 3 readers (controller, planner, monitor): the
     # realtime clock starts once the controller has answered state 0.
     command: [--scenario, /etc/nadc/scenario.yaml, --profile, /etc/nadc/profiles/compose.xml,
@@ -35,7 +43,7 @@ services:
   controller:
     <<: *service
     image: nadc/controller:${NADC_TAG:-latest}
-    build: {context: "${NADC_DOCKER_CONTEXT:-../build/docker-context}", target: controller}
+    build: {<<: *build, target: controller}
     # The estimator state survives a restart or re-creation of the container: volume
     # `checkpoints` on the home of user nadc (owned by it: docker fills an empty volume from
     # the image), the files in its checkpoints/ folder.
@@ -50,7 +58,7 @@ services:
   planner:
     <<: *service
     image: nadc/planner:${NADC_TAG:-latest}
-    build: {context: "${NADC_DOCKER_CONTEXT:-../build/docker-context}", target: planner}
+    build: {<<: *build, target: planner}
     # Reference readers: controller, monitor.
     command: [--scenario, /etc/nadc/scenario.yaml, --profile, /etc/nadc/profiles/compose.xml,
               --mode, realtime, --domain, "${NADC_DOMAIN:-0}", --robot-id, "1",
@@ -59,7 +67,7 @@ services:
   monitor:
     <<: *service
     image: nadc/monitor:${NADC_TAG:-latest}
-    build: {context: "${NADC_DOCKER_CONTEXT:-../build/docker-context}", target: monitor}
+    build: {<<: *build, target: monitor}
     # In a container the HTTP server must listen on every interface of the container.
     command: [--scenario, /etc/nadc/scenario.yaml, --profile, /etc/nadc/profiles/compose.xml,
               --mode, realtime, --domain, "${NADC_DOMAIN:-0}", --http, "0.0.0.0:9464"]
@@ -72,7 +80,7 @@ services:
     <<: *service
     profiles: [recorder]
     image: nadc/cli:${NADC_TAG:-latest}
-    build: {context: "${NADC_DOCKER_CONTEXT:-../build/docker-context}", target: cli}
+    build: {<<: *build, target: cli}
     restart: "no"
     command: [record, --out, "/var/lib/nadc/records/${NADC_RECORD_NAME:-latest}",
               --profile, /etc/nadc/profiles/compose.xml, --domain, "${NADC_DOMAIN:-0}"]
@@ -88,7 +96,7 @@ services:
     <<: *service
     profiles: [tools]
     image: nadc/cli:${NADC_TAG:-latest}
-    build: {context: "${NADC_DOCKER_CONTEXT:-../build/docker-context}", target: cli}
+    build: {<<: *build, target: cli}
     restart: "no"
 
 networks:

@@ -6,6 +6,7 @@
 #   scripts/compose_env.sh start DIR     namespace + dockerd (state in DIR); prints DOCKER_HOST
 #   scripts/compose_env.sh run DIR CMD…  CMD inside the namespace, with DOCKER_HOST set
 #   scripts/compose_env.sh stop DIR      dockerd stopped by its PID, mounts and DIR removed
+#   scripts/compose_env.sh cpu-shares DIR N   the CPU weight of the engine's containers (below)
 #
 # DIR must not exist before `start` (or be empty). Needs root, /usr/sbin/dockerd (docker.io),
 # nsenter and unshare (util-linux), ip (iproute2).
@@ -15,7 +16,7 @@
 set -euo pipefail
 
 usage() {
-  sed -n '2,10p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2
+  sed -n '2,11p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2
   exit 2
 }
 
@@ -82,6 +83,17 @@ start() {
 
 # The engine's own cgroup (NADC_ENGINE_CPU_SHARES), named after its work folder's path.
 cgroup_name() { echo "nadc-engine-$(printf '%s' "$1" | md5sum | cut -c1-12)"; }
+
+# cpu-shares DIR N: the CPU weight of the engine's containers from now on (cgroup v1; e.g. an
+# ordinary 1024 while images compile, more while a realtime loop runs). A no-op without the
+# engine's cgroup (no cgroup v1, or NADC_ENGINE_CPU_SHARES unset at start).
+cpu_shares() {
+  local dir group
+  dir=$(cd "$1" && pwd)
+  group=/sys/fs/cgroup/cpu/$(cgroup_name "$dir")
+  [ -d "$group" ] || return 0
+  echo "$2" >"$group/cpu.shares"
+}
 
 run_in() {
   local dir=$1
@@ -168,5 +180,6 @@ case "$command" in
   start) start "$1" ;;
   run) run_in "$@" ;;
   stop) stop "$1" ;;
+  cpu-shares) cpu_shares "$@" ;;
   *) usage ;;
 esac

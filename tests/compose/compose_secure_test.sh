@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The secure mode of the docker compose deployment (DDS-Security), built and run for real
 # (ctest label "compose"), on the machinery of compose_test.sh (tests/support/lib_compose.sh: private
-# dockerd in a loopback-only namespace, cached base image, offline build).
+# dockerd in a loopback-only namespace, cached base images, the images built from source
+# offline, seeded by the ccache of the last compose test).
 #
 # The PKI is generated at test time (deploy/security/make_pki.sh --compose) into the work
 # folder and removed with it; then `up` with deploy/docker-compose.secure.yml, while tcpdump

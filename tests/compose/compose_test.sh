@@ -2,9 +2,12 @@
 # The docker compose deployment, built and run for real (ctest label "compose").
 #
 # From nothing: installs docker.io, docker-compose and debootstrap if missing; prepares (or
-# reuses a cached) Debian 12 base image; starts a private dockerd in a network namespace that
-# holds only loopback (scripts/compose_env.sh), with all its state in a temporary folder;
-# builds the images offline from the binaries of BIN_DIR; `up`; then checks, with a client
+# reuses cached) Debian 12 base images, the runtime one and the builder one with the [build]
+# packages of scripts/packages.txt; starts a private dockerd in a network namespace that holds
+# only loopback (scripts/compose_env.sh), with all its state in a temporary folder; builds the
+# images from source offline with deploy/docker/Dockerfile, as `docker-compose build` does on
+# Debian 12 (the builder's ccache of the last run seeds it); checks that the runtime images
+# hold no compiler and run as user nadc (uid 10001); `up`; then checks, with a client
 # container on the compose network (`nadc echo … --json`, `nadc inject …`) and the monitor's
 # published /healthz:
 #   - /healthz says OK, /metrics carries the per-robot series; HealthStatus says OK

@@ -2,7 +2,7 @@
 # The compose part of the harness (tests/support/lib.sh loads it in compose_init; sourced, not
 # run): steps with timings and a time budget, failures that name the step (with the
 # containers' states and logs), the stages every compose test goes through before `up`
-# (tools, build context, cached base image, private engine, offline image build), the clients
+# (tools, cached base images, private engine, images built from source offline, checks on them), the clients
 # (`nadc` in a one-off container on the compose network), the monitor's HTTP (inside the
 # engine's namespace) and `down`. Work folder, DDS domain, cleanup traps and fail/ok come from
 # lib.sh; the engine is stopped by an exit hook of lib.sh's cleanup on every exit path.
@@ -13,8 +13,10 @@
 #   compose_files+=(-f OVERRIDE)        # optional: more compose files
 #   install_tools [PACKAGE...]; prepare_images; step "up"; …; compose_down_and_stop
 # Environment (optional):
-#   NADC_COMPOSE_CACHE   base image cache folder (default /var/cache/nadc-compose, else
-#                        /tmp/nadc-compose-cache)
+#   NADC_COMPOSE_CACHE   cache folder of the base images and the builder's ccache (default
+#                        /var/cache/nadc-compose, else /tmp/nadc-compose-cache)
+#   NADC_DOCKER_BUILDKIT 1: build with BuildKit (default 0: the classic builder, v1's default)
+#   NADC_JOBS            parallel compile jobs of the image build (default: every CPU)
 #   NADC_DEBIAN_MIRROR   debootstrap mirror (default http://deb.debian.org/debian)
 
 # compose_setup NAME BUDGET_S: the work folder (setup_work), the environment of
@@ -22,11 +24,12 @@
 compose_setup() {
   compose_test_name=$1
   budget_s=$2 # the whole run, below the ctest TIMEOUT, so that the script cleans up itself
+  build_timeout_s=1200 # docker-compose build (cold: it compiles the five executables)
   repo=$NADC_SOURCE_DIR
   bin_dir=$(cd "$NADC_BIN_DIR" && pwd)
   compose_file=$repo/deploy/docker-compose.yml
   compose_files=(-f "$compose_file")
-  packages_file=$repo/deploy/docker/runtime-packages.txt
+  packages_file=$repo/deploy/docker/runtime-packages.txt # the runtime base; the builder's: scripts/packages.txt [build]
   check_samples=$repo/tests/compose/check_samples.py
   env_helper=$repo/scripts/compose_env.sh
   mirror=${NADC_DEBIAN_MIRROR:-http://deb.debian.org/debian}
@@ -36,13 +39,19 @@ compose_setup() {
   engine=$work/engine
   echo $$ >"$work/owner.pid"
   export COMPOSE_PROJECT_NAME=nadctest
-  export NADC_DOCKER_CONTEXT=$work/context NADC_DOMAIN=$domain NADC_TAG=test
+  export NADC_DOMAIN=$domain NADC_TAG=test
   export NADC_HTTP_PUBLISH=127.0.0.1:9464
   export DOCKER_HOST=unix://$engine/docker.sock
   # The services' containers weigh like 8 ordinary processes on the CPU: the realtime loop
   # (T = 50 ms) holds its period while other jobs (builds, tests) load this shared machine.
   export NADC_ENGINE_CPU_SHARES=${NADC_ENGINE_CPU_SHARES:-8192}
-  export COMPOSE_DOCKER_CLI_BUILD=0 DOCKER_BUILDKIT=0 # the classic builder: no registry lookups
+  # The build as docker-compose v1 runs it on Debian 12 by default: the Debian docker client
+  # (20.10, first in PATH: a newer one lacks the classic builder's defaults) and its classic
+  # builder. NADC_DOCKER_BUILDKIT=1 builds with BuildKit instead (it also works offline).
+  mkdir -p "$work/bin"
+  ln -sf /usr/bin/docker "$work/bin/docker"
+  export PATH=$work/bin:$PATH
+  export COMPOSE_DOCKER_CLI_BUILD=1 DOCKER_BUILDKIT=${NADC_DOCKER_BUILDKIT:-0}
   health_url=http://127.0.0.1:9464
   profile_in_container=/etc/nadc/profiles/compose.xml
   dds_options="--profile $profile_in_container --domain $domain"
@@ -196,7 +205,7 @@ compose_cleanup() {
   if [ -e "$engine" ]; then
     "$env_helper" stop "$engine" || echo "$compose_test_name: could not remove $engine" >&2
   fi
-  rm -rf --one-file-system "$work/rootfs" "$work/context"
+  rm -rf --one-file-system "$work"/rootfs-* "$work/bin"
   echo "== $compose_test_name timings"
   printf '  %s\n' "${timings[@]}"
   printf '  %-40s %6s s\n' total "$(elapsed "$t_start")"
@@ -240,64 +249,77 @@ install_tools() {
   done
 }
 
-# prepare_images: build context and test scenario, base image (cached), the private engine,
-# the images built offline. The compose files are validated with `config` first.
+# cached_base PREFIX PACKAGE...: sets base_tar to the tar of a Debian 12 minbase rootfs with
+# PACKAGEs in the cache, debootstrapped (and trimmed like debian:bookworm-slim) when not there yet. The
+# name holds a hash of the package list, so a changed list makes a new base; older bases of
+# PREFIX are removed.
+cached_base() {
+  local prefix=$1 include key rootfs
+  shift
+  [ $# -gt 0 ] || fail "no packages for the $prefix base"
+  include=$(IFS=,; echo "$*")
+  key=$(printf 'bookworm minbase amd64 trim-v1 %s\n' "$include" | sha256sum | cut -c1-16)
+  base_tar=$cache/$prefix-bookworm-$key.tar
+  if [ -s "$base_tar" ]; then
+    echo "cached $prefix base: $base_tar"
+    return 0
+  fi
+  echo "debootstrap bookworm (minbase + $# packages) for the $prefix base from $mirror"
+  rootfs=$work/rootfs-$prefix
+  if ! debootstrap --variant=minbase --include="$include" --cache-dir="$cache/debs" \
+    bookworm "$rootfs" "$mirror" >"$work/debootstrap-$prefix.log" 2>&1; then
+    tail -20 "$work/debootstrap-$prefix.log" >&2
+    fail "debootstrap of the $prefix base failed (log above)"
+  fi
+  # Slim like debian:bookworm-slim: no package lists, caches, docs, man pages or locales.
+  rm -rf "$rootfs"/var/lib/apt/lists/* "$rootfs"/var/cache/apt/*.bin \
+    "$rootfs"/var/cache/apt/archives/*.deb "$rootfs"/usr/share/doc/* "$rootfs"/usr/share/man/* \
+    "$rootfs"/usr/share/info/*
+  find "$rootfs/usr/share/locale" -mindepth 1 -maxdepth 1 ! -name locale.alias -exec rm -rf {} +
+  tar --numeric-owner -C "$rootfs" -cf "$base_tar.$$.partial" . || fail "cannot write $base_tar"
+  mv "$base_tar.$$.partial" "$base_tar"
+  rm -rf --one-file-system "$rootfs"
+  find "$cache" -maxdepth 1 -name "$prefix-bookworm-*.tar" ! -path "$base_tar" -delete
+  echo "$prefix base cached: $base_tar ($(du -h "$base_tar" | cut -f1))"
+}
+
+# prepare_images: the test scenario, the base images (cached), the private engine, the images
+# built from source by deploy/docker/Dockerfile (offline: the bases hold every package), the
+# checks on the runtime images. The compose files are validated with `config` first.
 prepare_images() {
-  step "stage build context"
-  "$repo/deploy/docker/stage-context.sh" "$bin_dir" "$work/context" || fail "cannot stage $bin_dir"
+  step "compose files, test scenario"
   # compose.xml carries the QoS profiles of localhost.xml (services run unchanged with it).
   "$repo/deploy/docker/compose-profile.py" --check || fail "deploy/profiles/compose.xml is stale"
   # The deployment's scenario, with the health rules of the monitor's own DDS test: the
   # innovation rule alone decides DEGRADED/OK. (With the default NIS-rate rule the paper's
   # estimator needs about 10 minutes after the disturbance before its NIS exceedance rate is
   # nominal again: a realtime run cannot wait for that here; tests/unit/health_rules_test.cpp
-  # covers it on simulated time.)
+  # covers it on simulated time.) Checked by the cli image once it is built.
   export NADC_SCENARIO=$work/scenario.yaml
   {
     cat "$repo/deploy/docker/scenario.yaml"
     printf '%s\n' "# compose test: the innovation rule decides DEGRADED/OK" "health:" \
       "  nis_rate_degraded: 1" "  nis_rate_clear: 0.9"
   } >"$NADC_SCENARIO"
-  "$bin_dir/nadc" scenario --scenario "$NADC_SCENARIO" >/dev/null \
-    || fail "the test scenario $NADC_SCENARIO is not valid"
   docker-compose "${compose_files[@]}" --profile tools --profile recorder config -q \
     || fail "docker-compose config rejects ${compose_files[*]}"
 
-  step "base rootfs (debootstrap or cache)"
-  local cache runtime_packages include key base_tar rootfs links
+  step "base rootfs: runtime, builder (debootstrap or cache)"
+  local runtime_base builder_base packages
   cache=${NADC_COMPOSE_CACHE:-/var/cache/nadc-compose}
   mkdir -p "$cache" 2>/dev/null && [ -w "$cache" ] || cache=/tmp/nadc-compose-cache
   mkdir -p "$cache/debs"
-  mapfile -t runtime_packages < <(grep -v '^[[:space:]]*#' "$packages_file" | grep -v '^[[:space:]]*$')
-  include=$(IFS=,; echo "${runtime_packages[*]}")
-  key=$(printf 'bookworm minbase amd64 trim-v1 %s\n' "$include" | sha256sum | cut -c1-16)
-  base_tar=$cache/base-bookworm-$key.tar
-  if [ -s "$base_tar" ]; then
-    echo "cached base: $base_tar"
-  else
-    echo "debootstrap bookworm (minbase + ${#runtime_packages[@]} runtime packages) from $mirror"
-    rootfs=$work/rootfs
-    if ! debootstrap --variant=minbase --include="$include" --cache-dir="$cache/debs" \
-      bookworm "$rootfs" "$mirror" >"$work/debootstrap.log" 2>&1; then
-      tail -20 "$work/debootstrap.log" >&2
-      fail "debootstrap failed (log above)"
-    fi
-    # Slim like debian:bookworm-slim: no package lists, caches, docs, man pages or locales.
-    rm -rf "$rootfs"/var/lib/apt/lists/* "$rootfs"/var/cache/apt/*.bin \
-      "$rootfs"/var/cache/apt/archives/*.deb "$rootfs"/usr/share/doc/* "$rootfs"/usr/share/man/* \
-      "$rootfs"/usr/share/info/*
-    find "$rootfs/usr/share/locale" -mindepth 1 -maxdepth 1 ! -name locale.alias -exec rm -rf {} +
-    tar --numeric-owner -C "$rootfs" -cf "$base_tar.partial" . || fail "cannot write $base_tar"
-    mv "$base_tar.partial" "$base_tar"
-    rm -rf --one-file-system "$rootfs"
-    # Older bases (other package lists) are no longer needed.
-    find "$cache" -maxdepth 1 -name 'base-bookworm-*.tar' ! -path "$base_tar" -delete
-    echo "base cached: $base_tar ($(du -h "$base_tar" | cut -f1))"
-  fi
+  mapfile -t packages < <("$repo/scripts/packages.sh" "$packages_file")
+  cached_base base "${packages[@]}"
+  runtime_base=$base_tar
+  mapfile -t packages < <("$repo/scripts/packages.sh" "$repo/scripts/packages.txt" build)
+  cached_base builder "${packages[@]}"
+  builder_base=$base_tar
 
   step "start dockerd in a private netns"
   "$env_helper" start "$engine" >/dev/null || fail "dockerd does not run on this machine"
   engine_up=true # (cleanup stops a half-started engine too)
+  local links
   links=$(in_netns ip -o link show | awk -F': ' '{print $2}' | grep -v -e '^lo$' -e '^docker0' \
     -e '^br-' -e '^veth' || true)
   [ -z "$links" ] || fail "the engine's namespace has unexpected links: $links"
@@ -305,14 +327,68 @@ prepare_images() {
     fail "the engine's namespace has a route off the machine"
   fi
 
-  step "import base image"
-  docker import - debian:bookworm-slim <"$base_tar" >/dev/null || fail "docker import failed"
+  step "import base images (and the compiler cache)"
+  docker import - debian:bookworm-slim <"$runtime_base" >/dev/null || fail "docker import (runtime) failed"
+  docker import - debian:bookworm <"$builder_base" >/dev/null || fail "docker import (builder) failed"
+  # The builder's ccache of the last run on this machine seeds this build (NADC_CCACHE).
+  ccache_tar=$cache/ccache.tar
+  export NADC_CCACHE=ccache-empty
+  if [ -s "$ccache_tar" ]; then
+    docker import - nadc/ccache:seed <"$ccache_tar" >/dev/null || fail "docker import (ccache) failed"
+    NADC_CCACHE=nadc/ccache:seed
+    echo "compiler cache from the last run: $ccache_tar ($(du -h "$ccache_tar" | cut -f1))"
+  fi
 
-  step "build images (offline)"
-  compose --profile tools --profile recorder build >"$work/build.log" 2>&1 \
-    || { tail -30 "$work/build.log" >&2; fail "docker-compose build failed (log above)"; }
-  if grep -q '^installing:' "$work/build.log"; then fail "the base lacked runtime packages (apt ran)"; fi
+  step "build images from source (offline)"
+  # While it compiles the engine weighs like one ordinary process (not NADC_ENGINE_CPU_SHARES).
+  "$env_helper" cpu-shares "$engine" 1024
+  # (A cold build compiles everything: minutes, not compose()'s 120 s.)
+  timeout "$build_timeout_s" docker-compose "${compose_files[@]}" --profile tools --profile recorder \
+    build >"$work/build.log" 2>&1 \
+    || { tail -40 "$work/build.log" >&2; fail "docker-compose build failed (log above)"; }
+  "$env_helper" cpu-shares "$engine" "$NADC_ENGINE_CPU_SHARES"
+  if grep -Eq '^(#[0-9]+ [0-9.]+ )?installing:' "$work/build.log"; then
+    fail "a base image lacked packages (apt ran)"
+  fi
+  grep -E '^ *(Hits|Misses|Cache size)|stage-executables:' "$work/build.log" | sed 's/^/  /'
   docker images --format '{{.Repository}}:{{.Tag}} {{.Size}}' | grep '^nadc/' | sed 's/^/  /'
+  # The builder of this build (its layers are cached: no compile) gives its ccache to the next run.
+  docker build -q -f "$repo/deploy/docker/Dockerfile" --target builder -t nadc/builder:test \
+    --build-arg NADC_CCACHE="$NADC_CCACHE" --build-arg NADC_JOBS="${NADC_JOBS:-}" "$repo" \
+    >"$work/builder.log" 2>&1 || { tail -20 "$work/builder.log" >&2; fail "cannot tag the builder"; }
+  docker run --rm --network none --entrypoint tar nadc/builder:test -C / -cf - var/cache/nadc/ccache \
+    >"$ccache_tar.$$.partial" 2>"$work/ccache.err" && mv "$ccache_tar.$$.partial" "$ccache_tar" \
+    || { cat "$work/ccache.err" >&2; fail "cannot save the compiler cache to $ccache_tar"; }
+
+  step "runtime images: no compiler, user nadc, HEALTHCHECK, size"
+  check_runtime_images
+  docker run --rm --network none -v "$NADC_SCENARIO:/etc/nadc/scenario.yaml:ro" "nadc/cli:$NADC_TAG" \
+    scenario --scenario /etc/nadc/scenario.yaml >/dev/null \
+    || fail "the test scenario $NADC_SCENARIO is not valid"
+}
+
+# check_runtime_images: every runtime image runs as nadc (uid 10001), holds no C or C++
+# compiler (nor a linker or an assembler) and weighs at most 120 MB; the monitor has a HEALTHCHECK.
+check_runtime_images() {
+  local image user found size
+  for image in plant controller planner monitor cli; do
+    image=nadc/$image:$NADC_TAG
+    user=$(docker run --rm --network none --entrypoint /bin/sh "$image" -c 'id -u; id -un' 2>&1 | tr '\n' ' ')
+    [ "$user" = "10001 nadc " ] || fail "$image does not run as nadc (uid 10001): $user"
+    # Any compiler driver (gcc, g++, cc, c++, clang, their versioned and triplet names), cc1,
+    # as or ld anywhere on the image.
+    found=$(docker run --rm --network none --entrypoint /bin/sh "$image" -c \
+      'find / -xdev \( -type f -o -type l \) -regextype posix-extended -regex \
+         ".*/([a-z0-9_]+-linux-gnu-)?(gcc|g\+\+|cc|c\+\+|clang|clang\+\+|cc1|cc1plus|as|ld)(-[0-9.]+)?" \
+         2>/dev/null; command -v gcc g++ cc c++ clang' \
+      2>&1 | tr '\n' ' ')
+    [ -z "$found" ] || fail "$image holds a compiler or linker: $found"
+    size=$(docker image inspect -f '{{.Size}}' "$image")
+    [ "$size" -le 120000000 ] || fail "$image is $size bytes, more than 120 MB"
+    echo "  $image: user 10001 (nadc), no compiler, $((size / 1000000)) MB"
+  done
+  [ "$(docker image inspect -f '{{if .Config.Healthcheck}}{{.Config.Healthcheck.Test}}{{end}}' \
+    "nadc/monitor:$NADC_TAG")" != "" ] || fail "nadc/monitor has no HEALTHCHECK"
 }
 
 # compose_down_and_stop: `down` (no container left), dockerd stopped, its state removed.

@@ -1,29 +1,31 @@
 #!/usr/bin/env bash
-# Prepares the docker build context of the nadc images from a host build (Debian 12):
-# the executables (stripped), the Fast DDS profiles, the Dockerfile and the runtime package
-# list. Fails, naming the library and its package, if a binary links (directly) a library of
-# a package that runtime-packages.txt does not list (the image would not run).
+# Copies the nadc executables of a Debian 12 build, stripped, into OUT_DIR/bin: the builder
+# stage of deploy/docker/Dockerfile runs it on its build, and the runtime stages copy OUT_DIR/bin.
+# Fails, naming the library and its package, if an executable links (directly) a library of a
+# package that runtime-packages.txt does not list (the runtime image would not run it).
 #
-# Usage: deploy/docker/stage-context.sh [BIN_DIR] [CONTEXT_DIR]
-#   BIN_DIR      the build's bin folder            (default: build/bin)
-#   CONTEXT_DIR  where to write the build context  (default: build/docker-context,
-#                the default context of deploy/docker-compose.yml)
+# Usage: deploy/docker/stage-executables.sh BIN_DIR OUT_DIR
+#   BIN_DIR  the build's bin folder (nadc-plant, nadc-controller, nadc-planner, nadc-monitor, nadc)
+#   OUT_DIR  where to write bin/ (replaced)
 set -euo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-repo=$(cd "$here/../.." && pwd)
-bin_dir=${1:-$repo/build/bin}
-context=${2:-$repo/build/docker-context}
+if [ $# -ne 2 ]; then
+  sed -n '7,9p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2
+  exit 2
+fi
+bin_dir=$1
+out=$2
 executables=(nadc-plant nadc-controller nadc-planner nadc-monitor nadc)
 packages_file=$here/runtime-packages.txt
 
 fail() {
-  echo "stage-context: $*" >&2
+  echo "stage-executables: $*" >&2
   exit 1
 }
 
 for exe in "${executables[@]}"; do
-  [ -x "$bin_dir/$exe" ] || fail "$bin_dir/$exe is missing (build it first: cmake --build build)"
+  [ -x "$bin_dir/$exe" ] || fail "$bin_dir/$exe is missing (build it first)"
 done
 
 # The libraries a binary links directly (its DT_NEEDED entries), as "NAME PATH" with the
@@ -68,19 +70,17 @@ if command -v dpkg >/dev/null && command -v objdump >/dev/null; then
     fi
   done
 else
-  echo "stage-context: no dpkg or objdump here; not checking the runtime libraries" >&2
+  echo "stage-executables: no dpkg or objdump here; not checking the runtime libraries" >&2
 fi
 if [ ${#problems[@]} -gt 0 ]; then
-  printf 'stage-context: %s\n' "${problems[@]}" >&2
+  printf 'stage-executables: %s\n' "${problems[@]}" >&2
   exit 1
 fi
 
-rm -rf "$context"
-mkdir -p "$context/bin" "$context/profiles"
+rm -rf "$out/bin"
+mkdir -p "$out/bin"
 for exe in "${executables[@]}"; do
-  cp "$bin_dir/$exe" "$context/bin/$exe"
-  if command -v strip >/dev/null; then strip --strip-unneeded "$context/bin/$exe"; fi
+  cp "$bin_dir/$exe" "$out/bin/$exe"
+  if command -v strip >/dev/null; then strip --strip-unneeded "$out/bin/$exe"; fi
 done
-cp "$repo"/deploy/profiles/*.xml "$context/profiles/"
-cp "$here/Dockerfile" "$packages_file" "$context/"
-echo "stage-context: $context ready ($(du -sh "$context" | cut -f1))"
+echo "stage-executables: $out/bin ready ($(du -sh "$out/bin" | cut -f1))"
