@@ -373,15 +373,16 @@ check_runtime_images() {
   local image user found size
   for image in plant controller planner monitor cli; do
     image=nadc/$image:$NADC_TAG
-    user=$(docker run --rm --network none --entrypoint /bin/sh "$image" -c 'id -u; id -un' 2>&1 | tr '\n' ' ')
+    user=$(docker run --rm --network none --entrypoint /bin/sh "$image" -c 'id -u; id -un' 2>&1 \
+      | tr '\n' ' ') || true
     [ "$user" = "10001 nadc " ] || fail "$image does not run as nadc (uid 10001): $user"
     # Any compiler driver (gcc, g++, cc, c++, clang, their versioned and triplet names), cc1,
     # as or ld anywhere on the image.
     found=$(docker run --rm --network none --entrypoint /bin/sh "$image" -c \
       'find / -xdev \( -type f -o -type l \) -regextype posix-extended -regex \
          ".*/([a-z0-9_]+-linux-gnu-)?(gcc|g\+\+|cc|c\+\+|clang|clang\+\+|cc1|cc1plus|as|ld)(-[0-9.]+)?" \
-         2>/dev/null; command -v gcc g++ cc c++ clang' \
-      2>&1 | tr '\n' ' ')
+         2>/dev/null; command -v gcc g++ cc c++ clang; true' \
+      2>&1 | tr '\n' ' ') || fail "cannot look for compilers in $image"
     [ -z "$found" ] || fail "$image holds a compiler or linker: $found"
     size=$(docker image inspect -f '{{.Size}}' "$image")
     [ "$size" -le 120000000 ] || fail "$image is $size bytes, more than 120 MB"
