@@ -77,7 +77,7 @@ if [ ${#problems[@]} -gt 0 ]; then
   exit 1
 fi
 
-rm -rf "$out/bin"
+rm -rf "${out:?}/bin"
 mkdir -p "$out/bin"
 for exe in "${executables[@]}"; do
   cp "$bin_dir/$exe" "$out/bin/$exe"

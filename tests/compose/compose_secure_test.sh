@@ -33,7 +33,7 @@ export NADC_BIN_DIR=${NADC_BIN_DIR:-$1}
 export NADC_SOURCE_DIR=${NADC_SOURCE_DIR:-$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)}
 # shellcheck source=tests/support/lib.sh
 source "$NADC_SOURCE_DIR/tests/support/lib.sh"
-compose_init "secure compose test" 1800
+compose_init "secure compose test" 2400
 compose_files+=(-f "$repo/deploy/docker-compose.secure.yml")
 services=(plant controller planner monitor)
 marker_kg=12.3456789 # the Disturbance's payload mass: 8 bytes looked for in the capture

@@ -28,7 +28,7 @@ export NADC_BIN_DIR=${NADC_BIN_DIR:-$1}
 export NADC_SOURCE_DIR=${NADC_SOURCE_DIR:-$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)}
 # shellcheck source=tests/support/lib.sh
 source "$NADC_SOURCE_DIR/tests/support/lib.sh"
-compose_init "compose test" 1800
+compose_init "compose test" 2400
 
 install_tools
 prepare_images

@@ -24,7 +24,7 @@
 compose_setup() {
   compose_test_name=$1
   budget_s=$2 # the whole run, below the ctest TIMEOUT, so that the script cleans up itself
-  build_timeout_s=1200 # docker-compose build (cold: it compiles the five executables)
+  build_timeout_s=1800 # docker-compose build (cold: it compiles the five executables)
   repo=$NADC_SOURCE_DIR
   bin_dir=$(cd "$NADC_BIN_DIR" && pwd)
   compose_file=$repo/deploy/docker-compose.yml
@@ -205,7 +205,7 @@ compose_cleanup() {
   if [ -e "$engine" ]; then
     "$env_helper" stop "$engine" || echo "$compose_test_name: could not remove $engine" >&2
   fi
-  rm -rf --one-file-system "$work"/rootfs-* "$work/bin"
+  rm -rf --one-file-system "${work:?}"/rootfs-* "${work:?}/bin"
   echo "== $compose_test_name timings"
   printf '  %s\n' "${timings[@]}"
   printf '  %-40s %6s s\n' total "$(elapsed "$t_start")"
@@ -356,9 +356,13 @@ prepare_images() {
   docker build -q -f "$repo/deploy/docker/Dockerfile" --target builder -t nadc/builder:test \
     --build-arg NADC_CCACHE="$NADC_CCACHE" --build-arg NADC_JOBS="${NADC_JOBS:-}" "$repo" \
     >"$work/builder.log" 2>&1 || { tail -20 "$work/builder.log" >&2; fail "cannot tag the builder"; }
-  docker run --rm --network none --entrypoint tar nadc/builder:test -C / -cf - var/cache/nadc/ccache \
-    >"$ccache_tar.$$.partial" 2>"$work/ccache.err" && mv "$ccache_tar.$$.partial" "$ccache_tar" \
-    || { cat "$work/ccache.err" >&2; fail "cannot save the compiler cache to $ccache_tar"; }
+  if ! docker run --rm --network none --entrypoint tar nadc/builder:test -C / -cf - \
+    var/cache/nadc/ccache >"$ccache_tar.$$.partial" 2>"$work/ccache.err"; then
+    cat "$work/ccache.err" >&2
+    rm -f "$ccache_tar.$$.partial"
+    fail "cannot save the compiler cache to $ccache_tar"
+  fi
+  mv "$ccache_tar.$$.partial" "$ccache_tar"
 
   step "runtime images: no compiler, user nadc, HEALTHCHECK, size"
   check_runtime_images
