@@ -18,7 +18,8 @@ set_tests_properties(
              RUN_SERIAL TRUE
              ENVIRONMENT "NADC_BIN_DIR=${CMAKE_BINARY_DIR}/bin;NADC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 # The secure mode (deploy/docker-compose.secure.yml, DDS-Security): after the compose test
-# (bases and ccache cached) about 4.5 minutes; from nothing as long as the compose test.
+# (it loads the images that test built from the same sources) about 2 minutes; from nothing
+# as long as the compose test.
 add_test(NAME compose_secure_deployment
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/compose_secure_test.sh ${CMAKE_BINARY_DIR}/bin)
 # TIMEOUT above the script's budget (2400 s).

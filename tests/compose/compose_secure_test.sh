@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The secure mode of the docker compose deployment (DDS-Security), built and run for real
 # (ctest label "compose"), on the machinery of compose_test.sh (tests/support/lib_compose.sh: private
-# dockerd in a loopback-only namespace, cached base images, the images built from source
-# offline, seeded by the ccache of the last compose test).
+# dockerd in a loopback-only namespace; the images the compose test built and saved from the
+# same sources, or, when there are none, the images built from source offline as it does).
 #
 # The PKI is generated at test time (deploy/security/make_pki.sh --compose) into the work
 # folder and removed with it; then `up` with deploy/docker-compose.secure.yml, while tcpdump
@@ -34,6 +34,7 @@ export NADC_SOURCE_DIR=${NADC_SOURCE_DIR:-$(cd "$(dirname "${BASH_SOURCE[0]}")/.
 # shellcheck source=tests/support/lib.sh
 source "$NADC_SOURCE_DIR/tests/support/lib.sh"
 compose_init "secure compose test" 2400
+reuse_images=true # the images are the compose test's: here only the secure mode is new
 compose_files+=(-f "$repo/deploy/docker-compose.secure.yml")
 services=(plant controller planner monitor)
 marker_kg=12.3456789 # the Disturbance's payload mass: 8 bytes looked for in the capture

@@ -25,6 +25,7 @@ compose_setup() {
   compose_test_name=$1
   budget_s=$2 # the whole run, below the ctest TIMEOUT, so that the script cleans up itself
   build_timeout_s=1800 # docker-compose build (cold: it compiles the five executables)
+  reuse_images=false    # prepare_images: load the compose test's images of the same sources
   repo=$NADC_SOURCE_DIR
   bin_dir=$(cd "$NADC_BIN_DIR" && pwd)
   compose_file=$repo/deploy/docker-compose.yml
@@ -285,7 +286,9 @@ cached_base() {
 
 # prepare_images: the test scenario, the base images (cached), the private engine, the images
 # built from source by deploy/docker/Dockerfile (offline: the bases hold every package), the
-# checks on the runtime images. The compose files are validated with `config` first.
+# checks on the runtime images. The compose files are validated with `config` first. With
+# reuse_images=true (the secure test) the images the compose test built and saved from the
+# same sources (build_inputs_hash) are loaded instead, if there are any.
 prepare_images() {
   step "compose files, test scenario"
   # compose.xml carries the QoS profiles of localhost.xml (services run unchanged with it).
@@ -304,18 +307,36 @@ prepare_images() {
   docker-compose "${compose_files[@]}" --profile tools --profile recorder config -q \
     || fail "docker-compose config rejects ${compose_files[*]}"
 
-  step "base rootfs: runtime, builder (debootstrap or cache)"
-  local runtime_base builder_base packages
   cache=${NADC_COMPOSE_CACHE:-/var/cache/nadc-compose}
   mkdir -p "$cache" 2>/dev/null && [ -w "$cache" ] || cache=/tmp/nadc-compose-cache
   mkdir -p "$cache/debs"
-  mapfile -t packages < <("$repo/scripts/packages.sh" "$packages_file")
-  cached_base base "${packages[@]}"
-  runtime_base=$base_tar
-  mapfile -t packages < <("$repo/scripts/packages.sh" "$repo/scripts/packages.txt" build)
-  cached_base builder "${packages[@]}"
-  builder_base=$base_tar
+  images_tar=$cache/images-$(build_inputs_hash).tar
+  if $reuse_images && [ -s "$images_tar" ]; then
+    start_engine
+    step "load the images the compose test built from these sources"
+    docker load -i "$images_tar" >/dev/null || fail "docker load $images_tar failed"
+    echo "images of $images_tar"
+  else
+    build_images
+  fi
 
+  step "runtime images: no compiler, user nadc, HEALTHCHECK, size"
+  check_runtime_images
+  docker run --rm --network none -v "$NADC_SCENARIO:/etc/nadc/scenario.yaml:ro" "nadc/cli:$NADC_TAG" \
+    scenario --scenario /etc/nadc/scenario.yaml >/dev/null \
+    || fail "the test scenario $NADC_SCENARIO is not valid"
+}
+
+# build_inputs_hash: a hash of every file the images are built from (what the Dockerfile
+# copies, the package lists of the bases): equal hashes, equal images.
+build_inputs_hash() {
+  (cd "$repo" && find CMakeLists.txt core idl services plant_sim clients deploy/docker deploy/profiles \
+    scripts/packages.sh scripts/packages.txt -type f -print0 | LC_ALL=C sort -z | xargs -0 sha256sum) \
+    | sha256sum | cut -c1-16
+}
+
+# start_engine: the private dockerd (scripts/compose_env.sh), checked to be loopback-only.
+start_engine() {
   step "start dockerd in a private netns"
   "$env_helper" start "$engine" >/dev/null || fail "dockerd does not run on this machine"
   engine_up=true # (cleanup stops a half-started engine too)
@@ -326,6 +347,21 @@ prepare_images() {
   if in_netns ip route get 1.1.1.1 >/dev/null 2>&1; then
     fail "the engine's namespace has a route off the machine"
   fi
+}
+
+# build_images: the base images (debootstrapped or cached), the engine, the images built from
+# source; saved to $images_tar for the tests that reuse them.
+build_images() {
+  step "base rootfs: runtime, builder (debootstrap or cache)"
+  local runtime_base builder_base packages
+  mapfile -t packages < <("$repo/scripts/packages.sh" "$packages_file")
+  cached_base base "${packages[@]}"
+  runtime_base=$base_tar
+  mapfile -t packages < <("$repo/scripts/packages.sh" "$repo/scripts/packages.txt" build)
+  cached_base builder "${packages[@]}"
+  builder_base=$base_tar
+
+  start_engine
 
   step "import base images (and the compiler cache)"
   docker import - debian:bookworm-slim <"$runtime_base" >/dev/null || fail "docker import (runtime) failed"
@@ -363,12 +399,11 @@ prepare_images() {
     fail "cannot save the compiler cache to $ccache_tar"
   fi
   mv "$ccache_tar.$$.partial" "$ccache_tar"
-
-  step "runtime images: no compiler, user nadc, HEALTHCHECK, size"
-  check_runtime_images
-  docker run --rm --network none -v "$NADC_SCENARIO:/etc/nadc/scenario.yaml:ro" "nadc/cli:$NADC_TAG" \
-    scenario --scenario /etc/nadc/scenario.yaml >/dev/null \
-    || fail "the test scenario $NADC_SCENARIO is not valid"
+  find "$cache" -maxdepth 1 -name 'images-*.tar' -delete
+  docker save -o "$images_tar.$$.partial" "nadc/plant:$NADC_TAG" "nadc/controller:$NADC_TAG" \
+    "nadc/planner:$NADC_TAG" "nadc/monitor:$NADC_TAG" "nadc/cli:$NADC_TAG" \
+    || fail "cannot save the images to $images_tar"
+  mv "$images_tar.$$.partial" "$images_tar"
 }
 
 # check_runtime_images: every runtime image runs as nadc (uid 10001), holds no C or C++
