@@ -131,9 +131,11 @@ PlantApp::PlantApp(const dds::ServiceOptions& options)
   gate_writer_ = participant_->writer(
       dds::topicOf<msg::GateStatus>(*participant_, dds::topic::kGateStatus), qos.command_writer);
   dds::requireInstances(gate_writer_, qos.command_writer, ids_.size());
-  spdlog::info("robot{} {} ready ({} mode, T = {} s, {} steps, domain {})",
+  spdlog::info("robot{} {} ready ({} mode, T = {} s, {} steps, engine {}, domain {})",
                ids_.size() == 1 ? "" : "s", ids_text_, realtime_ ? "realtime" : "lockstep",
-               scenario_.timing.T_s, scenario_.steps(), options.domain);
+               scenario_.timing.T_s, scenario_.steps(),
+               scenario_.plant.kind == PlantEngineKind::kMujoco ? "mujoco" : "model",
+               options.domain);
 }
 
 PlantApp::~PlantApp() { participant_.reset(); }

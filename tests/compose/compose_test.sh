@@ -14,6 +14,7 @@
 #   - EstimatorDiagnostics flow: finite innovations, mean diag(P) decreasing
 #   - the paper's disturbance (15 kg at 0.4 m, right wheel friction ×10, at t = 20 s)
 #     degrades health, and health recovers once the estimator has adapted
+#   - the plant container on the MuJoCo engine (plant.engine: mujoco): the controller drives it
 #   - with the controller container stopped the plant applies zero torque (stale intervals
 #     count up) and health reports the fault
 # then `down`, stops dockerd by its PID and removes its state. Cleans up on every exit path;
@@ -96,6 +97,24 @@ wait_healthz 503 60 'innovation_high' || fail "health did not degrade after the 
 step "health recovers (estimator adapts)"
 wait_healthz 200 200 || fail "health did not recover after the disturbance"
 docker stats --no-stream --format '  {{.Name}}: CPU {{.CPUPerc}}, memory {{.MemUsage}}' || true
+
+# --- the same images with the other engine (plant.engine: mujoco) ---------------------------
+# The plant container again, on the MuJoCo engine (floor friction 10: no slip): a new plant
+# run, which the running controller drives. Only that it runs is checked here: on MuJoCo the
+# paper's adaptive law does not track as on the analytic plant (README, "MuJoCo results").
+step "plant on MuJoCo: a new run the controller drives"
+mujoco_scenario=$work/scenario-mujoco.yaml
+{ cat "$NADC_SCENARIO"; printf '%s\n' "plant:" "  engine: mujoco" "  floor_friction: 10"; } \
+  >"$mujoco_scenario"
+(export NADC_SCENARIO=$mujoco_scenario && compose up -d --no-deps --force-recreate plant) \
+  >>"$work/up.log" 2>&1 || { tail -20 "$work/up.log" >&2; fail "docker-compose up (plant on MuJoCo) failed"; }
+wait_until 60 bash -c "timeout 20 docker-compose ${compose_files[*]} logs --no-color plant 2>/dev/null |
+  grep -q 'engine mujoco'" || fail "the plant did not start on the MuJoCo engine"
+sleep 2  # the new run's loop closes (k = 0 is answered first)
+nadc_client 60 echo RobotState --count 40 --json --timeout 30 >"$work/state_mujoco.jsonl" \
+  2>"$work/state.err" || { tail -20 "$work/state.err" >&2; fail "no RobotState from the MuJoCo plant"; }
+"$check_samples" applied "$work/state_mujoco.jsonl" --min 40 \
+  || fail "the MuJoCo plant does not apply the controller's torques"
 
 # --- controller down -----------------------------------------------------------------------
 step "stop controller: zero torque, fault"

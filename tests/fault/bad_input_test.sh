@@ -33,7 +33,9 @@ if [ "$kind" = malformed ]; then
   #   monitor reads RobotState, Reference, WheelTorque, EstimatorDiagnostics (+ huge_sequence)
   min_controller=$((2 * 4 * n)) min_monitor=$((4 * 4 * n + n))
 else
-  run_probe inject rogue --count $n --rate-hz 100 --case torque_nan torque_inf torque_huge \
+  # WheelTorque: plant, monitor, watch; RobotState: controller, planner, monitor, watch;
+  # Reference: controller, monitor.
+  run_probe inject rogue --count $n --rate-hz 100 --readers 3 4 2 --case torque_nan torque_inf torque_huge \
     state_huge state_nan reference_nan reference_inf || true
   min_controller=$((4 * n)) min_monitor=$((7 * n))
 fi

@@ -57,6 +57,10 @@ int main(int argc, char** argv) {
       ->required();
   g->add_option("--count", count, "samples per case")->check(CLI::Range(1, 10000));
   g->add_option("--rate-hz", rate_hz, "samples per second")->check(CLI::Range(1.0, 2000.0));
+  std::vector<int> readers{1, 1, 1};
+  g->add_option("--readers", readers,
+                "readers to wait for (10 s at most) of WheelTorque, RobotState and Reference")
+      ->expected(3);
 
   std::uint32_t robot_id = 2;
   double flood_s = 10;
@@ -116,7 +120,7 @@ int main(int argc, char** argv) {
   try {
     if (*w) return watch(c, duration_s, startup_s, signals);
     if (*r) return raw(c, topics, modes, count, rate_hz, match_s);
-    if (*g) return rogue(c, cases, count, rate_hz);
+    if (*g) return rogue(c, cases, count, rate_hz, readers);
     if (*f) return flood(c, robot_id, rate_hz, flood_s);
     if (*m) return match(c, o);
     return send(c, what, send_robot, hold_s);

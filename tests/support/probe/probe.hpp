@@ -55,7 +55,8 @@ int watch(const Common& c, double duration_s, double startup_s,
           const std::vector<std::string>& signal_specs);
 int raw(const Common& c, const std::vector<std::string>& topics,
         const std::vector<std::string>& modes, int count, double rate_hz, double match_s);
-int rogue(const Common& c, const std::vector<std::string>& cases, int count, double rate_hz);
+int rogue(const Common& c, const std::vector<std::string>& cases, int count, double rate_hz,
+          const std::vector<int>& readers);
 int flood(const Common& c, std::uint32_t robot_id, double rate_hz, double duration_s);
 
 /// What `match` does: publish or subscribe `topic` for up to duration_s.

@@ -21,14 +21,18 @@ namespace fdds = eprosima::fastdds::dds;
 namespace msg = nadc::msg;
 namespace topic = nadc::dds::topic;
 
-int rogue(const Common& c, const std::vector<std::string>& cases, int count, double rate_hz) {
+int rogue(const Common& c, const std::vector<std::string>& cases, int count, double rate_hz,
+          const std::vector<int>& readers) {
   nadc::dds::Participant p(c.profile, c.domain, "fault_rogue");
   fdds::DataWriter* torque = writerOf<msg::WheelTorque>(p, topic::kWheelTorque);
   fdds::DataWriter* state = writerOf<msg::RobotState>(p, topic::kRobotState);
   fdds::DataWriter* reference = writerOf<msg::Reference>(p, topic::kReference);
   const auto keep = [] { return !g_stop.load(); };
-  for (auto* w : {torque, state, reference}) {
-    nadc::dds::waitForReaders(w, 1, std::chrono::seconds(10), keep);
+  // Every reader the test has (a reader matched after the first samples of a volatile topic
+  // never gets them), then a margin for the readers' side of the match.
+  fdds::DataWriter* const writers[] = {torque, state, reference};
+  for (std::size_t i = 0; i < 3; ++i) {
+    nadc::dds::waitForReaders(writers[i], readers.at(i), std::chrono::seconds(10), keep);
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   const double nan = std::numeric_limits<double>::quiet_NaN();
