@@ -27,11 +27,14 @@
         <type>UDPv4</type>
         <maxInitialPeersRange>40</maxInitialPeersRange>
         <!-- A fleet's burst (a RobotState per robot, then its torques and diagnostics)
-             overflowed the default 208 KiB socket buffers: lost datagrams waited for the next
-             heartbeat's repair. 10 robots in lockstep ran 3x faster with 4 MiB (the kernel
-             caps it at net.core.rmem_max / wmem_max). -->
-        <sendBufferSize>4194304</sendBufferSize>
-        <receiveBufferSize>4194304</receiveBufferSize>
+             overflows the default 208 KiB socket buffers: lost datagrams wait for the next
+             heartbeat's repair. 100 robots x 20 s in lockstep: 208 s wall with the default,
+             93 s with 1 MiB, 17 s with 4 MiB; but with 4 MiB a flood of another robot's
+             samples reaches the services instead of the kernel's drop, and the realtime
+             plant's period jitter under fault_flood rose from p99 1.8 ms to 6.6-11.6 ms.
+             1 MiB keeps the flood harmless (the kernel caps it at net.core.rmem_max). -->
+        <sendBufferSize>1048576</sendBufferSize>
+        <receiveBufferSize>1048576</receiveBufferSize>
         <interfaceWhiteList>
           <address>127.0.0.1</address>
         </interfaceWhiteList>
