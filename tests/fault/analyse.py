@@ -7,7 +7,8 @@ Prints the figures; exits 1 when an assertion fails (the message says which), 2 
   health LOG --since-signal                    what HealthStatus said about the controller
   resume LOG --deadline-s D [--from-ns T]      after SIGCONT (or T): old commands applied or not
   period LOG --from-s A --to-s B               loop period and jitter in a window
-  progress LOG --after-s A --min-steps N       RobotState k keeps increasing after A
+  progress LOG --after-s A --min-steps N       RobotState k keeps increasing after A (and, with
+             [--min-fraction F]               --min-fraction, by F of the periods of the span)
   counters LOG --marks PROBE-LOG ...           drop counters across an injection
   finite LOG                                   every applied torque is finite
   converge LOG --from-ns T --threshold-m E     when |e| came below E to stay (for --hold-s)
@@ -287,6 +288,11 @@ def cmd_progress(a):
     n = (w[-1]["k"] - w[0]["k"]) if w else 0
     expect(n >= a.min_steps, f"RobotState k kept increasing after {a.after_s} s: "
            f"{w[0]['k'] if w else '-'} -> {w[-1]['k'] if w else '-'} (+{n} >= {a.min_steps})")
+    if a.min_fraction is not None and w:
+        # Realtime: the steps the plant's clock made over the span, whatever its length.
+        due = (w[-1]["sent"] - w[0]["sent"]) / 1e9 / a.period_s
+        expect(n >= a.min_fraction * due, f"{n} steps of the {due:.0f} periods of that span "
+               f"(>= {a.min_fraction:.0%})")
     if a.max_stale is not None and w:
         stale = w[-1]["stale"] - w[0]["stale"]
         expect(stale <= a.max_stale, f"stale intervals in that span: +{stale} <= {a.max_stale}")
@@ -424,6 +430,7 @@ def main():
         p.add_argument("--to-s", type=float, default=1e9)
         p.add_argument("--after-s", type=float, default=0)
         p.add_argument("--min-steps", type=int, default=1)
+        p.add_argument("--min-fraction", type=float, default=None)
         p.add_argument("--max-stale", type=int, default=None)
         p.add_argument("--marks", default="")
         p.add_argument("--from-ns", type=int, default=0)

@@ -95,9 +95,13 @@ check "the late-joining monitor reports every service OK" \
 # every process now and then: with 2 busy processes plus builds (load 15-25) on this 2-core VM
 # a nice -10 thread measured one wake-up > 100 ms (the command deadline) per ~15 s. Allowed:
 # one per 20 s of run (400 steps).
+# The span holds both restarts (120 states, the 3 s outage, 80 diagnostics on the new planner,
+# the monitor's restart: >= 300 steps); its length follows the events, so the steps are
+# counted against the periods the plant's clock made over it (a fixed 380 was 2 short once).
 allowed_stale=$(($(last_k) / 400))
 check "RobotState k kept increasing through both restarts, stale intervals <= $allowed_stale (machine stalls)" \
-  python3 "$analyse" progress "$work/logs/watch.log" --after-s 0 --min-steps 380 --max-stale "$allowed_stale"
+  python3 "$analyse" progress "$work/logs/watch.log" --after-s 0 --min-steps 300 --min-fraction 0.95 \
+  --max-stale "$allowed_stale"
 for s in plant controller planner2 monitor2; do
   stop_and_check "$s"
 done
