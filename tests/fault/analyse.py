@@ -267,15 +267,15 @@ def cmd_period(a):
     dev = sorted(abs(x - T) for x in d)
     mean = sum(d) / len(d)
     std = math.sqrt(sum((x - mean) ** 2 for x in d) / len(d))
-    p99 = dev[min(len(dev) - 1, int(0.99 * len(dev)))]
+    p95, p99 = (dev[min(len(dev) - 1, int(q * len(dev)))] for q in (0.95, 0.99))
     recv = [b["recv"] - x["recv"] for x, b in zip(w, w[1:]) if b["k"] == x["k"] + 1]
     rdev = sorted(abs(x - T) for x in recv)
     print(f"window {a.from_s}..{a.to_s} s: {len(w)} samples, steps {w[0]['k']}..{w[-1]['k']}, "
           f"missing {sum(g - 1 for g in gaps if g > 1)}; plant period mean {ms(mean):.2f} ms "
-          f"std {ms(std):.2f} ms p99|dev| {ms(p99):.2f} ms max|dev| {ms(dev[-1]):.2f} ms; "
+          f"std {ms(std):.2f} ms p95|dev| {ms(p95):.2f} ms p99|dev| {ms(p99):.2f} ms max|dev| {ms(dev[-1]):.2f} ms; "
           f"received max|dev| {ms(rdev[-1]):.2f} ms; stale +{w[-1]['stale'] - w[0]['stale']} "
           f"late +{w[-1]['late'] - w[0]['late']}")
-    print(f"jitter_p99_ms={ms(p99):.2f} jitter_max_ms={ms(dev[-1]):.2f} "
+    print(f"jitter_p95_ms={ms(p95):.2f} jitter_p99_ms={ms(p99):.2f} jitter_max_ms={ms(dev[-1]):.2f} "
           f"stale={w[-1]['stale'] - w[0]['stale']} late={w[-1]['late'] - w[0]['late']} "
           f"received_max_dev_ms={ms(rdev[-1]):.2f}")
     return 0

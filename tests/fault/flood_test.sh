@@ -2,8 +2,12 @@
 # fault/dds test: a flood at 10x the nominal rate (200 Hz on RobotState, Reference and
 # WheelTorque, of robot 2) for 10 s, loopback only, bounded in count and time, while robot 1's
 # realtime loop runs. Asserted: the plant's period jitter during the flood stays bounded
-# (p99 of |period - T| under 10 ms, or 3x the baseline), the loop keeps its commands
-# (stale intervals), and every service's resident memory is flat (VmRSS growth < 8 MiB).
+# (p95 of |period - T| under 5 ms = T/10, or 3x the baseline's p95), the loop keeps its
+# commands (stale intervals), and every service's resident memory is flat (VmRSS growth
+# < 8 MiB). p95, not p99 or the max: the plant's ticks are absolute (t0 + k T), so one stall
+# of the machine (a shared CI VM's steal time: one 11.7 ms stall was seen) shows as two
+# deviations, which are 1 % of the flood's 200 periods; a flood that costs the loop CPU
+# delays every period it overlaps, which moves the p95.
 source "$(dirname "$0")/../support/lib.sh"
 enter_private_netns "$@"
 setup_work
@@ -31,11 +35,11 @@ base=$(python3 "$analyse" period "$work/logs/watch.log" --from-s 1 --to-s 5.5)
 flood=$(python3 "$analyse" period "$work/logs/watch.log" --from-s "$fs" --to-s "$fe")
 echo "baseline: $base"
 echo "flood:    $flood"
-bp=$(sed -n 's/.*jitter_p99_ms=\([0-9.]*\).*/\1/p' <<<"$base")
-fp=$(sed -n 's/.*jitter_p99_ms=\([0-9.]*\).*/\1/p' <<<"$flood")
+bp=$(sed -n 's/.*jitter_p95_ms=\([0-9.]*\).*/\1/p' <<<"$base")
+fp=$(sed -n 's/.*jitter_p95_ms=\([0-9.]*\).*/\1/p' <<<"$flood")
 fstale=$(sed -n 's/.* stale=\([0-9]*\).*/\1/p' <<<"$flood")
-check "period jitter bounded during the flood (p99 $fp ms; baseline $bp ms)" \
-  awk -v f="$fp" -v b="$bp" 'BEGIN { exit !(f <= 10 || f <= 3 * b) }'
+check "period jitter bounded during the flood (p95 $fp ms; baseline $bp ms)" \
+  awk -v f="$fp" -v b="$bp" 'BEGIN { exit !(f <= 5 || f <= 3 * b) }'
 check "the loop kept its commands during the flood (stale intervals +$fstale <= 10 of 200)" \
   test "$fstale" -le 10
 check "the loop goes on after the flood" \

@@ -50,8 +50,9 @@ echo "loss:    $pl"
 echo "         $dl"
 steps=$(awk -v s="$ls_" '$1 == "S" { if (!t0) t0 = $9; if (($9 - t0) / 1e9 >= s) n++ } END { print n + 0 }' "$work/logs/watch.log")
 stale=$(field stale "$pl")
-check "the plant keeps its period under loss (p99 |period - T| $(field jitter_p99_ms "$pl") ms <= 10)" \
-  awk -v j="$(field jitter_p99_ms "$pl")" 'BEGIN { exit !(j <= 10) }'
+# p95, not p99: one stall of a shared machine is two deviations (absolute ticks); see flood_test.
+check "the plant keeps its period under loss (p95 |period - T| $(field jitter_p95_ms "$pl") ms <= 5)" \
+  awk -v j="$(field jitter_p95_ms "$pl")" 'BEGIN { exit !(j <= 5) }'
 check "most intervals run with a fresh command under loss (stale $stale of $steps steps <= 25 %)" \
   awk -v s="$stale" -v n="$steps" 'BEGIN { exit !(n > 100 && s <= 0.25 * n) }'
 check "tracking error bounded under loss (max $(field error_max "$dl") m <= 0.5, no-loss max $(field error_max "$db") m)" \
