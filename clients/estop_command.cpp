@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "dds_client.hpp"
+#include "nadc/dds/conversions.hpp"
 #include "nadc/dds/types.hpp"
 #include "nadc/health/command_gate.hpp"
 
@@ -27,7 +28,8 @@ struct EstopOptions {
 };
 
 const char* levelName(const msg::GateStatus& s) {
-  return gateLevelName(static_cast<GateLevel>(static_cast<int>(s.level())));
+  const auto level = dds::toCore(s.level());
+  return level ? gateLevelName(*level) : "unknown";
 }
 
 std::string describe(const msg::GateStatus& s) {

@@ -20,11 +20,6 @@ Clock::duration seconds(double s) {
   return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
 }
 
-static_assert(msg::GATE_LEVEL_NOMINAL == static_cast<int>(GateLevel::kNominal) &&
-              msg::GATE_LEVEL_DEGRADED == static_cast<int>(GateLevel::kDegraded) &&
-              msg::GATE_LEVEL_STOP == static_cast<int>(GateLevel::kStop) &&
-              msg::GATE_LEVEL_ESTOP == static_cast<int>(GateLevel::kEstop));
-
 TorqueSample toSample(const msg::WheelTorque& w) {
   return TorqueSample{w.robot_id(), static_cast<std::int64_t>(w.k()), w.state_sent_ns(),
                       Vec2{w.tau_Nm()[0], w.tau_Nm()[1]}};
@@ -113,8 +108,7 @@ PlantApp::PlantApp(const dds::ServiceOptions& options)
   claim_listener_ = std::make_unique<ClaimListener>(*this);
 
   const dds::QosProfiles qos = dds::qosProfiles(realtime_);
-  const std::string name =
-      ids_.size() == 1 ? "plant_" + ids_text_ : "plant_" + std::to_string(ids_.front()) + "+";
+  const std::string name = participantName("plant", ids_);
   created_ = Clock::now();
   participant_ =
       std::make_unique<dds::Participant>(dds::resolveProfileFile(options.profile), options.domain,
@@ -147,9 +141,8 @@ void PlantApp::stop() {
 }
 
 PlantApp::Robot* PlantApp::find(std::uint32_t id) {
-  const auto it = std::lower_bound(ids_.begin(), ids_.end(), id);
-  if (it == ids_.end() || *it != id) return nullptr;
-  return robots_[static_cast<std::size_t>(it - ids_.begin())].get();
+  const auto i = robotIndex(ids_, id);
+  return i ? robots_[*i].get() : nullptr;
 }
 
 void PlantApp::checkClaims() const {
@@ -264,7 +257,7 @@ void PlantApp::reportGate(Robot& r, const GateOutput& out, bool force) {
   g.robot_id(id);
   g.k(r.loop.step());
   g.t_s(r.loop.time_s());
-  g.level(static_cast<msg::GateLevelCode>(static_cast<std::uint32_t>(out.level)));
+  g.level(dds::toMsg(out.level));
   g.level_reasons(r.loop.gate().levelReasons());
   g.estops(c.estops);
   g.estop_clears(c.estop_clears);

@@ -54,8 +54,7 @@ PlannerApp::PlannerApp(const dds::ServiceOptions& options)
   const dds::QosProfiles qos = dds::qosProfiles(realtime_);
   const std::string set = formatRobotSet(ids_);
   participant_ = std::make_unique<dds::Participant>(
-      dds::resolveProfileFile(options.profile), options.domain,
-      ids_.size() == 1 ? "planner_" + set : "planner_" + std::to_string(ids_.front()) + "+");
+      dds::resolveProfileFile(options.profile), options.domain, participantName("planner", ids_));
   auto* state_topic = dds::topicOf<msg::RobotState>(*participant_, dds::topic::kRobotState);
   auto* ref_topic = dds::topicOf<msg::Reference>(*participant_, dds::topic::kReference);
   auto* plan_topic = dds::topicOf<msg::PlanRequest>(*participant_, dds::topic::kPlanRequest);
@@ -75,9 +74,8 @@ void PlannerApp::stop() {
 }
 
 PlannerApp::Robot* PlannerApp::find(std::uint32_t id) {
-  const auto it = std::lower_bound(ids_.begin(), ids_.end(), id);
-  if (it == ids_.end() || *it != id) return nullptr;
-  return &robots_[static_cast<std::size_t>(it - ids_.begin())];
+  const auto i = robotIndex(ids_, id);
+  return i ? &robots_[*i] : nullptr;
 }
 
 void PlannerApp::publish(const Robot& robot, long k) {

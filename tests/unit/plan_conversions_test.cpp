@@ -1,5 +1,6 @@
-// PlanRequest ↔ PlanSpec (services/common conversions): the one conversion `nadc plan` and the
-// planner use. Every kind and field survives the round trip; an unknown kind is refused.
+// PlanRequest ↔ PlanSpec and GateLevel ↔ GateLevelCode (services/common conversions), the one
+// conversion each side uses. Every kind, level and field survives the round trip; an unknown
+// kind or level from the wire is refused.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -57,6 +58,14 @@ TEST(PlanConversions, AnUnknownKindIsRefusedWithTheReason) {
   std::string why;
   EXPECT_FALSE(toCore(r, why));
   EXPECT_EQ(why, "unknown plan kind");
+}
+
+TEST(GateConversions, EveryLevelSurvivesTheRoundTripAndAnUnknownCodeIsNone) {
+  for (const GateLevel level :
+       {GateLevel::kNominal, GateLevel::kDegraded, GateLevel::kStop, GateLevel::kEstop})
+    EXPECT_EQ(toCore(toMsg(level)), level) << gateLevelName(level);
+  EXPECT_EQ(toMsg(GateLevel::kEstop), msg::GATE_LEVEL_ESTOP);
+  EXPECT_FALSE(toCore(static_cast<msg::GateLevelCode>(9)));  // a rogue writer's CDR
 }
 
 }  // namespace

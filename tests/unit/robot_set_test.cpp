@@ -55,6 +55,15 @@ TEST(RobotSet, FormatFoldsRangesAndRoundTrips) {
     EXPECT_EQ(formatRobotSet(parsed(text)), text);
 }
 
+TEST(RobotSet, IndexIsThePositionInTheSortedSetAndNameFollowsTheSet) {
+  const std::vector<std::uint32_t> ids{2, 5, 9, 200};
+  for (std::size_t i = 0; i < ids.size(); ++i) EXPECT_EQ(robotIndex(ids, ids[i]), i);
+  for (const std::uint32_t absent : {0u, 1u, 3u, 10u, 201u}) EXPECT_FALSE(robotIndex(ids, absent));
+  EXPECT_FALSE(robotIndex({}, 1));
+  EXPECT_EQ(participantName("plant", {7}), "plant_7");
+  EXPECT_EQ(participantName("planner", ids), "planner_2+");
+}
+
 TEST(Shard, ParsesIOfNAndOwnsRobotIdModN) {
   std::string why;
   const auto s = parseShard("1/3", why);

@@ -82,6 +82,19 @@ std::string formatRobotSet(const std::vector<std::uint32_t>& ids) {
   return out;
 }
 
+std::optional<std::size_t> robotIndex(const std::vector<std::uint32_t>& ids, std::uint32_t id) {
+  const auto it = std::lower_bound(ids.begin(), ids.end(), id);
+  if (it == ids.end() || *it != id) return std::nullopt;
+  return static_cast<std::size_t>(it - ids.begin());
+}
+
+std::string participantName(const std::string& role, const std::vector<std::uint32_t>& ids) {
+  std::string name = role;
+  name += '_';
+  name += ids.size() == 1 ? formatRobotSet(ids) : std::to_string(ids.front()) + '+';
+  return name;
+}
+
 std::optional<Shard> parseShard(const std::string& text, std::string& why) {
   const std::size_t slash = text.find('/');
   std::uint32_t index = 0, count = 0;

@@ -35,6 +35,34 @@ constexpr std::array<std::pair<PlanKind, msg::PlanKind>, 4> kPlanKinds{{
 
 }  // namespace
 
+msg::GateLevelCode toMsg(GateLevel level) {
+  switch (level) {
+    case GateLevel::kNominal:
+      return msg::GATE_LEVEL_NOMINAL;
+    case GateLevel::kDegraded:
+      return msg::GATE_LEVEL_DEGRADED;
+    case GateLevel::kStop:
+      return msg::GATE_LEVEL_STOP;
+    case GateLevel::kEstop:
+      return msg::GATE_LEVEL_ESTOP;
+  }
+  return msg::GATE_LEVEL_ESTOP;  // unreachable: every level is named above
+}
+
+std::optional<GateLevel> toCore(msg::GateLevelCode code) {
+  switch (code) {
+    case msg::GATE_LEVEL_NOMINAL:
+      return GateLevel::kNominal;
+    case msg::GATE_LEVEL_DEGRADED:
+      return GateLevel::kDegraded;
+    case msg::GATE_LEVEL_STOP:
+      return GateLevel::kStop;
+    case msg::GATE_LEVEL_ESTOP:
+      return GateLevel::kEstop;
+  }
+  return std::nullopt;
+}
+
 msg::ReferencePoint toMsg(const ReferencePoint& ref) {
   msg::ReferencePoint m;
   m.pose({ref.pose(0), ref.pose(1), ref.pose(2)});

@@ -19,6 +19,12 @@ std::optional<std::vector<std::uint32_t>> parseRobotSet(const std::string& text,
 /// The set as text, ranges folded: {1,2,3,7} → "1-3,7".
 std::string formatRobotSet(const std::vector<std::uint32_t>& ids);
 
+/// The position of `id` in the sorted set `ids`; nullopt when it is not in the set.
+std::optional<std::size_t> robotIndex(const std::vector<std::uint32_t>& ids, std::uint32_t id);
+
+/// A participant's name for a role serving `ids`: "plant_7" for one robot, "plant_1+" for more.
+std::string participantName(const std::string& role, const std::vector<std::uint32_t>& ids);
+
 /// Shard I of N of a fleet: the robots with robot_id mod N = I (a controller serves one).
 struct Shard {
   std::uint32_t index{0};

@@ -7,8 +7,10 @@
 
 #include "diagnostics.h"
 #include "disturbance.h"
+#include "gate_status.h"
 #include "nadc/control/dynamic_controller.hpp"
 #include "nadc/control/kinematic_controller.hpp"
+#include "nadc/health/command_gate.hpp"
 #include "nadc/reference/plan_spec.hpp"
 #include "nadc/reference/trajectory.hpp"
 #include "nadc/robot/plant.hpp"
@@ -25,6 +27,10 @@ inline constexpr double kMaxPosition_m = 1e6;
 inline constexpr double kMaxAngle_rad = 1e6;  ///< φ_r is unwrapped
 inline constexpr double kMaxSpeed = 1e4;      ///< [m/s], [rad/s]
 inline constexpr double kMaxTorque_Nm = 1e6;
+
+msg::GateLevelCode toMsg(GateLevel level);
+/// nullopt for a code this build does not know (a newer peer's, or garbage).
+std::optional<GateLevel> toCore(msg::GateLevelCode code);
 
 msg::ReferencePoint toMsg(const ReferencePoint& ref);
 ReferencePoint toCore(const msg::ReferencePoint& ref);
