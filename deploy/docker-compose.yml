@@ -13,6 +13,9 @@
 #   NADC_DOMAIN          DDS domain id                            (default 0)
 #   NADC_HTTP_PUBLISH    host address:port of the monitor's HTTP  (default 127.0.0.1:9464)
 #   NADC_RECORD_NAME     folder of the recorder in the records volume (default latest)
+#   NADC_PROMETHEUS_PUBLISH  host address:port of Prometheus (profile observability;
+#                        default 127.0.0.1:9090)
+#   NADC_PROMETHEUS_BASE base image of the Prometheus image (default debian:bookworm-slim)
 
 x-build: &build  # every image: a target of deploy/docker/Dockerfile
   context: ..
@@ -99,6 +102,26 @@ services:
     build: {<<: *build, target: cli}
     restart: "no"
 
+  # `docker-compose --profile observability up -d`: Prometheus (Debian's package) scraping the
+  # monitor every 2 s, with the rules of deploy/prometheus/rules (inconsistent estimator,
+  # deadline misses, DEGRADED, FAULT, monitor down); alerts at /api/v1/alerts.
+  prometheus:
+    profiles: [observability]
+    image: nadc/prometheus:${NADC_TAG:-latest}
+    build:
+      context: ..
+      dockerfile: deploy/prometheus/Dockerfile
+      args:
+        PROMETHEUS_BASE: ${NADC_PROMETHEUS_BASE:-debian:bookworm-slim}
+    init: true
+    restart: unless-stopped
+    networks: [nadc]
+    depends_on: [monitor]
+    ports:
+      - "${NADC_PROMETHEUS_PUBLISH:-127.0.0.1:9090}:9090"
+    volumes:
+      - prometheus:/var/lib/prometheus
+
 networks:
   nadc:
     driver: bridge
@@ -106,3 +129,4 @@ networks:
 volumes:
   records:
   checkpoints:
+  prometheus:

@@ -102,6 +102,10 @@ std::string prometheusText(const MonitorSnapshot& s) {
          [](const RobotSnapshot& r) { return number(r.figures.nis); });
   robots({"nadc_nis_mean", "gauge", "Mean NIS since the monitor started (2 if consistent)."},
          [](const RobotSnapshot& r) { return number(r.figures.nis_mean); });
+  robots({"nadc_nis_sum_total", "counter",
+          "Sum of the NIS of every sample: rate(nadc_nis_sum_total[w]) / "
+          "rate(nadc_diagnostics_samples_total[w]) is the mean NIS over the window w."},
+         [](const RobotSnapshot& r) { return number(r.figures.nis_sum); });
   robots({"nadc_nis_exceedance_rate", "gauge",
           "Filtered fraction of samples with NIS above health.nis_bound (0.01 if consistent)."},
          [](const RobotSnapshot& r) { return number(r.figures.nis_exceedance_rate); });

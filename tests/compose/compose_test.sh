@@ -17,6 +17,10 @@
 #   - the plant container on the MuJoCo engine (plant.engine: mujoco): the controller drives it
 #   - with the controller container stopped the plant applies zero torque (stale intervals
 #     count up) and health reports the fault
+#   - Prometheus (profile "observability", Debian's package in its own image): promtool accepts
+#     deploy/prometheus and passes its rule tests; it scrapes the monitor; its DEGRADED alert
+#     fires after the disturbance and resolves with health, its FAULT alert fires with the
+#     controller stopped
 # then `down`, stops dockerd by its PID and removes its state. Cleans up on every exit path;
 # a failure names the step that broke. Needs root. If docker cannot run here, it fails.
 #
@@ -31,8 +35,18 @@ export NADC_SOURCE_DIR=${NADC_SOURCE_DIR:-$(cd "$(dirname "${BASH_SOURCE[0]}")/.
 source "$NADC_SOURCE_DIR/tests/support/lib.sh"
 compose_init "compose test" 2400
 
+up_profiles=(--profile observability) # Prometheus, scraping the monitor
 install_tools
 prepare_images
+
+step "Prometheus: promtool checks the config and the rules, and runs the rules' tests"
+docker run --rm --network none --entrypoint /bin/sh "nadc/prometheus:$NADC_TAG" -c '
+  set -e
+  promtool check config /etc/nadc/prometheus/prometheus.yml
+  promtool check rules /etc/nadc/prometheus/rules/*.yml
+  cd /etc/nadc/prometheus/tests && promtool test rules *.yml' >"$work/promtool.log" 2>&1 \
+  || { cat "$work/promtool.log" >&2; fail "promtool rejects deploy/prometheus"; }
+grep -E 'SUCCESS|rules found' "$work/promtool.log" | sed 's/^ */  /'
 
 # --- up ------------------------------------------------------------------------------------
 step "up"
@@ -48,6 +62,9 @@ check_metrics nadc_innovation_norm nadc_nis nadc_covariance_trace nadc_covarianc
 # The optional recorder (compose profile "recorder") records from here until the disturbance.
 compose --profile recorder up -d recorder >"$work/recorder.log" 2>&1 \
   || { cat "$work/recorder.log" >&2; fail "docker-compose up recorder failed"; }
+
+step "Prometheus scrapes the monitor"
+prometheus_target_up 60 || fail "Prometheus does not scrape the monitor"
 
 step "HealthStatus OK (client container)"
 health_window 5 "$work/health_ok.jsonl"
@@ -93,9 +110,11 @@ done
 step "health degrades"
 # The estimator sees the change first: its innovations jump (reason innovation_high).
 wait_healthz 503 60 'innovation_high' || fail "health did not degrade after the disturbance"
+prometheus_alert NadcRobotDegraded firing 30 || fail "Prometheus' DEGRADED alert did not fire"
 
 step "health recovers (estimator adapts)"
 wait_healthz 200 200 || fail "health did not recover after the disturbance"
+prometheus_alert NadcRobotDegraded absent 30 || fail "Prometheus' DEGRADED alert did not resolve"
 docker stats --no-stream --format '  {{.Name}}: CPU {{.CPUPerc}}, memory {{.MemUsage}}' || true
 
 # --- the same images with the other engine (plant.engine: mujoco) ---------------------------
@@ -126,5 +145,6 @@ nadc_client 60 echo RobotState --count 20 --json --timeout 30 >"$work/state_stop
 wait_healthz 503 30 '"FAULT"' || fail "/healthz does not report the fault"
 health_window 5 "$work/health_fault.jsonl"
 "$check_samples" health "$work/health_fault.jsonl" --level FAULT || fail "HealthStatus does not report FAULT"
+prometheus_alert NadcRobotFault firing 30 || fail "Prometheus' FAULT alert did not fire"
 
 compose_down_and_stop

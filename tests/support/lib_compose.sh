@@ -54,6 +54,10 @@ compose_setup() {
   export PATH=$work/bin:$PATH
   export COMPOSE_DOCKER_CLI_BUILD=1 DOCKER_BUILDKIT=${NADC_DOCKER_BUILDKIT:-0}
   health_url=http://127.0.0.1:9464
+  export NADC_PROMETHEUS_PUBLISH=127.0.0.1:9090
+  prometheus_url=http://127.0.0.1:9090
+  all_profiles=(--profile tools --profile recorder --profile observability) # built, validated
+  up_profiles=() # started by up_and_subscribe, with the default services
   profile_in_container=/etc/nadc/profiles/compose.xml
   dds_options="--profile $profile_in_container --domain $domain"
 
@@ -161,10 +165,11 @@ wait_healthz() {
   done
 }
 
-# up_and_subscribe N: `up`, and at once a client container reading N EstimatorDiagnostics into
+# up_and_subscribe N: `up` (with the profiles of up_profiles), and at once a client container reading N EstimatorDiagnostics into
 # $work/diagnostics.jsonl, so the window starts while the estimator still learns (P falls).
 up_and_subscribe() {
-  compose up -d >"$work/up.log" 2>&1 || { cat "$work/up.log" >&2; fail "docker-compose up failed"; }
+  compose "${up_profiles[@]}" up -d >"$work/up.log" 2>&1 \
+    || { cat "$work/up.log" >&2; fail "docker-compose up failed"; }
   nadc_client 120 echo EstimatorDiagnostics --count "$1" --json --timeout 60 \
     >"$work/diagnostics.jsonl" 2>"$work/diagnostics.err" &
   diag_pid=$!
@@ -189,6 +194,57 @@ check_metrics() {
     grep -Eq "^$series\{[^}]*robot=\"1\"" "$work/metrics.txt" \
       || fail "/metrics has no series $series for robot 1"
     grep -q "^# TYPE $series " "$work/metrics.txt" || fail "/metrics has no TYPE line for $series"
+  done
+}
+
+# prometheus_alert NAME firing|absent SECONDS: polls Prometheus' /api/v1/alerts until alert NAME
+# is firing (or no longer listed at all: resolved, not even pending); prints what it saw.
+prometheus_alert() {
+  local name=$1 want=$2 seconds=$3 t0 got
+  t0=$(date +%s.%N)
+  while :; do
+    got=$(in_netns curl -s -m 3 "$prometheus_url/api/v1/alerts" | python3 -c '
+import json, sys
+try:
+    alerts = json.load(sys.stdin)["data"]["alerts"]
+except Exception:
+    print("no-answer"); sys.exit()
+states = [a["state"] for a in alerts if a["labels"].get("alertname") == sys.argv[1]]
+print("firing" if "firing" in states else (states[0] if states else "absent"))' "$name")
+    if [ "$got" = "$want" ]; then
+      echo "Prometheus: $name $got after $(elapsed "$t0") s"
+      return 0
+    fi
+    if awk -v t="$(elapsed "$t0")" -v s="$seconds" 'BEGIN {exit !(t > s)}'; then
+      echo "Prometheus: $name still $got after $seconds s (wanted $want)" >&2
+      return 1
+    fi
+    sleep 1
+  done
+}
+
+# prometheus_target_up SECONDS: polls /api/v1/targets until Prometheus scrapes the monitor
+# (every active target "up").
+prometheus_target_up() {
+  local seconds=$1 t0 got
+  t0=$(date +%s.%N)
+  while :; do
+    got=$(in_netns curl -s -m 3 "$prometheus_url/api/v1/targets" | python3 -c '
+import json, sys
+try:
+    targets = json.load(sys.stdin)["data"]["activeTargets"]
+except Exception:
+    print("no-answer"); sys.exit()
+print(" ".join("%s=%s" % (t["scrapeUrl"], t["health"]) for t in targets) or "none")')
+    if [ -n "$got" ] && ! grep -Eq 'no-answer|none|=(down|unknown)' <<<"$got"; then
+      echo "Prometheus scrapes $got after $(elapsed "$t0") s"
+      return 0
+    fi
+    if awk -v t="$(elapsed "$t0")" -v s="$seconds" 'BEGIN {exit !(t > s)}'; then
+      echo "Prometheus targets after $seconds s: $got" >&2
+      return 1
+    fi
+    sleep 1
   done
 }
 
@@ -304,7 +360,7 @@ prepare_images() {
     printf '%s\n' "# compose test: the innovation rule decides DEGRADED/OK" "health:" \
       "  nis_rate_degraded: 1" "  nis_rate_clear: 0.9"
   } >"$NADC_SCENARIO"
-  docker-compose "${compose_files[@]}" --profile tools --profile recorder config -q \
+  docker-compose "${compose_files[@]}" "${all_profiles[@]}" config -q \
     || fail "docker-compose config rejects ${compose_files[*]}"
 
   cache=${NADC_COMPOSE_CACHE:-/var/cache/nadc-compose}
@@ -352,20 +408,26 @@ start_engine() {
 # build_images: the base images (debootstrapped or cached), the engine, the images built from
 # source; saved to $images_tar for the tests that reuse them.
 build_images() {
-  step "base rootfs: runtime, builder (debootstrap or cache)"
-  local runtime_base builder_base packages
+  step "base rootfs: runtime, builder, prometheus (debootstrap or cache)"
+  local runtime_base builder_base prometheus_base packages
   mapfile -t packages < <("$repo/scripts/packages.sh" "$packages_file")
   cached_base base "${packages[@]}"
   runtime_base=$base_tar
   mapfile -t packages < <("$repo/scripts/packages.sh" "$repo/scripts/packages.txt" build)
   cached_base builder "${packages[@]}"
   builder_base=$base_tar
+  mapfile -t packages < <("$repo/scripts/packages.sh" "$repo/deploy/prometheus/packages.txt")
+  cached_base prometheus "${packages[@]}"
+  prometheus_base=$base_tar
 
   start_engine
 
   step "import base images (and the compiler cache)"
   docker import - debian:bookworm-slim <"$runtime_base" >/dev/null || fail "docker import (runtime) failed"
   docker import - debian:bookworm <"$builder_base" >/dev/null || fail "docker import (builder) failed"
+  docker import - nadc/prometheus-base:bookworm <"$prometheus_base" >/dev/null \
+    || fail "docker import (prometheus) failed"
+  export NADC_PROMETHEUS_BASE=nadc/prometheus-base:bookworm
   # The builder's ccache of the last run on this machine seeds this build (NADC_CCACHE).
   ccache_tar=$cache/ccache.tar
   export NADC_CCACHE=ccache-empty
@@ -379,7 +441,7 @@ build_images() {
   # While it compiles the engine weighs like one ordinary process (not NADC_ENGINE_CPU_SHARES).
   "$env_helper" cpu-shares "$engine" 1024
   # (A cold build compiles everything: minutes, not compose()'s 120 s.)
-  timeout "$build_timeout_s" docker-compose "${compose_files[@]}" --profile tools --profile recorder \
+  timeout "$build_timeout_s" docker-compose "${compose_files[@]}" "${all_profiles[@]}" \
     build >"$work/build.log" 2>&1 \
     || { tail -40 "$work/build.log" >&2; fail "docker-compose build failed (log above)"; }
   "$env_helper" cpu-shares "$engine" "$NADC_ENGINE_CPU_SHARES"

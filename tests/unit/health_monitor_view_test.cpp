@@ -46,7 +46,8 @@ TEST(MonitorView, metrics_are_valid_exposition_with_every_series_per_robot) {
       "nadc_innovation_norm",       "nadc_nis",
       "nadc_covariance_trace",      "nadc_covariance_diag_mean",
       "nadc_tracking_error_norm",   "nadc_torque_saturation_ratio",
-      "nadc_deadline_missed_total", "nadc_health_state"};
+      "nadc_deadline_missed_total", "nadc_health_state",
+      "nadc_nis_sum_total",         "nadc_diagnostics_samples_total"};
   for (const std::string& name : required) {
     ASSERT_TRUE(families.count(name)) << name;
     const test::PromFamily& f = families.at(name);

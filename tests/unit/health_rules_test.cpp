@@ -66,6 +66,7 @@ TEST(HealthRules, quiet_estimator_is_ok_with_no_reason) {
   EXPECT_TRUE(r.reasons.empty());
   EXPECT_EQ(h.figures().samples, 1200u);
   EXPECT_DOUBLE_EQ(h.figures().nis_mean, 1.0);
+  EXPECT_DOUBLE_EQ(h.figures().nis_sum, 1200.0);  // NIS 1 each: the counter of window means
   EXPECT_EQ(h.figures().nis_exceedances, 0u);
   EXPECT_NEAR(h.figures().innovation_norm_filtered_Nm, 0.3, 1e-9);
 }

@@ -111,8 +111,8 @@ void RobotHealth::addEstimatorSample(const EstimatorSample& s) {
   }
   const bool exceeded = s.nis > config_.nis_bound;
   if (exceeded) ++f.nis_exceedances;
-  nis_sum_ += s.nis;
-  f.nis_mean = nis_sum_ / static_cast<double>(f.samples);
+  f.nis_sum += s.nis;
+  f.nis_mean = f.nis_sum / static_cast<double>(f.samples);
   f.nis_exceedance_rate = nis_rate_.update(exceeded ? 1.0 : 0.0, s.t_s);
   f.innovation_norm_filtered_Nm = innovation_.update(s.innovation_norm_Nm, s.t_s);
   if (s.saturated) ++f.saturated_samples;

@@ -128,6 +128,7 @@ struct RobotFigures {
   double nis{0};
   double nis_exceedance_rate{0};  ///< filtered fraction of samples with NIS > nis_bound
   double nis_mean{0};             ///< over every sample since start
+  double nis_sum{0};  ///< Σ NIS since start: a counter, so Δsum/Δsamples is a window's mean
   std::uint64_t nis_exceedances{0};
   double p_trace{0};
   double p_diag_mean{0};
@@ -158,7 +159,6 @@ class RobotHealth {
   Hysteresis nis_high_, innovation_high_, tracking_degraded_, tracking_fault_, saturation_high_;
   EventHold rejected_, missing_reference_, resets_, stale_;
   bool non_finite_{false};
-  double nis_sum_{0};
   double last_p_trace_{0};
   double last_p_t_s_{0};
 };
