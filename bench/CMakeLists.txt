@@ -21,3 +21,9 @@ endif()
 add_executable(nadc-bench-mujoco mujoco_bench.cpp)
 target_link_libraries(nadc-bench-mujoco PRIVATE nadc_mujoco_plant benchmark::benchmark
                                                 nadc_warnings)
+# Monte Carlo benchmark (issue 13): 100 paired runs of the 180 s scenario, wall time.
+add_custom_target(mc_bench
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/mc_bench.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+          ${PROJECT_SOURCE_DIR}
+  DEPENDS nadc
+  USES_TERMINAL)

@@ -11,6 +11,8 @@ void addSimCommand(CLI::App& app, Action& action);
 void addScenarioCommand(CLI::App& app, Action& action);
 /// `nadc plot DIR`: Fig. 4 and the estimator panels of a recorded or simulated run.
 void addPlotCommand(CLI::App& app, Action& action);
+/// `nadc mc`: Monte Carlo runs of randomised disturbances (in process, no DDS).
+void addMcCommand(CLI::App& app, Action& action);
 #ifdef NADC_WITH_DDS
 /// `nadc up`: the services as child processes over loopback DDS.
 void addUpCommand(CLI::App& app, Action& action);

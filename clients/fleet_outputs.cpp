@@ -10,6 +10,7 @@
 
 #include "fig4_plot.hpp"
 #include "nadc/record/metrics.hpp"
+#include "nadc/record/statistics.hpp"
 
 namespace nadc::cli {
 
@@ -27,13 +28,6 @@ std::vector<std::string> controllersOf(const FleetTraces& fleet) {
   if (fleet.empty()) return names;
   for (const auto& [name, rows] : fleet.begin()->second) names.push_back(name);
   return names;
-}
-
-/// The q-quantile (nearest rank) of `v`, which it sorts.
-double quantile(std::vector<double>& v, double q) {
-  std::sort(v.begin(), v.end());
-  const auto i = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5);
-  return v[std::min(i, v.size() - 1)];
 }
 
 std::map<std::uint32_t, RunMetrics> metricsOf(const FleetTraces& fleet, const std::string& name,
@@ -84,8 +78,10 @@ void writeErrorDistribution(const std::string& path, const FleetTraces& fleet) {
         const std::vector<TraceRow>& rows = runs.at(n);
         if (k < rows.size()) errors.push_back(rows[k].err_norm);
       }
-      const double median = quantile(errors, 0.5), p95 = quantile(errors, 0.95);
-      std::snprintf(field, sizeof field, ",%.9g,%.9g,%.9g", median, p95, errors.back());
+      const double median = nearestRankQuantile(errors, 0.5),
+                   p95 = nearestRankQuantile(errors, 0.95);
+      std::snprintf(field, sizeof field, ",%.9g,%.9g,%.9g", median, p95,
+                    *std::max_element(errors.begin(), errors.end()));
       out << field;
     }
     out << '\n';
@@ -157,8 +153,8 @@ void printFleetSummary(std::ostream& out, const FleetTraces& fleet, const Scenar
       std::snprintf(line, sizeof line,
                     "  %-12s %-14s s: median %.5f m, 95th percentile %.5f m, worst %.5f m "
                     "(robot %u)\n",
-                    name.c_str(), window.c_str(), quantile(rms, 0.5), quantile(rms, 0.95),
-                    worst.first, worst.second);
+                    name.c_str(), window.c_str(), nearestRankQuantile(rms, 0.5),
+                    nearestRankQuantile(rms, 0.95), worst.first, worst.second);
       out << line;
     }
   }

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   nadc::cli::addSimCommand(app, action);
   nadc::cli::addScenarioCommand(app, action);
   nadc::cli::addPlotCommand(app, action);
+  nadc::cli::addMcCommand(app, action);
 #ifdef NADC_WITH_DDS
   nadc::cli::addUpCommand(app, action);
   nadc::cli::addTopicsCommand(app, action);

@@ -16,6 +16,7 @@
 #include "commands.hpp"
 #include "fleet_outputs.hpp"
 #include "nadc/common/scenario_file.hpp"
+#include "nadc/record/statistics.hpp"
 #include "nadc/scenario/robot_set.hpp"
 #include "run_outputs.hpp"
 #include "run_recorder.hpp"
@@ -65,14 +66,6 @@ struct RunResult {
   double wall_s{0};
   LatencyStats latency;
 };
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const auto i = static_cast<std::size_t>(std::min<double>(
-      static_cast<double>(v.size() - 1), std::floor(q * static_cast<double>(v.size() - 1) + 0.5)));
-  return v[i];
-}
 
 /// One system run with one controller kind; throws std::runtime_error when a service fails.
 RunResult runSystem(const UpOptions& o, const Scenario& scenario, ControllerKind kind,
@@ -238,8 +231,8 @@ void addUpCommand(CLI::App& app, Action& action) {
                   << scenario.timing.duration_s / r.wall_s << "x real time)\n";
         if (!r.latency.round_trip_us.empty()) {
           std::cout << "state -> torque round trip: p50 "
-                    << percentile(r.latency.round_trip_us, 0.5) << " us, p99 "
-                    << percentile(r.latency.round_trip_us, 0.99) << " us ("
+                    << nearestRankQuantile(r.latency.round_trip_us, 0.5) << " us, p99 "
+                    << nearestRankQuantile(r.latency.round_trip_us, 0.99) << " us ("
                     << r.latency.round_trip_us.size() << " samples)\n";
         }
         for (auto& [id, rows] : r.traces) by_robot[id][controllerName(kind)] = std::move(rows);

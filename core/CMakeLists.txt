@@ -46,14 +46,17 @@ nadc_core_library(health DEPS nadc_base SOURCES
   health/src/command_gate.cpp
   health/src/health_rules.cpp
   health/src/period_stats.cpp)
-# What a run leaves: trace rows, metrics, estimator checkpoints, CRC-32.
+# What a run leaves: trace rows, metrics, estimator checkpoints, CRC-32; statistics of runs.
 nadc_core_library(record DEPS nadc_control SOURCES
   record/src/controller_checkpoint.cpp
   record/src/crc32.cpp
   record/src/metrics.cpp
+  record/src/run_figures.cpp
+  record/src/statistics.cpp
   record/src/trace.cpp)
-# The parameter schema, its validation, and the in-process closed loop.
+# The parameter schema, its validation, the in-process closed loop, randomised scenarios.
 nadc_core_library(scenario DEPS nadc_control nadc_health nadc_record SOURCES
+  scenario/src/monte_carlo.cpp
   scenario/src/robot_set.cpp
   scenario/src/scenario.cpp
   scenario/src/scenario_keys.cpp

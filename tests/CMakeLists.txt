@@ -52,6 +52,12 @@ nadc_unit_test(trace_assembler_test SOURCES unit/trace_assembler_test.cpp
                ${PROJECT_SOURCE_DIR}/clients/trace_assembler.cpp LIBS nadc_outputs)
 target_include_directories(trace_assembler_test PRIVATE ${PROJECT_SOURCE_DIR}/clients)
 nadc_unit_test(metrics_windows_test SOURCES unit/metrics_windows_test.cpp)
+nadc_unit_test(statistics_test SOURCES unit/statistics_test.cpp)
+nadc_unit_test(monte_carlo_test SOURCES unit/monte_carlo_test.cpp)
+# `nadc mc`'s threads (clients/monte_carlo_runner.cpp, no DDS in it).
+nadc_unit_test(monte_carlo_runner_test SOURCES unit/monte_carlo_runner_test.cpp
+               ${PROJECT_SOURCE_DIR}/clients/monte_carlo_runner.cpp)
+target_include_directories(monte_carlo_runner_test PRIVATE ${PROJECT_SOURCE_DIR}/clients)
 nadc_unit_test(fig4_trace_check_test SOURCES unit/fig4_trace_check_test.cpp ${PROJECT_SOURCE_DIR}/clients/fig4_plot.cpp LIBS nadc_outputs)
 nadc_unit_test(run_outputs_test SOURCES unit/run_outputs_test.cpp ${PROJECT_SOURCE_DIR}/clients/run_outputs.cpp ${PROJECT_SOURCE_DIR}/clients/fig4_plot.cpp LIBS nadc_outputs nadc_config nadc_mujoco_plant)
 # The MuJoCo plant engine against the analytic plant (plant_sim/mujoco).

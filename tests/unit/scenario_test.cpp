@@ -532,3 +532,37 @@ TEST(ScenarioYaml, a_value_of_the_wrong_yaml_type_is_refused_naming_the_key) {
 
 }  // namespace
 }  // namespace nadc
+
+namespace nadc {
+namespace {
+
+TEST(ScenarioYaml, the_montecarlo_section_is_read_by_nadc_mc_and_skipped_by_the_loader) {
+  // GIVEN a scenario file with a montecarlo.vary section
+  const std::string path = ::testing::TempDir() + "/mc_section.yaml";
+  std::ofstream(path) << "controller:\n  kd: 0.3\nmontecarlo:\n  vary:\n"
+                         "    disturbance.fault_factor: uniform(2, 20)\n"
+                         "    disturbance.fault_wheel: choice(right, left)\n";
+  // WHEN it is loaded as a scenario THEN the section changes no key
+  Scenario s = paperScenario();
+  applyScenarioFile(s, path);
+  EXPECT_EQ(s.kd, 0.3);
+  EXPECT_EQ(s.disturbances.fault.factor, paperScenario().disturbances.fault.factor);
+  // AND nadc mc reads its entries in file order with their lines
+  const std::vector<VaryText> vary = readMonteCarloVary(path);
+  ASSERT_EQ(vary.size(), 2u);
+  EXPECT_EQ(vary[0].key, "disturbance.fault_factor");
+  EXPECT_EQ(vary[0].distribution, "uniform(2, 20)");
+  EXPECT_EQ(vary[1].where, path + ":6");
+  // AND a malformed section is refused naming it
+  EXPECT_NE(yamlError("montecarlo: 3\n").find("montecarlo"), std::string::npos);
+  std::ofstream(path) << "montecarlo:\n  runs: 3\n";
+  try {
+    readMonteCarloVary(path);
+    ADD_FAILURE() << "montecarlo.runs accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown key 'runs'"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace nadc

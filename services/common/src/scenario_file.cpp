@@ -11,6 +11,16 @@
 namespace nadc {
 namespace {
 
+constexpr const char* kMonteCarloSection = "montecarlo";
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError("cannot read scenario file '" + path + "'");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 std::string where(const std::string& source, const YAML::Node& node) {
   const YAML::Mark mark = node.Mark();
   if (mark.is_null()) return source;
@@ -48,6 +58,12 @@ void applyNode(Scenario& s, const YAML::Node& node, const std::string& prefix,
       throw ConfigError(where(source, item.first) + ": " + key + ": duplicate key (first at line " +
                         std::to_string(first->second) + ")");
     const YAML::Node& value = item.second;
+    if (prefix.empty() && name == kMonteCarloSection) {
+      if (!value.IsMap())
+        throw ConfigError(where(source, item.first) + ": " + key +
+                          ": expected a map (vary: KEY: DISTRIBUTION), got " + describe(value));
+      continue;  // nadc mc's (readMonteCarloVary): not a key of a run
+    }
     if (const ScenarioKey* k = findScenarioKey(key)) {
       // A leaf: one scalar of the key's type. A quoted scalar is a string (YAML tag "!"),
       // accepted only where a name or a path is expected (the choices, the paths).
@@ -101,11 +117,34 @@ void applyScenarioYaml(Scenario& s, const std::string& text, const std::string& 
 }
 
 void applyScenarioFile(Scenario& s, const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError("cannot read scenario file '" + path + "'");
-  std::ostringstream text;
-  text << in.rdbuf();
-  applyScenarioYaml(s, text.str(), path);
+  applyScenarioYaml(s, readFile(path), path);
+}
+
+std::vector<VaryText> readMonteCarloVary(const std::string& path) {
+  std::vector<VaryText> out;
+  try {
+    const YAML::Node root = YAML::Load(readFile(path));
+    if (!root.IsMap() || !root[kMonteCarloSection]) return out;
+    const YAML::Node section = root[kMonteCarloSection];
+    for (const auto& item : section) {
+      const std::string name = item.first.Scalar();
+      if (name != "vary")
+        throw ConfigError(where(path, item.first) + ": " + kMonteCarloSection + ": unknown key '" +
+                          name + "' (expected vary)");
+      if (!item.second.IsMap())
+        throw ConfigError(where(path, item.first) + ": " + kMonteCarloSection +
+                          ".vary: expected a map KEY: DISTRIBUTION, got " + describe(item.second));
+      for (const auto& v : item.second) {
+        if (!v.first.IsScalar() || !v.second.IsScalar())
+          throw ConfigError(where(path, v.first) + ": " + kMonteCarloSection +
+                            ".vary: expected KEY: DISTRIBUTION, got " + describe(v.second));
+        out.push_back({v.first.Scalar(), v.second.Scalar(), where(path, v.first)});
+      }
+    }
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(path + ": not valid YAML: " + e.what());
+  }
+  return out;
 }
 
 void applyScenarioOverride(Scenario& s, const std::string& assignment) {

@@ -22,6 +22,16 @@ void applyScenarioYaml(Scenario& scenario, const std::string& yaml_text,
                        const std::string& source_name);
 /// Reads a scenario file onto `scenario`.
 void applyScenarioFile(Scenario& scenario, const std::string& path);
+/// One entry of a scenario file's `montecarlo: vary:` map (nadc mc's randomised keys; the
+/// scenario loaders skip the section).
+struct VaryText {
+  std::string key;
+  std::string distribution;  ///< e.g. "uniform(5, 25)"
+  std::string where;         ///< "file:line"
+};
+/// The file's montecarlo.vary entries in file order (none without the section); throws
+/// ConfigError naming the file:line of a malformed one.
+std::vector<VaryText> readMonteCarloVary(const std::string& path);
 /// Applies "KEY=VALUE".
 void applyScenarioOverride(Scenario& scenario, const std::string& assignment);
 
