@@ -113,7 +113,7 @@ std::string boxplotScript(const MonteCarloStudy& study, const fs::path& runs_csv
                           const fs::path& png) {
   std::ostringstream gp;
   const std::size_t configurations = study.configurations.size();
-  gp << "set terminal pngcairo size 1500,900 font 'sans,9'\n"
+  gp << "set terminal pngcairo size 1500,900 font 'sans,9' noenhanced\n"
      << "set output " << gnuplotQuoted(png.string()) << "\n"
      << "set datafile separator ','\nset datafile columnheaders\nset grid ytics\n"
      << "set style data boxplot\nset style boxplot outliers pointtype 7\nset pointsize 0.5\n"

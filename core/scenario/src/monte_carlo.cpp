@@ -171,7 +171,9 @@ Scenario drawScenario(const Scenario& base, const std::vector<KeyDistribution>& 
   }
   const auto violations = s.validate();
   if (!violations.empty()) {
-    std::string message = run + ": the drawn scenario is invalid:";
+    std::string message = run +
+                          ": the drawn scenario is invalid (draws must stay in their key's range: "
+                          "normal(mu, sigma, lo, hi) bounds them):";
     for (const auto& violation : violations) message += "\n  " + violation;
     throw std::invalid_argument(message);
   }
