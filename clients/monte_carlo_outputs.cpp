@@ -108,7 +108,7 @@ std::string pairedCsv(const MonteCarloStudy& study) {
 }
 
 /// One box per configuration for each figure but `recovered` (a 0/1 value: its mean is the
-/// summary's recovered fraction).
+/// summary's recovered fraction) and those without a value.
 std::string boxplotScript(const MonteCarloStudy& study, const fs::path& runs_csv,
                           const fs::path& png) {
   std::ostringstream gp;
@@ -129,6 +129,10 @@ std::string boxplotScript(const MonteCarloStudy& study, const fs::path& runs_csv
   for (std::size_t f = 0; f < kRunFigureFields.size(); ++f) {
     const RunFigureField& field = kRunFigureFields[f];
     if (field.name == "recovered") continue;
+    bool any = false;  // gnuplot fails on a plot without a point (e.g. a run ending before 40 s)
+    for (std::size_t c = 0; c < configurations; ++c)
+      any = any || !finiteValues(figureValues(study, c, field)).empty();
+    if (!any) continue;
     gp << "set title " << gnuplotQuoted(std::string(field.name)) << "\nset ylabel "
        << gnuplotQuoted(std::string(field.unit)) << "\nplot ";
     for (std::size_t c = 0; c < configurations; ++c)

@@ -1,5 +1,6 @@
 #include "monte_carlo_runner.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <exception>
 #include <mutex>

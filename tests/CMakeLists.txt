@@ -58,6 +58,9 @@ nadc_unit_test(monte_carlo_test SOURCES unit/monte_carlo_test.cpp)
 nadc_unit_test(monte_carlo_runner_test SOURCES unit/monte_carlo_runner_test.cpp
                ${PROJECT_SOURCE_DIR}/clients/monte_carlo_runner.cpp)
 target_include_directories(monte_carlo_runner_test PRIVATE ${PROJECT_SOURCE_DIR}/clients)
+# `nadc mc` end to end (in process, a few short runs; gnuplot for the box plots).
+add_test(NAME nadc_mc_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/unit/mc_cli_test.sh $<TARGET_FILE:nadc>)
+set_tests_properties(nadc_mc_cli PROPERTIES LABELS unit TIMEOUT 120)
 nadc_unit_test(fig4_trace_check_test SOURCES unit/fig4_trace_check_test.cpp ${PROJECT_SOURCE_DIR}/clients/fig4_plot.cpp LIBS nadc_outputs)
 nadc_unit_test(run_outputs_test SOURCES unit/run_outputs_test.cpp ${PROJECT_SOURCE_DIR}/clients/run_outputs.cpp ${PROJECT_SOURCE_DIR}/clients/fig4_plot.cpp LIBS nadc_outputs nadc_config nadc_mujoco_plant)
 # The MuJoCo plant engine against the analytic plant (plant_sim/mujoco).

@@ -3,6 +3,7 @@
 // stream seeded by (base seed, run index), so run i is the same alone or among any others.
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
