@@ -54,7 +54,7 @@ struct SignedRankTest {
 };
 /// Above this many non-zero differences only the normal approximation is computed (the exact
 /// distribution costs n² (n + 1) operations).
-inline constexpr std::size_t kSignedRankExactMax = 400;
+inline constexpr std::size_t kSignedRankExactMax = 200;
 SignedRankTest wilcoxonSignedRank(std::span<const double> differences);
 
 }  // namespace nadc
