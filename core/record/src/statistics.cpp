@@ -85,14 +85,16 @@ double studentTCdf(double t, double dof) {
 
 double studentTQuantile(double p, double dof) {
   if (!(p > 0 && p < 1) || !(dof > 0)) return kNaN;
-  if (p < 0.5) return -studentTQuantile(1 - p, dof);
+  // The distribution is symmetric: search the upper half, q(p) = −q(1 − p).
+  const double upper = p < 0.5 ? 1 - p : p;
   double lo = 0, hi = 1;
-  while (studentTCdf(hi, dof) < p && hi < 1e300) hi *= 2;
+  while (studentTCdf(hi, dof) < upper && hi < 1e300) hi *= 2;
   for (int i = 0; i < 2000 && hi - lo > 1e-12 * hi; ++i) {
     const double mid = 0.5 * (lo + hi);
-    (studentTCdf(mid, dof) < p ? lo : hi) = mid;
+    (studentTCdf(mid, dof) < upper ? lo : hi) = mid;
   }
-  return 0.5 * (lo + hi);
+  const double q = 0.5 * (lo + hi);
+  return p < 0.5 ? -q : q;
 }
 
 double normalCdf(double z) { return 0.5 * std::erfc(-z / std::numbers::sqrt2); }
