@@ -97,10 +97,66 @@ void clampVariances(const KalmanTunerConfig& c, WeightCovariance& P) {
   }
 }
 
+// U ← U + q Hᵀ: P Hᵀ for P + q I, without forming P + q I (H's structure as above).
+void addRegressorTranspose(double q, const Regressor& H, WeightGain& U) {
+  U.col(0).head<kNumCentres>() += q * H.phi;
+  U.col(1).segment<kNumCentres>(kNumCentres) += q * H.phi;
+  U(kG, 0) += q * H.dnu(0);
+  U(kG + 1, 0) += q * H.dnu(1);
+  U(kG, 1) += q * H.dnu(1);
+  U(kG + 1, 1) += q * H.dnu(0);
+}
+
+bool forgets(const KalmanTunerConfig& c) { return c.forgetting > 0.0 && c.forgetting < 1.0; }
+bool predicts(const KalmanTunerConfig& c) { return forgets(c) || c.q_weights > 0.0; }
+
+// The prediction P ← P/λ + q I (random walk w_{k+1} = w_k + η, η ~ N(0, q I), with
+// exponential forgetting λ); P/λ is a positive scaling, so P stays symmetric and ⪰ 0.
+void predictCovariance(const KalmanTunerConfig& c, WeightCovariance& P) {
+  if (forgets(c)) P *= 1.0 / c.forgetting;
+  if (c.q_weights > 0.0) P.diagonal().array() += c.q_weights;
+}
+
+// R ← R + (floor − λ_min(R)) I when λ_min(R) < floor: shifts both eigenvalues, keeps the
+// eigenvectors, and keeps S = H P Hᵀ + R positive definite whatever the residuals were.
+void floorEigenvalues(double floor, Mat2& R) {
+  const double mean = 0.5 * (R(0, 0) + R(1, 1));
+  const double half_gap = 0.5 * (R(0, 0) - R(1, 1));
+  const double lambda_min = mean - std::sqrt(half_gap * half_gap + R(0, 1) * R(1, 0));
+  if (lambda_min < floor) R.diagonal().array() += floor - lambda_min;
+}
+
+// Residual-based covariance matching (Mehra 1972; Akhlaghi et al. 2017): with A = H P⁻ Hᵀ
+// and the residual ε = τ − H ŵ⁺ = R S⁻¹ i, E[εεᵀ] = R − H P⁺ Hᵀ and H P⁺ Hᵀ = A − A S⁻¹ A, so
+// R̂ = εεᵀ + A − A S⁻¹ A is unbiased at R = R_true and positive semi-definite by
+// construction (unlike iiᵀ − A). An exponential window of N samples averages it.
+void estimateR(const KalmanTunerConfig& c, const Mat2& S, const Mat2& S_inv, const Vec2& i,
+               Mat2& R) {
+  const Mat2 A = S - R;
+  const Vec2 residual = R * (S_inv * i);
+  Mat2 sample = residual * residual.transpose() + A - A * S_inv * A;
+  sample = 0.5 * (sample + sample.transpose());
+  const double alpha = 1.0 / c.adaptive_r_window;
+  R = (1.0 - alpha) * R + alpha * sample;
+  floorEigenvalues(c.adaptive_r_floor_Nm2, R);
+}
+
 void resetCovariance(const KalmanTunerConfig& c, KalmanTunerState& s) {
   s.P.setZero();
   s.P.diagonal().setConstant(c.p0);
   s.trace = c.p0 * kNumWeights;
+}
+
+// Non-finite or exploding: restart from the last good weights with P_0.
+bool diverged(const KalmanTunerConfig& c, const KalmanTunerState& s) {
+  return !allFinite(s) || (c.reset_trace > 0.0 && s.trace > c.reset_trace);
+}
+
+KalmanUpdateResult restartFromGoodWeights(const KalmanTunerConfig& c, KalmanTunerState& s) {
+  s.w = s.w_good;
+  resetCovariance(c, s);
+  ++s.resets;
+  return KalmanUpdateResult::kReset;
 }
 
 }  // namespace
@@ -110,6 +166,7 @@ void resetKalmanState(const KalmanTunerConfig& config, const WeightVector& w0,
   state.w = w0;
   state.w_good = w0;
   state.innovation.setZero();
+  state.R_Nm2 = config.r_Nm2 * Mat2::Identity();
   state.nis = 0;
   state.updates = state.gated = state.resets = state.consecutive_gated = 0;
   resetCovariance(config, state);
@@ -120,12 +177,32 @@ KalmanUpdateResult kalmanUpdate(const KalmanTunerConfig& config, const Regressor
   if (!isFinite(H.phi) || !isFinite(H.dnu) || !isFinite(tau_Nm))
     return KalmanUpdateResult::kRejectedInput;
 
-  const WeightGain U = covarianceTimesRegressor(s.P, H);
+  // U = P⁻ Hᵀ with P⁻ = P/λ + q I, computed from P so that a rejection leaves P untouched.
+  WeightGain U = covarianceTimesRegressor(s.P, H);
+  if (forgets(config)) U *= 1.0 / config.forgetting;
+  if (config.q_weights > 0.0) addRegressorTranspose(config.q_weights, H, U);
   Mat2 S = regressorTimes(H, U);  // H P Hᵀ
   S = 0.5 * (S + S.transpose());  // exactly symmetric before the solve
-  S.diagonal().array() += config.r_Nm2;
+  if (config.adaptive_r)
+    S += s.R_Nm2;
+  else
+    S.diagonal().array() += config.r_Nm2;  // the paper's R = r I, bit for bit as before
   const Eigen::LLT<Mat2> S_llt(S);
   if (S_llt.info() != Eigen::Success) return KalmanUpdateResult::kRejectedInput;
+  // K = U S⁻¹ (25) and W = U L⁻ᵀ (S = L Lᵀ), with the 2 × 2 factors formed once: the
+  // products are then 100 × 2 by 2 × 2, done coefficient-wise.
+  const Mat2 L_inv = S_llt.matrixL().solve(Mat2::Identity());
+  const Mat2 S_inv = L_inv.transpose() * L_inv;
+  const WeightGain K = U.lazyProduct(S_inv);
+  if (!isFinite(K)) return KalmanUpdateResult::kRejectedInput;
+
+  if (predicts(config)) {
+    // The time update applies whether or not the measurement is then used: a gated sample
+    // still lets the weights drift.
+    predictCovariance(config, s.P);
+    s.trace = s.P.trace();
+    if (diverged(config, s)) return restartFromGoodWeights(config, s);  // P/λ overflowed
+  }
 
   const Vec2 innovation = tau_Nm - H.times(s.w);  // (24)
   const double nis = innovation.dot(S_llt.solve(innovation));
@@ -148,12 +225,6 @@ KalmanUpdateResult kalmanUpdate(const KalmanTunerConfig& config, const Regressor
   }
   s.consecutive_gated = 0;
 
-  // K = U S⁻¹ (25) and W = U L⁻ᵀ (S = L Lᵀ), with the 2 × 2 factors formed once: the
-  // products are then 100 × 2 by 2 × 2, done coefficient-wise.
-  const Mat2 L_inv = S_llt.matrixL().solve(Mat2::Identity());
-  const Mat2 S_inv = L_inv.transpose() * L_inv;
-  const WeightGain K = U.lazyProduct(S_inv);
-  if (!isFinite(K)) return KalmanUpdateResult::kRejectedInput;
   s.w.noalias() += K * innovation;  // (26)
   if (config.form == CovarianceForm::kJoseph) {
     // (I − KH) P (I − KH)ᵀ + K R Kᵀ = P − K Uᵀ − U Kᵀ + K S Kᵀ (with S = HPHᵀ + R): three
@@ -172,14 +243,9 @@ KalmanUpdateResult kalmanUpdate(const KalmanTunerConfig& config, const Regressor
   ++s.updates;
   s.trace = s.P.trace();
 
-  if (!allFinite(s) || (config.reset_trace > 0.0 && s.trace > config.reset_trace)) {
-    // Non-finite or exploding: restart from the last good weights with P_0.
-    s.w = s.w_good;
-    resetCovariance(config, s);
-    ++s.resets;
-    return KalmanUpdateResult::kReset;
-  }
+  if (diverged(config, s)) return restartFromGoodWeights(config, s);
   s.w_good = s.w;
+  if (config.adaptive_r) estimateR(config, S, S_inv, innovation, s.R_Nm2);
   return KalmanUpdateResult::kApplied;
 }
 

@@ -347,6 +347,17 @@ std::vector<KeyEntry> makeTable() {
                       0, "", 0, 1000000, "rejections in a row that reset P, 0 = never"));
   t.push_back(number("estimator.reset_trace", NADC_FIELD(kalman.reset_trace), 0.0, "", ge(0), kNone,
                      "reset P when trace(P) exceeds this, 0 = off"));
+  t.push_back(
+      number("estimator.q_weights", NADC_FIELD(kalman.q_weights), 0.0, "", ge(0), kNone,
+             "random-walk process noise on the weights, P <- P + q * I per update, 0 = off"));
+  t.push_back(number("estimator.forgetting", NADC_FIELD(kalman.forgetting), 1.0, "", gt(0), le(1),
+                     "exponential forgetting lambda, P <- P / lambda per update, 1 = off"));
+  t.push_back(boolean("estimator.adaptive_r", NADC_FIELD(kalman.adaptive_r), false,
+                      "estimate R from the residuals (covariance matching), starting at r * I"));
+  t.push_back(integer("estimator.adaptive_r_window", NADC_FIELD(kalman.adaptive_r_window), 200, "",
+                      1, 1000000, "adaptive R: averaging time constant in updates"));
+  t.push_back(number("estimator.adaptive_r_floor_Nm2", NADC_FIELD(kalman.adaptive_r_floor_Nm2),
+                     1e-4, "N^2 m^2", gt(0), kNone, "adaptive R: smallest eigenvalue of R-hat"));
   t.push_back(number("estimator.w0_sigma", NADC_FIELD(init.w0_sigma), 0.01, "", ge(0), kNone,
                      "initial weights ~ N(0, sigma^2), from the seed"));
   t.push_back(boolean("estimator.fixed_initial_gain", NADC_FIELD(init.fixed_gain), false,
@@ -442,6 +453,7 @@ const Relation kRelations[] = {
     {"estimator.nu_r_max_radps", Relation::Op::kGreater, "estimator.nu_r_min_radps"},
     {"estimator.nu_l_max_radps", Relation::Op::kGreater, "estimator.nu_l_min_radps"},
     {"estimator.variance_ceiling", Relation::Op::kZeroOrGreater, "estimator.variance_floor"},
+    {"estimator.adaptive_r_floor_Nm2", Relation::Op::kAtMost, "estimator.r_Nm2"},
     {"timing.substep_s", Relation::Op::kAtMost, "timing.T_s"},
     {"timing.duration_s", Relation::Op::kRatioAtMost, "timing.T_s", 1e8},
     {"health.nis_rate_clear", Relation::Op::kLess, "health.nis_rate_degraded"},
