@@ -41,11 +41,19 @@ std::vector<ControllerInput> recordedInputs(ControllerKind kind) {
   return inputs;
 }
 
-void expectControlStepsDoNotAllocate(ControllerKind kind, CovarianceForm form) {
+void expectControlStepsDoNotAllocate(ControllerKind kind, CovarianceForm form,
+                                     bool estimator_options = false) {
   // GIVEN a constructed, initialised controller and recorded inputs
   const std::vector<ControllerInput> inputs = recordedInputs(kind);
   Scenario scenario = paperScenario();
   scenario.kalman.form = form;
+  if (estimator_options) {  // every option of the update at once
+    scenario.kalman.q_weights = 1e-4;
+    scenario.kalman.forgetting = 0.999;
+    scenario.kalman.adaptive_r = true;
+    scenario.kalman.gate_nis = 13.8;
+    scenario.kalman.reset_after_rejections = 5;
+  }
   const DynamicController controller(controllerConfig(scenario, kind));
   auto state = std::make_unique<ControllerState>();
   controller.initialise(*state, weightSeed(scenario, 1));
@@ -62,7 +70,7 @@ void expectControlStepsDoNotAllocate(ControllerKind kind, CovarianceForm form) {
   EXPECT_EQ(counts.malloc, 0);
   EXPECT_EQ(counts.frees, 0);
   EXPECT_EQ(state->steps, inputs.size());
-  if (kind == ControllerKind::kAdaptive) {
+  if (kind == ControllerKind::kAdaptive && !estimator_options) {
     EXPECT_EQ(state->kalman.updates, inputs.size() - 1);
   }
 }
@@ -94,6 +102,10 @@ TEST(Allocation, adaptive_control_step_does_not_allocate) {
 
 TEST(Allocation, adaptive_control_step_with_joseph_form_does_not_allocate) {
   expectControlStepsDoNotAllocate(ControllerKind::kAdaptive, CovarianceForm::kJoseph);
+}
+
+TEST(Allocation, adaptive_control_step_with_every_estimator_option_does_not_allocate) {
+  expectControlStepsDoNotAllocate(ControllerKind::kAdaptive, CovarianceForm::kJoseph, true);
 }
 
 TEST(Allocation, non_adaptive_control_step_does_not_allocate) {

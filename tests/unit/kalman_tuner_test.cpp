@@ -36,6 +36,10 @@ class SyntheticModel {
   Vec2 measure(const Regressor& H) {
     return H.times(w_true) + Vec2{noise_.normal(sigma_), noise_.normal(sigma_)};
   }
+  /// The random walk w_{k+1} = w_k + η, η ~ N(0, q I).
+  void drift(double q) {
+    for (int i = 0; i < kNumWeights; ++i) w_true(i) += drift_.normal(std::sqrt(q));
+  }
 
   WeightVector w_true;
 
@@ -43,6 +47,7 @@ class SyntheticModel {
   double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }  // [0, 1)
   std::mt19937_64 engine_;
   GaussianRng noise_;
+  GaussianRng drift_{engine_() ^ 0x5eedu};
   double sigma_;
 };
 
@@ -52,10 +57,29 @@ std::unique_ptr<KalmanTunerState> freshState(const KalmanTunerConfig& config) {
   return state;
 }
 
+/// χ²_dof quantile by Wilson–Hilferty (relative error < 1e-3 for dof ≥ 30), z the standard
+/// normal quantile.
+double chiSquareQuantile(double z, double dof) {
+  const double a = 2.0 / (9.0 * dof);
+  return dof * std::pow(1.0 - a + z * std::sqrt(a), 3);
+}
+constexpr double kZ975 = 1.959963984540054;
+
+/// 95 % interval of the mean of n independent χ²_dof values: n · mean ~ χ²_{n·dof}.
+std::pair<double, double> chiSquareMeanInterval(int n, int dof) {
+  const double total = double{1.0} * n * dof;
+  return {chiSquareQuantile(-kZ975, total) / n, chiSquareQuantile(kZ975, total) / n};
+}
+
+double nees(const KalmanTunerState& s, const WeightVector& w_true) {
+  const WeightVector e = s.w - w_true;
+  return e.dot(Eigen::LLT<WeightCovariance>(s.P).solve(e));
+}
+
 bool identical(const KalmanTunerState& a, const KalmanTunerState& b) {
   return a.w == b.w && a.P == b.P && a.w_good == b.w_good && a.innovation == b.innovation &&
-         a.nis == b.nis && a.trace == b.trace && a.updates == b.updates && a.gated == b.gated &&
-         a.resets == b.resets && a.consecutive_gated == b.consecutive_gated;
+         a.R_Nm2 == b.R_Nm2 && a.nis == b.nis && a.trace == b.trace && a.updates == b.updates &&
+         a.gated == b.gated && a.resets == b.resets && a.consecutive_gated == b.consecutive_gated;
 }
 
 TEST(KalmanTuner, reset_sets_the_prior) {
@@ -344,6 +368,177 @@ TEST(KalmanTuner, variance_ceiling_keeps_the_covariance_positive_definite) {
     ASSERT_EQ(result, KalmanUpdateResult::kApplied) << "update " << k;
     ASSERT_LE(state->P.diagonal().maxCoeff(), config.variance_ceiling);
   }
+}
+
+TEST(KalmanTuner, random_walk_weights_with_the_matching_process_noise_are_consistent) {
+  // GIVEN weights that drift as a random walk with q = 1e-4 per update, the filter told that
+  // q (and the true R), and the same filter without process noise (the paper's w_{k+1} = w_k)
+  KalmanTunerConfig matched = paperScenario().kalman, paper = matched;
+  matched.q_weights = 1e-4;
+  SyntheticModel model(21, matched.p0, matched.r_Nm2);
+  auto a = freshState(matched);
+  auto b = freshState(paper);
+  // WHEN both see the same N = 4000 measurements, the truth drifting before each
+  constexpr int kUpdates = 4000, kSkip = 200;  // skip the start: b still has P_0 to spend
+  double nis_matched = 0, nis_paper = 0, nees_matched = 0;
+  int nees_samples = 0;
+  for (int k = 0; k < kUpdates; ++k) {
+    model.drift(matched.q_weights);
+    const Regressor H = model.nextRegressor();
+    const Vec2 tau = model.measure(H);
+    ASSERT_EQ(kalmanUpdate(matched, H, tau, *a), KalmanUpdateResult::kApplied);
+    ASSERT_EQ(kalmanUpdate(paper, H, tau, *b), KalmanUpdateResult::kApplied);
+    if (k < kSkip) continue;
+    nis_matched += a->nis;
+    nis_paper += b->nis;
+    // NEES every 500 updates: the error's correlation time is ~1/(q/P) ≈ √(r/q)/|h| ≈ 10–30
+    // updates here, so samples 500 apart are independent
+    if ((k + 1) % 500 == 0) {
+      nees_matched += nees(*a, model.w_true);
+      ++nees_samples;
+    }
+  }
+  constexpr int n = kUpdates - kSkip;
+  // THEN the matched filter's innovations are white with covariance S: the mean NIS of n
+  // is inside the 95 % interval of a χ²(2) mean of n samples
+  const auto [nis_lo, nis_hi] = chiSquareMeanInterval(n, 2);
+  EXPECT_GE(nis_matched / n, nis_lo);
+  EXPECT_LE(nis_matched / n, nis_hi);
+  // AND its mean NEES of 8 independent χ²(100) is inside that interval (χ²(800)/8)
+  ASSERT_EQ(nees_samples, 8);
+  const auto [nees_lo, nees_hi] = chiSquareMeanInterval(nees_samples, kNumWeights);
+  EXPECT_GE(nees_matched / nees_samples, nees_lo);
+  EXPECT_LE(nees_matched / nees_samples, nees_hi);
+  // AND the filter without process noise is not: its P shrinks as 1/k while the truth
+  // keeps moving, so its innovations outgrow S (the test's power: it can fail)
+  EXPECT_GT(nis_paper / n, 2 * nis_hi);
+}
+
+TEST(KalmanTuner, adaptive_r_recovers_a_mis_specified_measurement_noise) {
+  for (const double factor : {10.0, 0.1}) {
+    // GIVEN a true R = 0.1 I and a filter told R = factor · 0.1 I, with adaptive R over a
+    // window of N = 500 updates
+    KalmanTunerConfig config = paperScenario().kalman;
+    const double r_true = config.r_Nm2;
+    config.r_Nm2 = factor * r_true;
+    config.adaptive_r = true;
+    config.adaptive_r_window = 500;
+    config.adaptive_r_floor_Nm2 = 1e-6;
+    SyntheticModel model(31, config.p0, r_true);
+    auto state = freshState(config);
+    // WHEN it runs 8000 updates (the initial error decays as e^(−k/N): e^(−16) at the end),
+    // and the NIS of the last 4000 is collected
+    constexpr int kUpdates = 8000, kTail = 4000;
+    double nis = 0;
+    for (int k = 0; k < kUpdates; ++k) {
+      const Regressor H = model.nextRegressor();
+      ASSERT_EQ(kalmanUpdate(config, H, model.measure(H), *state), KalmanUpdateResult::kApplied);
+      if (k >= kUpdates - kTail) nis += state->nis;
+    }
+    // THEN R̂ is the true R to within 20 %: each sample εεᵀ + H P⁺ Hᵀ has a diagonal of
+    // variance ≈ 2 r² (ε² is r χ²(1); H P⁺ Hᵀ ≪ r by now), and the exponential window
+    // averages N/2 · ... independent ones, var ≈ 2 r² / (2N − 1): σ ≈ r/√N = 4.5 % of r;
+    // 20 % is 4.4 σ. The off-diagonal has σ ≈ r/√(2N) = 0.0032 for 0.1; 0.015 is 4.7 σ.
+    const Mat2& R = state->R_Nm2;
+    EXPECT_NEAR(R(0, 0), r_true, 0.2 * r_true) << "told R ×" << factor;
+    EXPECT_NEAR(R(1, 1), r_true, 0.2 * r_true) << "told R ×" << factor;
+    EXPECT_NEAR(R(0, 1), 0.0, 0.15 * r_true) << "told R ×" << factor;
+    EXPECT_EQ(R(0, 1), R(1, 0));
+    // AND the innovations are consistent with it again: R̂ moves slowly (σ 4.5 %), so the
+    // mean NIS of the tail is within the χ²(2) 95 % interval widened by R̂'s own error
+    // (NIS ∝ 1/R̂: ±2 × 4.5 % on top of the interval's ±3 %)
+    const auto [lo, hi] = chiSquareMeanInterval(kTail, 2);
+    EXPECT_GE(nis / kTail, lo * (1 - 0.09)) << "told R ×" << factor;
+    EXPECT_LE(nis / kTail, hi * (1 + 0.09)) << "told R ×" << factor;
+  }
+}
+
+TEST(KalmanTuner, adaptive_r_keeps_r_positive_definite_without_noise) {
+  // GIVEN adaptive R with a floor of 1e-3 and noise-free measurements
+  KalmanTunerConfig config = paperScenario().kalman;
+  config.adaptive_r = true;
+  config.adaptive_r_window = 10;
+  config.adaptive_r_floor_Nm2 = 1e-3;
+  SyntheticModel model(41, config.p0, 0.0);
+  auto state = freshState(config);
+  // WHEN it runs long enough for R̂ to go to zero without the floor
+  for (int k = 0; k < 2000; ++k) {
+    const Regressor H = model.nextRegressor();
+    ASSERT_EQ(kalmanUpdate(config, H, model.measure(H), *state), KalmanUpdateResult::kApplied);
+  }
+  // THEN R̂'s smallest eigenvalue is held at the floor (to rounding), R̂ is symmetric
+  const double lambda_min =
+      Eigen::SelfAdjointEigenSolver<Mat2>(state->R_Nm2).eigenvalues().minCoeff();
+  EXPECT_NEAR(lambda_min, config.adaptive_r_floor_Nm2, 1e-12);
+  EXPECT_EQ(state->R_Nm2(0, 1), state->R_Nm2(1, 0));
+}
+
+TEST(KalmanTuner, forgetting_tracks_a_step_change_where_the_plain_filter_lags) {
+  // GIVEN the paper's filter and one with forgetting λ = 0.99 (memory (1 + λ)/(1 − λ) ≈ 200
+  // updates), both converged on a model whose every weight then steps by δ = 1
+  KalmanTunerConfig plain = paperScenario().kalman, forgetting = plain;
+  forgetting.forgetting = 0.99;
+  forgetting.variance_ceiling = plain.p0;  // bounds P/λ in directions the data leave
+  SyntheticModel model(51, plain.p0, plain.r_Nm2);
+  auto a = freshState(plain);
+  auto b = freshState(forgetting);
+  const auto run = [&](int updates) {
+    for (int k = 0; k < updates; ++k) {
+      const Regressor H = model.nextRegressor();
+      const Vec2 tau = model.measure(H);
+      ASSERT_EQ(kalmanUpdate(plain, H, tau, *a), KalmanUpdateResult::kApplied);
+      ASSERT_EQ(kalmanUpdate(forgetting, H, tau, *b), KalmanUpdateResult::kApplied);
+    }
+  };
+  run(1000);
+  const double delta = 1.0;
+  model.w_true.array() += delta;
+  // WHEN both see 500 more updates
+  run(500);
+  const auto rms = [&](const KalmanTunerState& s) {
+    return (s.w - model.w_true).norm() / std::sqrt(double{kNumWeights});
+  };
+  // THEN the plain filter is a least-squares fit over all 1500 samples: the old 1000 hold it
+  // at about 1000/1500 = 0.67 δ from the new weights. The forgetting filter weights the old
+  // samples by λ^500 = 0.0066 and has its noise error √(12 r (1 − λ)/(1 + λ)) ≈ 0.025 per
+  // weight (see recovers_known_weights_...): 0.15 δ bounds it with a wide margin
+  EXPECT_GT(rms(*a), 0.5 * delta);
+  EXPECT_LT(rms(*b), 0.15 * delta);
+}
+
+TEST(KalmanTuner, prediction_applies_to_a_gated_update_and_a_rejected_input_changes_nothing) {
+  // GIVEN a gated filter with process noise and forgetting that has learnt
+  KalmanTunerConfig config = paperScenario().kalman;
+  config.gate_nis = 13.8;
+  config.q_weights = 1e-3;
+  config.forgetting = 0.999;
+  config.adaptive_r = true;
+  SyntheticModel model(61, config.p0, config.r_Nm2);
+  auto state = freshState(config);
+  for (int k = 0; k < 300; ++k) {
+    const Regressor H = model.nextRegressor();
+    kalmanUpdate(config, H, model.measure(H), *state);
+  }
+  const KalmanTunerState before = *state;
+  // WHEN a non-finite torque arrives
+  const Regressor H = model.nextRegressor();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  // THEN it is rejected and nothing changes, the prediction included
+  EXPECT_EQ(kalmanUpdate(config, H, {nan, 0.0}, *state), KalmanUpdateResult::kRejectedInput);
+  EXPECT_TRUE(identical(*state, before));
+  // WHEN an outlier is gated
+  EXPECT_EQ(kalmanUpdate(config, H, model.measure(H) + Vec2{100.0, 0.0}, *state),
+            KalmanUpdateResult::kGated);
+  // THEN P is the prediction P/λ + q I (the time update happens without the measurement),
+  // ŵ and R̂ are kept
+  const WeightCovariance predicted =
+      (before.P * (1.0 / config.forgetting) + config.q_weights * WeightCovariance::Identity())
+          .eval();
+  EXPECT_LE((state->P - predicted).cwiseAbs().maxCoeff(), 1e-15 * predicted.cwiseAbs().maxCoeff());
+  EXPECT_GT(state->trace, before.trace);
+  EXPECT_EQ(state->trace, state->P.trace());
+  EXPECT_EQ(state->w, before.w);
+  EXPECT_EQ(state->R_Nm2, before.R_Nm2);
 }
 
 }  // namespace
