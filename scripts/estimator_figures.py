@@ -4,7 +4,7 @@ fault, recovery time and RMS, from `nadc sim` traces of the scenario with and wi
 disturbances (same seed).
 
 Usage: estimator_figures.py --nadc BIN --scenario FILE [--seeds 1,2,3] [--set K=V ...]
-                            [--check] [--keep DIR]
+                            [--check [--rms-max-m M]] [--keep DIR]
        estimator_figures.py --self-test
 
 Figures (per seed), t_d the fault time (disturbance.fault_time_s, 10 s in the paper):
@@ -24,7 +24,8 @@ Figures (per seed), t_d the fault time (disturbance.fault_time_s, 10 s in the pa
 - RMS of err_norm over [40, 180] s.
 
 --check asserts, for every seed: both NIS means inside their intervals, P's ratio > 1,
-recovery <= 15 s, RMS <= 0.00133 m (the resetting scenario's); exit 1 naming what failed.
+recovery <= 15 s, RMS <= 0.00133 m (the resetting scenario's; --rms-max-m to change); exit 1
+naming what failed.
 """
 import argparse
 import csv
@@ -186,7 +187,7 @@ def describe(seed, f):
             f"(2x {f['recovery_2']:.2f} s); RMS [40,180] {f['rms']:.5f} m")
 
 
-def failures(f):
+def failures(f, rms_max_m):
     out = []
     for name in ("nis_after", "nis_before"):
         if not f[name]["inside"]:
@@ -196,8 +197,8 @@ def failures(f):
         out.append(f"trace(P) does not rise at the fault (x{f['p_ratio']:.3g})")
     if not f["recovery_1_5"] <= RECOVERY_MAX_S:
         out.append(f"recovery {f['recovery_1_5']:.2f} s > {RECOVERY_MAX_S} s")
-    if not f["rms"] <= RMS_MAX_M:
-        out.append(f"RMS {f['rms']:.5f} m > {RMS_MAX_M} m")
+    if not f["rms"] <= rms_max_m:
+        out.append(f"RMS {f['rms']:.5f} m > {rms_max_m} m")
     return out
 
 
@@ -235,6 +236,7 @@ def main():
     p.add_argument("--seeds", default="1")
     p.add_argument("--set", action="append", default=[], dest="sets")
     p.add_argument("--check", action="store_true")
+    p.add_argument("--rms-max-m", type=float, default=RMS_MAX_M)
     p.add_argument("--keep")
     p.add_argument("--self-test", action="store_true")
     a = p.parse_args()
@@ -253,7 +255,7 @@ def main():
                 base / f"seed{seed}_undisturbed")
             f = figures(disturbed, undisturbed, t_d)
             print(describe(seed, f), flush=True)
-            bad += [f"seed {seed}: {m}" for m in failures(f)]
+            bad += [f"seed {seed}: {m}" for m in failures(f, a.rms_max_m)]
     if a.check and bad:
         print("NOT MET:\n  " + "\n  ".join(bad))
         return 1

@@ -405,6 +405,37 @@ TEST(ScenarioSchema, every_number_must_be_finite_and_a_value_beyond_each_bound_i
   }
 }
 
+TEST(ScenarioSchema, estimator_process_model_keys_are_range_checked) {
+  // GIVEN the process-noise, forgetting and adaptive-R keys, each set out of its range
+  struct Case {
+    const char* key;
+    const char* value;
+    const char* expected;  ///< the violation, or the set error for integers
+  };
+  for (const Case& c : {
+           Case{"estimator.q_weights", "-1e-4", "estimator.q_weights = -1e-04: must be >= 0"},
+           Case{"estimator.forgetting", "0", "estimator.forgetting = 0: must be in (0, 1]"},
+           Case{"estimator.forgetting", "1.01", "estimator.forgetting = 1.01: must be in (0, 1]"},
+           Case{"estimator.adaptive_r_floor_Nm2", "0",
+                "estimator.adaptive_r_floor_Nm2 = 0: must be > 0"},
+       }) {
+    Scenario s;
+    ASSERT_EQ(setScenarioValue(s, c.key, c.value), std::nullopt) << c.key;
+    // WHEN validated THEN exactly that key is reported with its range
+    const auto violations = s.validate();
+    ASSERT_EQ(violations.size(), 1u) << c.key << joined(violations);
+    EXPECT_EQ(violations[0], c.expected);
+  }
+  // AND a window of 0 updates is refused when set (1/N would divide by zero)
+  Scenario s;
+  EXPECT_EQ(setScenarioValue(s, "estimator.adaptive_r_window", "0"),
+            "estimator.adaptive_r_window: '0' is not an integer in [1, 1000000]");
+  // AND the defaults are off: the paper's w_{k+1} = w_k and R = r I
+  EXPECT_EQ(s.kalman.q_weights, 0.0);
+  EXPECT_EQ(s.kalman.forgetting, 1.0);
+  EXPECT_FALSE(s.kalman.adaptive_r);
+}
+
 TEST(ScenarioSchema, cross_key_rules_name_both_keys_and_the_other_value) {
   // GIVEN the cross-key rules, each broken once from the paper scenario
   struct Case {
@@ -417,6 +448,8 @@ TEST(ScenarioSchema, cross_key_rules_name_both_keys_and_the_other_value) {
                 "estimator.nu_r_max_radps = -5: must be > estimator.nu_r_min_radps (-4)"},
            Case{"estimator.nu_l_max_radps", "-4",
                 "estimator.nu_l_max_radps = -4: must be > estimator.nu_l_min_radps (-4)"},
+           Case{"estimator.adaptive_r_floor_Nm2", "0.2",
+                "estimator.adaptive_r_floor_Nm2 = 0.2: must be <= estimator.r_Nm2 (0.1)"},
            Case{"timing.substep_s", "0.1", "timing.substep_s = 0.1: must be <= timing.T_s (0.05)"},
            Case{"timing.duration_s", "5e7",
                 "timing.duration_s = 5e+07: must be <= 1e+08 * timing.T_s (0.05)"},
