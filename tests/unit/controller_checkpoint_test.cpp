@@ -80,9 +80,8 @@ TEST(Crc32, matches_the_standard_check_value) {
   EXPECT_EQ(crc32(std::span(reinterpret_cast<const std::uint8_t*>(text), 9)), 0xCBF43926u);
 }
 
-TEST(ControllerCheckpoint, restored_controller_continues_the_uninterrupted_trace_bit_for_bit) {
-  // GIVEN the paper scenario cut at 30 s (the disturbance at 10 s: the estimator is learning)
-  Scenario scenario = paperScenario();
+void expectRestoredControllerContinuesBitForBit(Scenario scenario) {
+  // GIVEN the scenario cut at 30 s (the disturbance at 10 s: the estimator is learning)
   scenario.timing.duration_s = 30.0;
   const std::vector<TraceRow> uninterrupted = simulate(scenario, ControllerKind::kAdaptive);
   // WHEN the loop is run to k = 300 (15 s), the controller checkpointed and encoded, and the
@@ -106,9 +105,25 @@ TEST(ControllerCheckpoint, restored_controller_continues_the_uninterrupted_trace
   for (std::size_t i = 0; i < resumed.size(); ++i)
     ASSERT_TRUE(sameBits(resumed[i], uninterrupted[static_cast<std::size_t>(k) + i]))
         << "rows differ at k = " << resumed[i].k;
-  // AND the counters went on (updates since k = 1, no reset)
-  EXPECT_EQ(state->kalman.updates, uninterrupted.size() - 1);
+  // AND the counters went on (without gating: an update at every k from 1)
+  if (scenario.kalman.gate_nis == 0.0) {
+    EXPECT_EQ(state->kalman.updates, uninterrupted.size() - 1);
+  }
   EXPECT_EQ(state->steps, uninterrupted.size());
+}
+
+TEST(ControllerCheckpoint, restored_controller_continues_the_uninterrupted_trace_bit_for_bit) {
+  expectRestoredControllerContinuesBitForBit(paperScenario());
+}
+
+TEST(ControllerCheckpoint, restored_controller_keeps_the_adaptive_r_estimate) {
+  // R̂ is state: a resumed controller that restarted it from r I would differ from k on
+  Scenario scenario = paperScenario();
+  scenario.kalman.adaptive_r = true;
+  scenario.kalman.q_weights = 3e-5;
+  scenario.kalman.gate_nis = 13.8;
+  scenario.kalman.reset_after_rejections = 5;
+  expectRestoredControllerContinuesBitForBit(scenario);
 }
 
 TEST(ControllerCheckpoint, a_cold_controller_at_the_same_step_does_worse) {
@@ -189,11 +204,11 @@ TEST_F(Refusal, another_file_and_another_version_are_refused_with_their_reason) 
   std::vector<std::uint8_t> other = bytes_;
   other[0] = 'X';
   EXPECT_EQ(decode(other).error, CheckpointError::kNotACheckpoint);
-  std::vector<std::uint8_t> v2 = bytes_;
-  v2[8] = 2;  // version, little-endian u32 after the magic
-  const CheckpointCheck check = decode(v2);
+  std::vector<std::uint8_t> v1 = bytes_;
+  v1[8] = 1;  // version, little-endian u32 after the magic: version 1 had no R
+  const CheckpointCheck check = decode(v1);
   EXPECT_EQ(check.error, CheckpointError::kUnsupportedVersion);
-  EXPECT_NE(check.reason.find("version 2"), std::string::npos) << check.reason;
+  EXPECT_NE(check.reason.find("version 1"), std::string::npos) << check.reason;
 }
 
 TEST_F(Refusal, a_checkpoint_of_another_network_shape_is_refused_as_wrong_shape) {

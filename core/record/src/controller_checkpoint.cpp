@@ -14,12 +14,13 @@
 namespace nadc {
 namespace {
 
-// Layout, little-endian, version 1:
+// Layout, little-endian, version 2 (1 had no R):
 //   header    magic "NADCCKPT", u32 version, u32 length (of the whole encoding)
 //   identity  u32 robot_id, u8 kind, 3 zero bytes, u32 grid_per_axis, u32 centres, u32 weights,
 //             f64 × 5 RBF grid, f64 T_s
 //   k         i64
-//   state     f64: ŵ, P (column-major), ŵ_good, i, NIS, trace(P), ν_{k−1}, φ(ν_{k−1}), p_{k−1},
+//   state     f64: ŵ, P (column-major), ŵ_good, i, NIS, trace(P), R (column-major), ν_{k−1},
+//             φ(ν_{k−1}), p_{k−1},
 //             ν^c_k, τ_{k−1}; u32 updates, gated, resets, consecutive_gated; u64 steps,
 //             rejected; u8 has_history, 7 zero bytes
 //   crc       u32 CRC-32 of every byte before it
@@ -27,7 +28,7 @@ constexpr std::array<std::uint8_t, 8> kMagic{'N', 'A', 'D', 'C', 'C', 'K', 'P', 
 constexpr std::size_t kHeaderBytes = 16;
 constexpr std::size_t kIdentityBytes = 5 * 4 + 6 * 8;
 constexpr std::size_t kStateDoubles =
-    kNumWeights * kNumWeights + 2 * kNumWeights + 2 + 2 + 2 + kNumCentres + 3 + 2 + 2;
+    kNumWeights * kNumWeights + 2 * kNumWeights + 2 + 2 + 4 + 2 + kNumCentres + 3 + 2 + 2;
 constexpr std::size_t kCounterBytes = 4 * 4 + 2 * 8 + 8;
 constexpr std::size_t kEncodedBytes =
     kHeaderBytes + kIdentityBytes + 8 + 8 * kStateDoubles + kCounterBytes + 4;
@@ -122,6 +123,7 @@ void writeState(ByteWriter& w, const ControllerState& s) {
   w.doubles(kf.innovation);
   w.f64(kf.nis);
   w.f64(kf.trace);
+  w.doubles(kf.R_Nm2);
   w.doubles(s.nu_prev);
   w.doubles(s.phi_prev);
   w.doubles(s.pose_prev);
@@ -142,6 +144,7 @@ void readState(ByteReader& r, ControllerState& s) {
   r.doubles(kf.innovation);
   kf.nis = r.f64();
   kf.trace = r.f64();
+  r.doubles(kf.R_Nm2);
   r.doubles(s.nu_prev);
   r.doubles(s.phi_prev);
   r.doubles(s.pose_prev);
@@ -157,9 +160,9 @@ void readState(ByteReader& r, ControllerState& s) {
 bool stateIsFinite(const ControllerState& s) {
   const KalmanTunerState& kf = s.kalman;
   return isFinite(kf.w) && isFinite(kf.P) && isFinite(kf.w_good) && isFinite(kf.innovation) &&
-         std::isfinite(kf.nis) && std::isfinite(kf.trace) && isFinite(s.nu_prev) &&
-         isFinite(s.phi_prev) && isFinite(s.pose_prev) && isFinite(s.nu_c_now) &&
-         isFinite(s.last_tau_Nm);
+         std::isfinite(kf.nis) && std::isfinite(kf.trace) && isFinite(kf.R_Nm2) &&
+         isFinite(s.nu_prev) && isFinite(s.phi_prev) && isFinite(s.pose_prev) &&
+         isFinite(s.nu_c_now) && isFinite(s.last_tau_Nm);
 }
 
 const char* kindName(ControllerKind kind) {

@@ -44,7 +44,7 @@ void exportCheckpoint(const ControllerConfig& config, std::uint32_t robot_id, st
 void importCheckpoint(const ControllerCheckpoint& checkpoint, std::int64_t next_k,
                       ControllerState& state);
 
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+inline constexpr std::uint32_t kCheckpointVersion = 2;  ///< 2: R (adaptive R's estimate) added
 
 /// Encoded size of a checkpoint of this build's network [bytes].
 std::size_t checkpointBytes();
