@@ -76,6 +76,15 @@ double nees(const KalmanTunerState& s, const WeightVector& w_true) {
   return e.dot(Eigen::LLT<WeightCovariance>(s.P).solve(e));
 }
 
+/// `updates` updates on the model's data, whatever their results.
+void learn(const KalmanTunerConfig& config, SyntheticModel& model, KalmanTunerState& state,
+           int updates) {
+  for (int k = 0; k < updates; ++k) {
+    const Regressor H = model.nextRegressor();
+    kalmanUpdate(config, H, model.measure(H), state);
+  }
+}
+
 bool identical(const KalmanTunerState& a, const KalmanTunerState& b) {
   return a.w == b.w && a.P == b.P && a.w_good == b.w_good && a.innovation == b.innovation &&
          a.R_Nm2 == b.R_Nm2 && a.nis == b.nis && a.trace == b.trace && a.updates == b.updates &&
@@ -203,10 +212,7 @@ TEST(KalmanTuner, non_finite_input_is_rejected_and_leaves_the_state_untouched) {
   const KalmanTunerConfig config = paperScenario().kalman;
   SyntheticModel model(5, config.p0, config.r_Nm2);
   auto state = freshState(config);
-  for (int k = 0; k < 50; ++k) {
-    const Regressor H = model.nextRegressor();
-    kalmanUpdate(config, H, model.measure(H), *state);
-  }
+  learn(config, model, *state, 50);
   const KalmanTunerState before = *state;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
@@ -515,10 +521,7 @@ TEST(KalmanTuner, prediction_applies_to_a_gated_update_and_a_rejected_input_chan
   config.adaptive_r = true;
   SyntheticModel model(61, config.p0, config.r_Nm2);
   auto state = freshState(config);
-  for (int k = 0; k < 300; ++k) {
-    const Regressor H = model.nextRegressor();
-    kalmanUpdate(config, H, model.measure(H), *state);
-  }
+  learn(config, model, *state, 300);
   const KalmanTunerState before = *state;
   // WHEN a non-finite torque arrives
   const Regressor H = model.nextRegressor();

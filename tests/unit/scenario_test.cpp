@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <initializer_list>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -405,27 +406,35 @@ TEST(ScenarioSchema, every_number_must_be_finite_and_a_value_beyond_each_bound_i
   }
 }
 
-TEST(ScenarioSchema, estimator_process_model_keys_are_range_checked) {
-  // GIVEN the process-noise, forgetting and adaptive-R keys, each set out of its range
-  struct Case {
-    const char* key;
-    const char* value;
-    const char* expected;  ///< the violation, or the set error for integers
-  };
-  for (const Case& c : {
-           Case{"estimator.q_weights", "-1e-4", "estimator.q_weights = -1e-04: must be >= 0"},
-           Case{"estimator.forgetting", "0", "estimator.forgetting = 0: must be in (0, 1]"},
-           Case{"estimator.forgetting", "1.01", "estimator.forgetting = 1.01: must be in (0, 1]"},
-           Case{"estimator.adaptive_r_floor_Nm2", "0",
-                "estimator.adaptive_r_floor_Nm2 = 0: must be > 0"},
-       }) {
+/// One key set to one value from the paper scenario, and the one violation it must give.
+struct ViolationCase {
+  const char* key;
+  const char* value;
+  const char* expected;
+};
+
+/// WHEN each case is validated THEN exactly its violation is reported.
+void expectOneViolationEach(std::initializer_list<ViolationCase> cases) {
+  for (const ViolationCase& c : cases) {
     Scenario s;
     ASSERT_EQ(setScenarioValue(s, c.key, c.value), std::nullopt) << c.key;
-    // WHEN validated THEN exactly that key is reported with its range
     const auto violations = s.validate();
     ASSERT_EQ(violations.size(), 1u) << c.key << joined(violations);
     EXPECT_EQ(violations[0], c.expected);
   }
+}
+
+TEST(ScenarioSchema, estimator_process_model_keys_are_range_checked) {
+  // GIVEN the process-noise, forgetting and adaptive-R keys, each set out of its range
+  // WHEN validated THEN exactly that key is reported with its range
+  using Case = ViolationCase;
+  expectOneViolationEach({
+      Case{"estimator.q_weights", "-1e-4", "estimator.q_weights = -1e-04: must be >= 0"},
+      Case{"estimator.forgetting", "0", "estimator.forgetting = 0: must be in (0, 1]"},
+      Case{"estimator.forgetting", "1.01", "estimator.forgetting = 1.01: must be in (0, 1]"},
+      Case{"estimator.adaptive_r_floor_Nm2", "0",
+           "estimator.adaptive_r_floor_Nm2 = 0: must be > 0"},
+  });
   // AND a window of 0 updates is refused when set (1/N would divide by zero)
   Scenario s;
   EXPECT_EQ(setScenarioValue(s, "estimator.adaptive_r_window", "0"),
@@ -438,36 +447,26 @@ TEST(ScenarioSchema, estimator_process_model_keys_are_range_checked) {
 
 TEST(ScenarioSchema, cross_key_rules_name_both_keys_and_the_other_value) {
   // GIVEN the cross-key rules, each broken once from the paper scenario
-  struct Case {
-    const char* key;
-    const char* value;
-    const char* expected;
-  };
-  for (const Case& c : {
-           Case{"estimator.nu_r_max_radps", "-5",
-                "estimator.nu_r_max_radps = -5: must be > estimator.nu_r_min_radps (-4)"},
-           Case{"estimator.nu_l_max_radps", "-4",
-                "estimator.nu_l_max_radps = -4: must be > estimator.nu_l_min_radps (-4)"},
-           Case{"estimator.adaptive_r_floor_Nm2", "0.2",
-                "estimator.adaptive_r_floor_Nm2 = 0.2: must be <= estimator.r_Nm2 (0.1)"},
-           Case{"timing.substep_s", "0.1", "timing.substep_s = 0.1: must be <= timing.T_s (0.05)"},
-           Case{"timing.duration_s", "5e7",
-                "timing.duration_s = 5e+07: must be <= 1e+08 * timing.T_s (0.05)"},
-           Case{"health.nis_rate_clear", "0.5",
-                "health.nis_rate_clear = 0.5: must be < health.nis_rate_degraded (0.25)"},
-           Case{"health.innovation_clear_Nm", "5",
-                "health.innovation_clear_Nm = 5: must be < health.innovation_degraded_Nm (5)"},
-           Case{"health.tracking_error_fault_m", "0.5",
-                "health.tracking_error_fault_m = 0.5: must be > "
-                "health.tracking_error_degraded_m (0.5)"},
-       }) {
-    Scenario s;
-    ASSERT_EQ(setScenarioValue(s, c.key, c.value), std::nullopt) << c.key;
-    // WHEN validated THEN exactly that rule is reported
-    const auto violations = s.validate();
-    ASSERT_EQ(violations.size(), 1u) << c.key << joined(violations);
-    EXPECT_EQ(violations[0], c.expected);
-  }
+  // WHEN validated THEN exactly that rule is reported
+  using Case = ViolationCase;
+  expectOneViolationEach({
+      Case{"estimator.nu_r_max_radps", "-5",
+           "estimator.nu_r_max_radps = -5: must be > estimator.nu_r_min_radps (-4)"},
+      Case{"estimator.nu_l_max_radps", "-4",
+           "estimator.nu_l_max_radps = -4: must be > estimator.nu_l_min_radps (-4)"},
+      Case{"estimator.adaptive_r_floor_Nm2", "0.2",
+           "estimator.adaptive_r_floor_Nm2 = 0.2: must be <= estimator.r_Nm2 (0.1)"},
+      Case{"timing.substep_s", "0.1", "timing.substep_s = 0.1: must be <= timing.T_s (0.05)"},
+      Case{"timing.duration_s", "5e7",
+           "timing.duration_s = 5e+07: must be <= 1e+08 * timing.T_s (0.05)"},
+      Case{"health.nis_rate_clear", "0.5",
+           "health.nis_rate_clear = 0.5: must be < health.nis_rate_degraded (0.25)"},
+      Case{"health.innovation_clear_Nm", "5",
+           "health.innovation_clear_Nm = 5: must be < health.innovation_degraded_Nm (5)"},
+      Case{"health.tracking_error_fault_m", "0.5",
+           "health.tracking_error_fault_m = 0.5: must be > "
+           "health.tracking_error_degraded_m (0.5)"},
+  });
   // AND the variance ceiling is 0 (off) or above the floor
   Scenario s;
   s.kalman.variance_floor = 2.0;
