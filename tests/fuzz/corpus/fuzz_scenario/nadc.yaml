@@ -17,7 +17,7 @@
 #   Seeds 1-5: NIS inside its interval in all 10 windows, recovery 6.0-6.2 s, RMS 0.00130-
 #   0.00142 m (resetting.yaml, same seeds: NIS 2.22-2.31 after, 0.59-0.63 without: outside;
 #   recovery 6.0-23.3 s; RMS 0.00130-0.00141 m). The issue's RMS <= 0.00133 m is NOT met on
-#   seed 1 (0.00135 m, +1.5 %; per seed within +0.00001 m of resetting.yaml's).
+#   seed 1 (0.00135 m, +1.5 %; per seed at most 0.00002 m above resetting.yaml's).
 estimator:
   q_weights: 3e-5
   adaptive_r: true
