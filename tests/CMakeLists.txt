@@ -69,8 +69,9 @@ nadc_unit_test(mujoco_plant_test SOURCES unit/mujoco_plant_test.cpp LIBS nadc_mu
 add_subdirectory(unit/health)
 # The estimator's figures of deploy/scenarios/nadc.yaml (issue 13): NIS consistency before and
 # after the fault, trace(P) rising at it, recovery <= 15 s. The issue's RMS bound 0.00133 m
-# (resetting.yaml, seed 1) is NOT met: 0.00135 m measured, so RMS is held at 0.00136 m
-# (no worse than measured) until the Monte Carlo study picks the final combination.
+# (resetting.yaml, seed 1) is NOT met on seed 1: 0.00134 m measured, so RMS is held at
+# 0.00135 m (no worse than measured); over 100 Monte Carlo runs its mean RMS is no worse than
+# resetting.yaml's (README "Monte Carlo").
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME estimator_figures_self_test
          COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/estimator_figures.py
@@ -79,7 +80,7 @@ add_test(NAME estimator_nadc_scenario
          COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/estimator_figures.py
                  --nadc $<TARGET_FILE:nadc> --scenario
                  ${PROJECT_SOURCE_DIR}/deploy/scenarios/nadc.yaml --seeds 1 --check
-                 --rms-max-m 0.00136)
+                 --rms-max-m 0.00135)
 set_tests_properties(estimator_figures_self_test estimator_nadc_scenario
                      PROPERTIES LABELS unit TIMEOUT 120)
 # The middle tier: the services' logic with fake I/O (ctest label "app"; no DDS, no processes).
