@@ -215,6 +215,29 @@ TEST(ScenarioKeys, values_of_the_wrong_type_are_rejected_naming_key_and_value) {
   EXPECT_NE(error->find("figure8|circle|line"), std::string::npos) << *error;
 }
 
+TEST(ScenarioKeys, a_path_with_a_control_character_is_refused_naming_the_key) {
+  // GIVEN paths with a newline, a tab, a NUL, DEL (what the YAML form would fold or lose;
+  // found by fuzz_scenario: a multi-line quoted mjcf did not read back to itself)
+  for (const std::string& bad : {std::string("a\nb.xml"), std::string("a\tb.xml"),
+                                 std::string("a\0b.xml", 7), std::string("a\x7f.xml")}) {
+    Scenario s = paperScenario();
+    // WHEN set, THEN refused naming the key, the path unchanged
+    const auto error = setScenarioValue(s, "plant.mjcf", bad);
+    ASSERT_TRUE(error.has_value()) << bad;
+    EXPECT_NE(error->find("plant.mjcf: a path may not contain control characters"),
+              std::string::npos)
+        << *error;
+    EXPECT_EQ(*getScenarioValue(s, "plant.mjcf"), "");
+  }
+  // AND spaces, quotes, backslashes and UTF-8 are a path like any other, and read back
+  Scenario s = paperScenario();
+  const std::string odd = "my robots/\"r\\1\" ü.xml";
+  ASSERT_FALSE(setScenarioValue(s, "plant.mjcf", odd));
+  Scenario again = paperScenario();
+  applyScenarioYaml(again, scenarioToYaml(s), "roundtrip.yaml");
+  EXPECT_EQ(*getScenarioValue(again, "plant.mjcf"), odd);
+}
+
 TEST(ScenarioKeys, numbers_are_read_and_written_round_trip_exact) {
   // GIVEN a scenario
   Scenario s = paperScenario();

@@ -186,14 +186,25 @@ KeyEntry choice(std::string name, Field field, std::vector<std::pair<std::string
   return e;
 }
 
-/// A file path (any text; empty: none). Whether the file exists is checked by its user.
+/// A file path (empty: none; no control characters: a newline in a path is a mistake, and the
+/// YAML form would fold it). Whether the file exists is checked by its user.
 template <typename Field>
 KeyEntry path(const std::string& name, Field field, std::string description) {
   KeyEntry e;
   e.info = {name, "path", "", "", "a file path, empty for none", std::move(description)};
   e.kind = Kind::kPath;
   e.set_default = [field](Scenario& s) { field(s).clear(); };
-  e.set = [field](Scenario& s, std::string_view value) -> std::optional<std::string> {
+  e.set = [field, name](Scenario& s, std::string_view value) -> std::optional<std::string> {
+    for (const char c : value) {
+      const auto byte = static_cast<unsigned char>(c);
+      if (byte < 0x20 || byte == 0x7f) {
+        std::string why = name;
+        why += ": a path may not contain control characters (byte ";
+        why += std::to_string(byte);
+        why += ')';
+        return why;
+      }
+    }
     field(s) = std::string(value);
     return std::nullopt;
   };
