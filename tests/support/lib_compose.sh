@@ -197,55 +197,48 @@ check_metrics() {
   done
 }
 
-# prometheus_alert NAME firing|absent SECONDS: polls Prometheus' /api/v1/alerts until alert NAME
-# is firing (or no longer listed at all: resolved, not even pending); prints what it saw.
-prometheus_alert() {
-  local name=$1 want=$2 seconds=$3 t0 got
+# prometheus_wait PATH WANT SECONDS PYTHON [ARG...]: polls Prometheus' API PATH until the
+# PYTHON snippet, given the answer's "data" as `data` (and ARGs as sys.argv[1:]), prints WANT;
+# prints what it saw ("no-answer" while Prometheus does not answer).
+prometheus_wait() {
+  local path=$1 want=$2 seconds=$3 code=$4 t0 got
+  shift 4
   t0=$(date +%s.%N)
   while :; do
-    got=$(in_netns curl -s -m 3 "$prometheus_url/api/v1/alerts" | python3 -c '
+    got=$(in_netns curl -s -m 3 "$prometheus_url$path" | python3 -c "
 import json, sys
 try:
-    alerts = json.load(sys.stdin)["data"]["alerts"]
+    data = json.load(sys.stdin)['data']
 except Exception:
-    print("no-answer"); sys.exit()
-states = [a["state"] for a in alerts if a["labels"].get("alertname") == sys.argv[1]]
-print("firing" if "firing" in states else (states[0] if states else "absent"))' "$name")
+    print('no-answer'); sys.exit()
+$code" "$@")
     if [ "$got" = "$want" ]; then
-      echo "Prometheus: $name $got after $(elapsed "$t0") s"
+      echo "Prometheus $path: $want after $(elapsed "$t0") s"
       return 0
     fi
     if awk -v t="$(elapsed "$t0")" -v s="$seconds" 'BEGIN {exit !(t > s)}'; then
-      echo "Prometheus: $name still $got after $seconds s (wanted $want)" >&2
+      echo "Prometheus $path: still $got after $seconds s (wanted $want)" >&2
       return 1
     fi
     sleep 1
   done
 }
 
-# prometheus_target_up SECONDS: polls /api/v1/targets until Prometheus scrapes the monitor
-# (every active target "up").
+# prometheus_alert NAME firing|absent SECONDS: alert NAME is firing (or no longer listed at
+# all: resolved, not even pending).
+prometheus_alert() {
+  echo "alert $1:"
+  prometheus_wait /api/v1/alerts "$2" "$3" '
+states = [a["state"] for a in data["alerts"] if a["labels"].get("alertname") == sys.argv[1]]
+print("firing" if "firing" in states else (states[0] if states else "absent"))' "$1"
+}
+
+# prometheus_target_up SECONDS: Prometheus scrapes the monitor (every active target "up").
 prometheus_target_up() {
-  local seconds=$1 t0 got
-  t0=$(date +%s.%N)
-  while :; do
-    got=$(in_netns curl -s -m 3 "$prometheus_url/api/v1/targets" | python3 -c '
-import json, sys
-try:
-    targets = json.load(sys.stdin)["data"]["activeTargets"]
-except Exception:
-    print("no-answer"); sys.exit()
-print(" ".join("%s=%s" % (t["scrapeUrl"], t["health"]) for t in targets) or "none")')
-    if [ -n "$got" ] && ! grep -Eq 'no-answer|none|=(down|unknown)' <<<"$got"; then
-      echo "Prometheus scrapes $got after $(elapsed "$t0") s"
-      return 0
-    fi
-    if awk -v t="$(elapsed "$t0")" -v s="$seconds" 'BEGIN {exit !(t > s)}'; then
-      echo "Prometheus targets after $seconds s: $got" >&2
-      return 1
-    fi
-    sleep 1
-  done
+  prometheus_wait /api/v1/targets up "$1" '
+targets = data["activeTargets"]
+ok = targets and all(t["health"] == "up" for t in targets)
+print("up" if ok else " ".join("%s=%s" % (t["scrapeUrl"], t["health"]) for t in targets) or "none")'
 }
 
 # compose_cleanup: (an exit hook of lib.sh's cleanup) background clients ended, `down`, the
