@@ -11,6 +11,7 @@
 #include "nadc/common/scenario_file.hpp"
 #include "nadc/common/trace_csv.hpp"
 #include "nadc/mujoco/plant_engine_factory.hpp"
+#include "nadc/record/run_figures.hpp"
 #include "nadc/scenario/scenario_keys.hpp"
 
 namespace nadc::cli {
@@ -100,6 +101,27 @@ void printResults(std::ostream& out, const TracesByController& traces,
 
 void printResults(std::ostream& out, const TracesByController& traces, const Scenario& scenario) {
   printResults(out, traces, scenario.disturbances, scenario.timing.duration_s);
+}
+
+void printHealthTimeline(std::ostream& out, const std::string& controller,
+                         const HealthTimeline& timeline, const Scenario& scenario) {
+  out << "\nHealth of robot 1 (" << controller << "), as nadc-monitor's rules see it";
+  char line[160];
+  const auto t_d = firstDisturbanceS(scenario.disturbances, scenario.timing.duration_s);
+  const RunFigures figures = computeRunFigures(timeline.trace, t_d);
+  if (t_d && figures.recovered > 0) {
+    std::snprintf(line, sizeof line,
+                  " (tracking error back within 1.5x its pre-fault level at t = %.2f s)",
+                  *t_d + figures.recovery_time_s);
+    out << line;
+  }
+  out << ":\n";
+  for (const HealthTransition& t : timeline.transitions) {
+    std::snprintf(line, sizeof line, "  t = %8.2f s  %-8s", t.t_s, healthLevelName(t.level));
+    out << line;
+    for (std::size_t i = 0; i < t.reasons.size(); ++i) out << (i ? ", " : " ") << t.reasons[i];
+    out << '\n';
+  }
 }
 
 void writeRunOutputs(const std::string& dir, const TracesByController& traces,

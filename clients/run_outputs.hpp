@@ -8,6 +8,7 @@
 
 #include "nadc/record/metrics.hpp"
 #include "nadc/record/trace.hpp"
+#include "nadc/scenario/health_replay.hpp"
 #include "nadc/scenario/scenario.hpp"
 
 namespace nadc::cli {
@@ -20,6 +21,9 @@ using TracesByController = std::map<std::string, std::vector<TraceRow>>;  // "ad
 void printResults(std::ostream& out, const TracesByController& traces, const Scenario& scenario);
 void printResults(std::ostream& out, const TracesByController& traces,
                   const DisturbanceSchedule& disturbances, double duration_s);
+/// Prints a replayed health timeline: every change of level, its time and reasons.
+void printHealthTimeline(std::ostream& out, const std::string& controller,
+                         const HealthTimeline& timeline, const Scenario& scenario);
 /// Writes traces, metrics.json (with the scenario), fig4.png and, with plant.engine = mujoco,
 /// the robot.xml it ran into dir; throws on failure.
 void writeRunOutputs(const std::string& dir, const TracesByController& traces,

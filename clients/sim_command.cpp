@@ -6,6 +6,7 @@
 #include "fleet_outputs.hpp"
 #include "nadc/common/scenario_file.hpp"
 #include "nadc/mujoco/plant_engine_factory.hpp"
+#include "nadc/scenario/health_replay.hpp"
 #include "nadc/scenario/simulation.hpp"
 #include "run_outputs.hpp"
 #include "scenario_options.hpp"
@@ -15,6 +16,7 @@ namespace nadc::cli {
 void addSimCommand(CLI::App& app, Action& action) {
   auto options = std::make_shared<ScenarioOptions>();
   auto robots = std::make_shared<int>(1);
+  auto health = std::make_shared<bool>(false);
   CLI::App* c = app.add_subcommand("sim", "Run the closed loop in one process (no DDS)");
   c->footer(
       "Example: nadc sim --controller both --out results/\n"
@@ -26,8 +28,11 @@ void addSimCommand(CLI::App& app, Action& action) {
                 "after the other; with --out, robot_<id>/ per robot and the fleet outputs")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
-  c->callback([options, robots, &action] {
-    action = [options, robots] {
+  c->add_flag("--health", *health,
+              "also print robot 1's health timeline as nadc-monitor would report it with the "
+              "scenario's health.* thresholds (per controller)");
+  c->callback([options, robots, health, &action] {
+    action = [options, robots, health] {
       const Scenario scenario = options->load();
       FleetTraces fleet;
       for (ControllerKind kind : options->controllers()) {
@@ -48,6 +53,11 @@ void addSimCommand(CLI::App& app, Action& action) {
         printResults(std::cout, fleet.begin()->second, scenario);
       } else {
         printFleetSummary(std::cout, fleet, scenario);
+      }
+      if (*health) {
+        for (ControllerKind kind : options->controllers())
+          printHealthTimeline(std::cout, controllerName(kind),
+                              replayHealth(scenario, kind, 1, mujoco::makePlantEngine), scenario);
       }
       if (!options->out_dir.empty()) {
         if (*robots == 1) {

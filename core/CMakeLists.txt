@@ -56,6 +56,7 @@ nadc_core_library(record DEPS nadc_control SOURCES
   record/src/trace.cpp)
 # The parameter schema, its validation, the in-process closed loop, randomised scenarios.
 nadc_core_library(scenario DEPS nadc_control nadc_health nadc_record SOURCES
+  scenario/src/health_replay.cpp
   scenario/src/monte_carlo.cpp
   scenario/src/robot_set.cpp
   scenario/src/scenario.cpp

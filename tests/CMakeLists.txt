@@ -64,6 +64,9 @@ set_tests_properties(nadc_mc_cli PROPERTIES LABELS unit TIMEOUT 120)
 nadc_unit_test(fig4_trace_check_test SOURCES unit/fig4_trace_check_test.cpp ${PROJECT_SOURCE_DIR}/clients/fig4_plot.cpp LIBS nadc_outputs)
 nadc_unit_test(run_outputs_test SOURCES unit/run_outputs_test.cpp ${PROJECT_SOURCE_DIR}/clients/run_outputs.cpp ${PROJECT_SOURCE_DIR}/clients/fig4_plot.cpp LIBS nadc_outputs nadc_config nadc_mujoco_plant)
 # The MuJoCo plant engine against the analytic plant (plant_sim/mujoco).
+# The monitor's rules replayed on the product scenario, both engines (issue 13).
+nadc_unit_test(health_replay_test SOURCES unit/health_replay_test.cpp LIBS nadc_config
+               nadc_mujoco_plant)
 nadc_unit_test(mujoco_plant_test SOURCES unit/mujoco_plant_test.cpp LIBS nadc_mujoco_plant
                nadc_mujoco_lib)
 add_subdirectory(unit/health)

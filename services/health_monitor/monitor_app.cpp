@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "http_endpoint.hpp"
 #include "nadc/dds/conversions.hpp"
@@ -62,6 +63,17 @@ std::string changeKey(const HealthReport& r) {
   return key;
 }
 
+/// A writer's GUID (prefix, then entity id) in hex.
+std::string writerName(const OwnerChanges::WriterId& id) {
+  std::string text;
+  char byte[3];
+  for (std::size_t i = 0; i < id.size(); ++i) {
+    std::snprintf(byte, sizeof byte, "%02x", id[i]);
+    text += byte;
+  }
+  return text;
+}
+
 std::string reasonList(const HealthReport& r) {
   std::string text;
   for (const HealthReason& reason : r.reasons)
@@ -76,12 +88,14 @@ MonitorApp::MonitorApp(const MonitorOptions& options)
       scenario_(options.service.loadScenario()),
       start_(std::chrono::steady_clock::now()) {
   realtime_ = scenario_.timing.mode == TimingMode::kRealtime;
-  const auto box = [this](auto sample) {
+  const auto box = [this](auto sample, const fdds::InstanceHandle_t& writer) {
     if (!dds::isValid(sample)) {
       refused_.fetch_add(1, std::memory_order_relaxed);
       return;
     }
-    inbox_.push(Arrival{sample, nowS()});
+    OwnerChanges::WriterId id{};
+    for (std::size_t i = 0; i < id.size(); ++i) id[i] = writer.value[i];
+    inbox_.push(Arrival{sample, nowS(), id});
   };
   state_listener_ = std::make_unique<WatchListener<msg::RobotState>>(box);
   reference_listener_ = std::make_unique<WatchListener<msg::Reference>>(box);
@@ -155,6 +169,12 @@ void MonitorApp::handle(const Arrival& a) {
     Robot& r = robot(w->robot_id());
     r.last_control_s = a.received_s;
     r.loop_closed = true;
+    if (r.owner.update(a.writer)) {
+      spdlog::warn(
+          "robot {}: its commands come from another controller (writer {}) at t = {:.2f} "
+          "s: owner change {}",
+          w->robot_id(), writerName(a.writer), r.t_s, r.owner.changes());
+    }
   } else if (const auto* d = std::get_if<msg::EstimatorDiagnostics>(&a.sample)) {
     Robot& r = robot(d->robot_id());
     EstimatorSample e;
@@ -200,6 +220,11 @@ RobotSnapshot MonitorApp::snapshotOf(std::uint32_t id, const Robot& r) const {
   s.services = {service("plant", r.plant), service("controller", r.controller),
                 service("planner", r.planner)};
   s.level = combined(s).level;
+  const double newest = std::max({r.last_state_s, r.last_reference_s, r.last_control_s});
+  s.owner_changes = r.owner.changes();
+  s.since_last_data_s = now - newest;  // the newest is ≥ 0: every robot here sent something
+  s.stale_after_s = scenario_.health.stale_after_s;
+  s.condition = condition(s.level, s.since_last_data_s, s.stale_after_s);
   return s;
 }
 

@@ -44,13 +44,15 @@ class MonitorApp : public dds::Service {
   struct Arrival {
     std::variant<msg::RobotState, msg::Reference, msg::WheelTorque, msg::EstimatorDiagnostics>
         sample;
-    double received_s;  ///< monitor clock
+    double received_s;                ///< monitor clock
+    OwnerChanges::WriterId writer{};  ///< GUID of the sample's writer
   };
   struct Robot {
     explicit Robot(const HealthConfig& c) : rules(c), plant(c), controller(c), planner(c) {}
     RobotHealth rules;
     ServiceHealth plant, controller, planner;
     PeriodFilter arrivals;
+    OwnerChanges owner;  ///< the writer of its WheelTorque
     double last_state_s{-1}, last_reference_s{-1}, last_control_s{-1};  ///< monitor clock
     double t_s{0};
     long k{-1};

@@ -1,5 +1,6 @@
 #include "monitor_view.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -93,6 +94,17 @@ std::string prometheusText(const MonitorSnapshot& s) {
   };
   robots({"nadc_health_state", "gauge", "Health of the robot: 0 OK, 1 DEGRADED, 2 FAULT."},
          [](const RobotSnapshot& r) { return std::to_string(levelValue(r.level)); });
+  robots({"nadc_robot_condition", "gauge",
+          "Condition of the robot (ROS diagnostics convention): 0 OK, 1 WARN, 2 ERROR, 3 STALE "
+          "(no data for health.stale_after_s)."},
+         [](const RobotSnapshot& r) { return std::to_string(conditionValue(r.condition)); });
+  robots({"nadc_controller_owner_changes_total", "counter",
+          "Times the robot's commands (WheelTorque) came from another writer than the previous "
+          "command's: a restarted controller, or another controller taking over."},
+         [](const RobotSnapshot& r) { return number(r.owner_changes); });
+  robots({"nadc_robot_data_age_seconds", "gauge",
+          "Seconds since the newest sample of the robot (any topic) reached the monitor."},
+         [](const RobotSnapshot& r) { return number(r.since_last_data_s); });
   robots({"nadc_innovation_norm", "gauge", "Norm of the newest Kalman innovation i_k [N m]."},
          [](const RobotSnapshot& r) { return number(r.figures.innovation_norm_Nm); });
   robots({"nadc_innovation_norm_filtered", "gauge",
@@ -168,7 +180,7 @@ std::string prometheusText(const MonitorSnapshot& s) {
 bool allOk(const MonitorSnapshot& s) {
   if (s.robots.empty()) return false;
   for (const RobotSnapshot& r : s.robots)
-    if (r.level != HealthLevel::kOk) return false;
+    if (r.level != HealthLevel::kOk || r.condition != Condition::kOk) return false;
   return true;
 }
 
@@ -190,11 +202,23 @@ nlohmann::json reasonsJson(const std::vector<HealthReason>& reasons) {
 
 std::string healthJson(const MonitorSnapshot& s) {
   HealthLevel worst = s.robots.empty() ? HealthLevel::kFault : HealthLevel::kOk;
+  Condition worst_condition = s.robots.empty() ? Condition::kError : Condition::kOk;
   nlohmann::json robots = nlohmann::json::array();
   for (const RobotSnapshot& r : s.robots) {
     worst = worse(worst, r.level);
+    worst_condition = std::max(worst_condition, r.condition);
     nlohmann::json services = nlohmann::json::object();
     nlohmann::json reasons = reasonsJson(r.report.reasons);
+    if (r.condition == Condition::kStale) {
+      char detail[128];
+      std::snprintf(detail, sizeof detail, "no_data: no sample for %.3g s (stale after %.3g s)",
+                    r.since_last_data_s, r.stale_after_s);
+      reasons.push_back({{"code", "no_data"},
+                         {"level", conditionName(Condition::kStale)},
+                         {"value", r.since_last_data_s},
+                         {"threshold", r.stale_after_s},
+                         {"detail", detail}});
+    }
     for (const ServiceSnapshot& svc : r.services) {
       services[svc.name] = {{"state", healthLevelName(svc.report.level)},
                             {"reasons", reasonsJson(svc.report.reasons)},
@@ -207,6 +231,9 @@ std::string healthJson(const MonitorSnapshot& s) {
     }
     robots.push_back({{"robot", r.robot_id},
                       {"state", healthLevelName(r.level)},
+                      {"condition", conditionName(r.condition)},
+                      {"data_age_s", r.since_last_data_s},
+                      {"owner_changes", r.owner_changes},
                       {"k", r.figures.k},
                       {"t_s", r.t_s},
                       {"reasons", reasons},
@@ -215,7 +242,9 @@ std::string healthJson(const MonitorSnapshot& s) {
                       {"nis_exceedance_rate", r.figures.nis_exceedance_rate},
                       {"tracking_error_norm", r.figures.tracking_error_norm}});
   }
-  nlohmann::json body = {{"status", healthLevelName(worst)}, {"robots", robots}};
+  nlohmann::json body = {{"status", healthLevelName(worst)},
+                         {"condition", conditionName(worst_condition)},
+                         {"robots", robots}};
   if (s.robots.empty()) body["reason"] = "no robot seen yet";
   return body.dump();
 }

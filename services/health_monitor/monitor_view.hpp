@@ -25,9 +25,13 @@ struct RobotSnapshot {
   std::vector<ServiceSnapshot> services;
   std::uint64_t state_samples{0};
   std::uint64_t stale_intervals{0};
-  double sample_rate_hz{0};   ///< RobotState arrivals (wall clock)
-  double period_jitter_s{0};  ///< filtered std dev of their period
-  double t_s{0};              ///< newest sample time
+  double sample_rate_hz{0};             ///< RobotState arrivals (wall clock)
+  double period_jitter_s{0};            ///< filtered std dev of their period
+  double t_s{0};                        ///< newest sample time
+  std::uint64_t owner_changes{0};       ///< changes of its commands' writer (OwnerChanges)
+  double since_last_data_s{0};          ///< [s] monitor clock since the newest sample of any topic
+  double stale_after_s{0};              ///< [s] health.stale_after_s
+  Condition condition{Condition::kOk};  ///< condition(level, since_last_data_s, stale_after_s)
 };
 
 struct MonitorSnapshot {
@@ -46,10 +50,15 @@ std::string describe(const HealthReason& reason);
 /// labelled robot="N", per-service series labelled robot="N",service="S".
 std::string prometheusText(const MonitorSnapshot& snapshot);
 
-/// True when there is at least one robot and every robot is OK (/healthz 200).
+/// OK 0, WARN 1, ERROR 2, STALE 3 (the value of nadc_robot_condition).
+inline int conditionValue(Condition c) { return static_cast<int>(c); }
+
+/// True when there is at least one robot and every robot is OK, and none STALE (/healthz 200).
 bool allOk(const MonitorSnapshot& snapshot);
 
-/// The /healthz body: {"status": …, "robots": [{"robot", "state", "k", "reasons", …}]}.
+/// The /healthz body: {"status": …, "condition": …, "robots": [{"robot", "state", "condition",
+/// "k", "reasons", …}]}: "state" OK/DEGRADED/FAULT, "condition" OK/WARN/ERROR/STALE (the worst
+/// robot's at the top; a STALE robot's reasons gain "no_data").
 std::string healthJson(const MonitorSnapshot& snapshot);
 
 }  // namespace nadc::monitor

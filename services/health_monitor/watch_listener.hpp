@@ -28,7 +28,9 @@ struct WriterStatus {
 template <class Msg>
 class WatchListener : public fdds::DataReaderListener {
  public:
-  explicit WatchListener(std::function<void(const Msg&)> on_sample)
+  /// on_sample gets each valid sample and the GUID of its writer (SampleInfo's
+  /// publication_handle).
+  explicit WatchListener(std::function<void(const Msg&, const fdds::InstanceHandle_t&)> on_sample)
       : on_sample_(std::move(on_sample)) {}
 
   void on_data_available(fdds::DataReader* reader) override {
@@ -39,7 +41,7 @@ class WatchListener : public fdds::DataReaderListener {
         std::lock_guard lock(mutex_);
         robot_of_instance_[info.instance_handle] = sample_.robot_id();
       }
-      on_sample_(sample_);
+      on_sample_(sample_, info.publication_handle);
     }
   }
   void on_requested_deadline_missed(fdds::DataReader* reader,
@@ -82,7 +84,7 @@ class WatchListener : public fdds::DataReaderListener {
   }
 
  private:
-  std::function<void(const Msg&)> on_sample_;
+  std::function<void(const Msg&, const fdds::InstanceHandle_t&)> on_sample_;
   Msg sample_;
   mutable std::mutex mutex_;
   WriterStatus status_;

@@ -16,6 +16,10 @@
 #   The recorder may lack the killed controller's last torques (the plant got them; a SIGKILL
 #   ends the writer before its repairs to a slower reader): the "before" window then ends at
 #   the last recorded step (lost_tail, at most one window; checkpoint_windows.py).
+#   monitor: a nadc-monitor watches each run; the restarted controller is a new DDS writer of
+#     the robot's commands, which it logs as exactly one owner change
+#     (nadc_controller_owner_changes_total; command_timeout_test's SIGSTOP/SIGCONT of the same
+#     controller is the negative control).
 #   cold (the positive control): the same with an empty dir. It relearns from scratch and must
 #     fail that very check, so the warm check can fail.
 source "$(dirname "$0")/../support/lib.sh"
@@ -40,6 +44,7 @@ checkpoint_reached() {
 run_case() {
   local name=$1 restart_dir=$2 i
   mkdir -p "$work/$name.first"
+  start_service "$name.monitor" nadc-monitor --http off --publish-period 0.2
   start_service "$name.controller" nadc-controller --torque-observers 1 \
     --checkpoint-dir "$work/$name.first"
   start_service "$name.planner" nadc-planner --robot-id 1 --wait-readers 2
@@ -66,7 +71,7 @@ run_case() {
   kill -INT "$recorder"
   wait "$recorder" || true
   stop_service "$name.controller2"  # its checkpoint summary
-  kill -TERM "${pid[$name.plant]}" "${pid[$name.planner]}" 2>/dev/null || true
+  kill -TERM "${pid[$name.plant]}" "${pid[$name.planner]}" "${pid[$name.monitor]}" 2>/dev/null || true
   cp "$work/$name.rec/trace_robot1.csv" "$work/logs/$name.trace.csv" 2>/dev/null || true
   local restart_k
   restart_k=$(sed -n 's/.*robot 1: first step k = \([0-9]*\).*/\1/p' "$work/logs/$name.controller2.log")
@@ -85,6 +90,9 @@ check "warm: the checkpoint of the killed controller was whole ($(stat -c %s "$w
   test -s "$work/logs/warm.ckpt"
 check "warm: checkpoints written in the background, none failed" \
   log_has warm.controller2 'checkpoints in .*: [1-9][0-9]* written .* 0 failed'
+check "warm: the monitor saw the robot's commands change owner once (the restarted controller)" \
+  log_has warm.monitor 'robot 1: its commands come from another controller .* owner change 1$'
+check "warm: ... and not twice" bash -c "! grep -q 'owner change 2' '$work/logs/warm.monitor.log'"
 check "warm: the run equals the uninterrupted in-process run up to the restart ($(field mismatched "$warm") of $(field compared "$warm") steps differ)" \
   test "$(field mismatched "$warm")" -eq 0 -a "$(field compared "$warm")" -ge "$window"
 check "warm: RMS error after the restart $(field after "$warm") m <= before the kill $(field before "$warm") m x tolerance $(field tolerance "$warm")" \

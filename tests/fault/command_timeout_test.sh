@@ -34,6 +34,10 @@ if [ "$kind" = stop ]; then
   check "resume after SIGCONT" python3 "$analyse" resume "$work/logs/watch.log" --deadline-s $deadline_s
 fi
 check "every torque the plant applied was finite" python3 "$analyse" finite "$work/logs/watch.log"
+if [ "$kind" = stop ]; then  # the same controller (the same DDS writer) resumes: not a new owner
+  check "the monitor saw no owner change (the stopped controller resumed)" \
+    bash -c "! grep -q 'owner change' '$work/logs/monitor.log'"
+fi
 
 # The survivors stop cleanly.
 for s in plant planner monitor $([ "$kind" = stop ] && echo controller); do

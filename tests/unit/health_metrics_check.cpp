@@ -21,7 +21,8 @@ int main(int argc, char** argv) {
   const char* required[] = {"nadc_innovation_norm",       "nadc_nis",
                             "nadc_covariance_trace",      "nadc_covariance_diag_mean",
                             "nadc_tracking_error_norm",   "nadc_torque_saturation_ratio",
-                            "nadc_deadline_missed_total", "nadc_health_state"};
+                            "nadc_deadline_missed_total", "nadc_health_state",
+                            "nadc_robot_condition",       "nadc_controller_owner_changes_total"};
   int errors = 0;
   std::size_t samples = 0;
   for (const char* name : required) {

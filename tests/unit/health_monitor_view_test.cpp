@@ -34,6 +34,8 @@ MonitorSnapshot twoRobots() {
     s.robots.push_back(r);
   }
   s.robots[1].level = HealthLevel::kDegraded;
+  s.robots[1].condition = Condition::kWarn;
+  s.robots[1].owner_changes = 2;
   s.robots[1].report.level = HealthLevel::kDegraded;
   s.robots[1].report.reasons.push_back({"innovation_high", HealthLevel::kDegraded, 7.25, 5.0});
   s.robots[1].figures.nis = std::nan("");
@@ -42,12 +44,19 @@ MonitorSnapshot twoRobots() {
 
 TEST(MonitorView, metrics_are_valid_exposition_with_every_series_per_robot) {
   const auto families = test::parsePrometheusText(prometheusText(twoRobots()));
-  const std::vector<std::string> required{
-      "nadc_innovation_norm",       "nadc_nis",
-      "nadc_covariance_trace",      "nadc_covariance_diag_mean",
-      "nadc_tracking_error_norm",   "nadc_torque_saturation_ratio",
-      "nadc_deadline_missed_total", "nadc_health_state",
-      "nadc_nis_sum_total",         "nadc_diagnostics_samples_total"};
+  const std::vector<std::string> required{"nadc_innovation_norm",
+                                          "nadc_nis",
+                                          "nadc_covariance_trace",
+                                          "nadc_covariance_diag_mean",
+                                          "nadc_tracking_error_norm",
+                                          "nadc_torque_saturation_ratio",
+                                          "nadc_deadline_missed_total",
+                                          "nadc_health_state",
+                                          "nadc_nis_sum_total",
+                                          "nadc_diagnostics_samples_total",
+                                          "nadc_robot_condition",
+                                          "nadc_robot_data_age_seconds",
+                                          "nadc_controller_owner_changes_total"};
   for (const std::string& name : required) {
     ASSERT_TRUE(families.count(name)) << name;
     const test::PromFamily& f = families.at(name);
@@ -64,6 +73,10 @@ TEST(MonitorView, metrics_are_valid_exposition_with_every_series_per_robot) {
   };
   EXPECT_EQ(value("nadc_health_state", "1"), 0);
   EXPECT_EQ(value("nadc_health_state", "2"), 1);
+  EXPECT_EQ(value("nadc_robot_condition", "1"), 0);  // OK
+  EXPECT_EQ(value("nadc_robot_condition", "2"), 1);  // WARN
+  EXPECT_EQ(value("nadc_controller_owner_changes_total", "1"), 0);
+  EXPECT_EQ(value("nadc_controller_owner_changes_total", "2"), 2);
   EXPECT_EQ(value("nadc_innovation_norm", "2"), 1.0);
   EXPECT_TRUE(std::isnan(value("nadc_nis", "2")));
   EXPECT_EQ(value("nadc_deadline_missed_total", "2"), 6);  // 3 services × 2
@@ -82,6 +95,9 @@ TEST(MonitorView, healthz_is_ok_only_when_every_robot_is_ok) {
   ASSERT_EQ(body["robots"].size(), 2u);
   EXPECT_EQ(body["robots"][0]["state"], "OK");
   EXPECT_EQ(body["robots"][1]["state"], "DEGRADED");
+  EXPECT_EQ(body["condition"], "WARN");
+  EXPECT_EQ(body["robots"][0]["condition"], "OK");
+  EXPECT_EQ(body["robots"][1]["condition"], "WARN");
   const auto& reason = body["robots"][1]["reasons"][0];
   EXPECT_EQ(reason["code"], "innovation_high");
   EXPECT_EQ(reason["threshold"], 5.0);
@@ -97,12 +113,40 @@ TEST(MonitorView, healthz_is_ok_only_when_every_robot_is_ok) {
             "stale_commands (total 12)");
 
   s.robots[1].level = HealthLevel::kOk;
+  s.robots[1].condition = Condition::kOk;
   EXPECT_TRUE(allOk(s));
   EXPECT_EQ(nlohmann::json::parse(healthJson(s))["status"], "OK");
 
   const MonitorSnapshot empty;
   EXPECT_FALSE(allOk(empty));  // nothing seen yet is not healthy
   EXPECT_EQ(nlohmann::json::parse(healthJson(empty))["reason"], "no robot seen yet");
+}
+
+TEST(MonitorView, a_stale_robot_is_not_ok_and_says_since_when) {
+  // GIVEN robot 2 OK by its rules but silent for 7 s, stale after 5 s
+  MonitorSnapshot s = twoRobots();
+  RobotSnapshot& r = s.robots[1];
+  r.level = HealthLevel::kOk;
+  r.report = {};
+  r.since_last_data_s = 7.0;
+  r.stale_after_s = 5.0;
+  r.condition = condition(r.level, r.since_last_data_s, r.stale_after_s);
+  ASSERT_EQ(r.condition, Condition::kStale);
+  // THEN /healthz is not OK, STALE at the top and for the robot, with the no_data reason
+  EXPECT_FALSE(allOk(s));
+  const auto body = nlohmann::json::parse(healthJson(s));
+  EXPECT_EQ(body["status"], "OK");  // the rules' level is unchanged
+  EXPECT_EQ(body["condition"], "STALE");
+  EXPECT_EQ(body["robots"][1]["condition"], "STALE");
+  EXPECT_EQ(body["robots"][1]["data_age_s"], 7.0);
+  const auto& reason = body["robots"][1]["reasons"][0];
+  EXPECT_EQ(reason["code"], "no_data");
+  EXPECT_EQ(reason["level"], "STALE");
+  EXPECT_EQ(reason["threshold"], 5.0);
+  EXPECT_EQ(reason["detail"], "no_data: no sample for 7 s (stale after 5 s)");
+  const auto families = test::parsePrometheusText(prometheusText(s));
+  for (const auto& sample : families.at("nadc_robot_condition").samples)
+    EXPECT_EQ(sample.value, sample.labels.at("robot") == "2" ? 3.0 : 0.0);
 }
 
 TEST(MonitorView, the_exposition_reader_rejects_a_sample_without_help_and_type) {

@@ -344,6 +344,34 @@ TEST(HealthRules, deadline_misses_before_the_loop_closed_are_start_up_not_a_degr
   EXPECT_EQ(svc.deadlineMissed(), 2u);
 }
 
+TEST(HealthRules, conditions_follow_the_ros_diagnostics_convention_and_stale_wins) {
+  // OK/DEGRADED/FAULT are OK/WARN/ERROR while data is fresh (ages below stale_after_s)
+  EXPECT_EQ(condition(HealthLevel::kOk, 0.0, 5.0), Condition::kOk);
+  EXPECT_EQ(condition(HealthLevel::kDegraded, 4.99, 5.0), Condition::kWarn);
+  EXPECT_EQ(condition(HealthLevel::kFault, 1.0, 5.0), Condition::kError);
+  // at or past stale_after_s every level is STALE: the last verdict is no longer current
+  for (HealthLevel l : {HealthLevel::kOk, HealthLevel::kDegraded, HealthLevel::kFault}) {
+    EXPECT_EQ(condition(l, 5.0, 5.0), Condition::kStale);
+    EXPECT_EQ(condition(l, std::nan(""), 5.0), Condition::kStale);
+  }
+  EXPECT_STREQ(conditionName(Condition::kWarn), "WARN");
+  EXPECT_STREQ(conditionName(Condition::kStale), "STALE");
+  EXPECT_EQ(static_cast<int>(Condition::kStale), 3);  // diagnostic_msgs/DiagnosticStatus.STALE
+  EXPECT_EQ(paperScenario().health.stale_after_s, 5.0);
+}
+
+TEST(HealthRules, owner_changes_count_every_new_writer_after_the_first) {
+  OwnerChanges owner;
+  const OwnerChanges::WriterId a{1, 2, 3}, b{1, 2, 4};
+  EXPECT_FALSE(owner.update(a));  // the first controller is not a change
+  EXPECT_FALSE(owner.update(a));
+  EXPECT_TRUE(owner.update(b));  // a restarted (or another) controller
+  EXPECT_FALSE(owner.update(b));
+  EXPECT_TRUE(owner.update(a));  // and back
+  EXPECT_EQ(owner.changes(), 2u);
+  EXPECT_EQ(owner.owner(), a);
+}
+
 TEST(HealthRules, thresholds_are_scenario_keys_validated_by_name) {
   Scenario s;
   EXPECT_FALSE(setScenarioValue(s, "health.nis_rate_degraded", "0.4").has_value());

@@ -25,6 +25,33 @@ const char* healthLevelName(HealthLevel level) {
   return "?";
 }
 
+const char* conditionName(Condition condition) {
+  switch (condition) {
+    case Condition::kOk:
+      return "OK";
+    case Condition::kWarn:
+      return "WARN";
+    case Condition::kError:
+      return "ERROR";
+    case Condition::kStale:
+      return "STALE";
+  }
+  return "?";
+}
+
+Condition condition(HealthLevel level, double since_last_data_s, double stale_after_s) {
+  if (!(since_last_data_s < stale_after_s)) return Condition::kStale;  // NaN age: stale too
+  switch (level) {
+    case HealthLevel::kOk:
+      return Condition::kOk;
+    case HealthLevel::kDegraded:
+      return Condition::kWarn;
+    case HealthLevel::kFault:
+      return Condition::kError;
+  }
+  return Condition::kError;
+}
+
 double LowPass::update(double x, double t_s) {
   if (!started_) {
     started_ = true;
@@ -74,6 +101,14 @@ bool EventHold::update(std::uint64_t total, double t_s) {
   return active(t_s);
 }
 
+bool OwnerChanges::update(const WriterId& writer) {
+  const bool changed = seen_ && writer != owner_;
+  if (changed) ++changes_;
+  owner_ = writer;
+  seen_ = true;
+  return changed;
+}
+
 RobotHealth::RobotHealth(const HealthConfig& c)
     : config_(c),
       nis_rate_(c.nis_rate_window_s, 0.0),
@@ -114,7 +149,11 @@ void RobotHealth::addEstimatorSample(const EstimatorSample& s) {
   f.nis_sum += s.nis;
   f.nis_mean = f.nis_sum / static_cast<double>(f.samples);
   f.nis_exceedance_rate = nis_rate_.update(exceeded ? 1.0 : 0.0, s.t_s);
-  f.innovation_norm_filtered_Nm = innovation_.update(s.innovation_norm_Nm, s.t_s);
+  // An innovation the estimator gated is an outlier it refused: the gate counts it, a run of
+  // them resets the estimator (estimator_reset) and raises the NIS rate; it does not feed the
+  // innovation level, which measures the model the estimator did accept.
+  if (s.kalman_result != kKalmanGated)
+    f.innovation_norm_filtered_Nm = innovation_.update(s.innovation_norm_Nm, s.t_s);
   if (s.saturated) ++f.saturated_samples;
   f.saturation_ratio = saturation_.update(s.saturated ? 1.0 : 0.0, s.t_s);
   if (f.samples > 1 && s.t_s > last_p_t_s_) {
@@ -123,7 +162,7 @@ void RobotHealth::addEstimatorSample(const EstimatorSample& s) {
   }
   last_p_trace_ = s.p_trace;
   last_p_t_s_ = s.t_s;
-  if (s.kalman_result == 2) ++f.kalman_resets;
+  if (s.kalman_result == kKalmanReset) ++f.kalman_resets;
 
   nis_high_.update(f.nis_exceedance_rate, s.t_s);
   innovation_high_.update(f.innovation_norm_filtered_Nm, s.t_s);

@@ -435,6 +435,8 @@ std::vector<KeyEntry> makeTable() {
                      "a counter reason (deadline miss, ...) stays up this long"));
   t.push_back(number("health.silence_fault_s", NADC_FIELD(health.silence_fault_s), 2.0, "s", gt(0),
                      kNone, "realtime: a service silent this long is a fault"));
+  t.push_back(number("health.stale_after_s", NADC_FIELD(health.stale_after_s), 5.0, "s", gt(0),
+                     kNone, "a robot with no data this long is STALE (OK/WARN/ERROR/STALE)"));
   t.push_back(integer("seed", NADC_FIELD(seed), 1, "", 0, std::numeric_limits<std::uint64_t>::max(),
                       "random seed (noise, initial weights)"));
   t.push_back(boolean("deterministic", NADC_FIELD(deterministic), false,

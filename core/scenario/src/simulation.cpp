@@ -64,6 +64,7 @@ TraceRow ClosedLoop::step(const DynamicController& controller, ControllerState& 
   const TraceRow row =
       makeTraceRow(k, static_cast<double>(k) * T_s_, x, ref_now_, out, applied, nominal_);
   ref_now_ = ref_next;
+  last_out_ = out;
   ++k_;
   return row;
 }

@@ -51,6 +51,20 @@ groups:
         annotations:
           summary: "robot {{ $labels.robot }}: health FAULT (reasons on the monitor's /healthz)"
 
+      - alert: NadcRobotStale
+        expr: nadc_robot_condition == 3
+        labels:
+          severity: critical
+        annotations:
+          summary: "robot {{ $labels.robot }}: STALE, no data for {{ with printf \"nadc_robot_data_age_seconds{robot='%s'}\" $labels.robot | query }}{{ . | first | value | printf \"%.0f\" }}{{ end }} s"
+
+      - alert: NadcControllerOwnerChanged
+        expr: increase(nadc_controller_owner_changes_total[1m]) > 0
+        labels:
+          severity: warning
+        annotations:
+          summary: "robot {{ $labels.robot }}: its commands came from another controller in the last minute ({{ $value | printf \"%.0f\" }} owner changes)"
+
       - alert: NadcServiceFault
         expr: nadc_service_health_state == 2
         labels:

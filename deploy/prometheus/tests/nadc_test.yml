@@ -119,3 +119,36 @@ tests:
           - exp_labels: {job: nadc-monitor, instance: "monitor:9464", severity: critical}
             exp_annotations:
               summary: "the health monitor monitor:9464 does not answer its scrape"
+
+  # Robot 4 STALE (3) from t = 4 s: the alert fires at once, with the data age, and resolves.
+  - interval: 2s
+    input_series:
+      - series: 'nadc_robot_condition{robot="4"}'
+        values: '0 0 3 3 0'
+      - series: 'nadc_robot_data_age_seconds{robot="4"}'
+        values: '0 0 6 8 0'
+    alert_rule_test:
+      - {eval_time: 2s, alertname: NadcRobotStale, exp_alerts: []}
+      - eval_time: 6s
+        alertname: NadcRobotStale
+        exp_alerts:
+          - exp_labels: {robot: "4", severity: critical}
+            exp_annotations:
+              summary: "robot 4: STALE, no data for 8 s"
+      - {eval_time: 8s, alertname: NadcRobotStale, exp_alerts: []}
+
+  # Robot 1's commands change writer once at t = 6 s (a restarted controller): the alert
+  # holds while the change is within the last minute.
+  - interval: 2s
+    input_series:
+      - series: 'nadc_controller_owner_changes_total{robot="1"}'
+        values: '0 0 0 1+0x40'
+    alert_rule_test:
+      - {eval_time: 4s, alertname: NadcControllerOwnerChanged, exp_alerts: []}
+      - eval_time: 8s
+        alertname: NadcControllerOwnerChanged
+        exp_alerts:
+          - exp_labels: {robot: "1", severity: warning}
+            exp_annotations:
+              summary: "robot 1: its commands came from another controller in the last minute (1 owner changes)"
+      - {eval_time: 70s, alertname: NadcControllerOwnerChanged, exp_alerts: []}

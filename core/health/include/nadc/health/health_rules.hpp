@@ -4,6 +4,7 @@
 // they moved. Nothing here reads a clock: every update takes the time as an argument (the
 // monitor passes the sample time t_k for estimator samples, its own monotonic seconds for DDS
 // status). Used by nadc-monitor; tested with synthetic inputs and synthetic time.
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -17,6 +18,18 @@ inline constexpr double kChiSquare2Dof99 = 9.21;
 enum class HealthLevel : std::uint8_t { kOk = 0, kDegraded = 1, kFault = 2 };
 
 const char* healthLevelName(HealthLevel level);  ///< "OK", "DEGRADED", "FAULT"
+
+/// A robot's state in the convention of ROS diagnostics (diagnostic_msgs/DiagnosticStatus:
+/// OK 0, WARN 1, ERROR 2, STALE 3), which dashboards and operators know: OK, DEGRADED and
+/// FAULT map to OK, WARN and ERROR; STALE when no data of the robot arrived for
+/// health.stale_after_s, whatever the last level (the last verdict is no longer current).
+enum class Condition : std::uint8_t { kOk = 0, kWarn = 1, kError = 2, kStale = 3 };
+
+const char* conditionName(Condition condition);  ///< "OK", "WARN", "ERROR", "STALE"
+
+/// The condition of a robot whose rules say `level` and whose newest sample (of any topic) is
+/// since_last_data_s old; stale_after_s > 0.
+Condition condition(HealthLevel level, double since_last_data_s, double stale_after_s);
 
 /// Thresholds of the health rules: scenario keys `health.*`, whose defaults and ranges are
 /// declared in core/scenario/src/scenario_keys.cpp (paperScenario().health; checked by
@@ -37,6 +50,7 @@ struct HealthConfig {
   double clear_hold_s{};     ///< [s] a value must stay below its clear level this long
   double event_hold_s{};     ///< [s] a counter reason (deadline miss, …) stays up this long
   double silence_fault_s{};  ///< [s] realtime: a service silent this long is a fault
+  double stale_after_s{};    ///< [s] a robot with no data this long is STALE (Condition)
 };
 
 /// One reason of a health state: what fired, how bad, the value and the threshold it crossed.
@@ -99,6 +113,23 @@ class EventHold {
   double last_increase_s_{0};
 };
 
+/// Who commands a robot: the DDS writer (its GUID) of the newest command, and how many times it
+/// changed since the first (a restarted controller, another controller taking over). The
+/// monitor counts them (nadc_controller_owner_changes_total) and logs each change.
+class OwnerChanges {
+ public:
+  using WriterId = std::array<std::uint8_t, 16>;
+  /// Returns whether `writer` differs from the previous command's writer.
+  bool update(const WriterId& writer);
+  std::uint64_t changes() const { return changes_; }
+  const WriterId& owner() const { return owner_; }
+
+ private:
+  WriterId owner_{};
+  bool seen_{false};
+  std::uint64_t changes_{0};
+};
+
 /// What one EstimatorDiagnostics sample carries for the rules.
 struct EstimatorSample {
   long k{0};
@@ -113,6 +144,10 @@ struct EstimatorSample {
   std::uint64_t missing_reference{0};  ///< controller's total
   std::uint8_t kalman_result{0};       ///< 0 applied, 1 gated, 2 reset, 3 rejected input
 };
+
+/// EstimatorSample::kalman_result values (KalmanUpdateResult, nadc/control/kalman_tuner.hpp).
+inline constexpr std::uint8_t kKalmanGated = 1;
+inline constexpr std::uint8_t kKalmanReset = 2;
 
 /// What the newest RobotState carries for the rules.
 struct PlantSample {

@@ -28,6 +28,8 @@ class ClosedLoop {
   /// Step k: sample, control, advance (the last step, k = N, does not advance); its trace row.
   TraceRow step(const DynamicController& controller, ControllerState& state);
   long k() const { return k_; }  ///< the next step
+  /// The controller's output of the last step (what its EstimatorDiagnostics would carry).
+  const ControllerOutput& lastOutput() const { return last_out_; }
   bool done() const { return k_ > steps_; }
 
  private:
@@ -38,6 +40,7 @@ class ClosedLoop {
   long steps_;
   long k_{0};
   ReferencePoint ref_now_;
+  ControllerOutput last_out_{};
 };
 
 /// Runs robot `robot_id` of the scenario with the given controller, the robot in the engine
