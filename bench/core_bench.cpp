@@ -19,10 +19,12 @@ struct WarmController {
   std::unique_ptr<ControllerState> state = std::make_unique<ControllerState>();
   std::vector<ControllerInput> inputs;
 
-  explicit WarmController(ControllerKind kind, CovarianceForm form = CovarianceForm::kStandard)
+  explicit WarmController(ControllerKind kind, CovarianceForm form = CovarianceForm::kStandard,
+                          ControlLaw law = ControlLaw::kCertaintyEquivalence)
       : controller([&] {
           Scenario s = paperScenario();
           s.kalman.form = form;
+          s.law = law;
           return controllerConfig(s, kind);
         }()) {
     const Scenario s = paperScenario();
@@ -40,8 +42,9 @@ struct WarmController {
   }
 };
 
-void stepBenchmark(benchmark::State& bench, ControllerKind kind, CovarianceForm form) {
-  WarmController warm(kind, form);
+void stepBenchmark(benchmark::State& bench, ControllerKind kind, CovarianceForm form,
+                   ControlLaw law = ControlLaw::kCertaintyEquivalence) {
+  WarmController warm(kind, form, law);
   std::size_t i = 0;
   for (auto _ : bench) {
     // Replays recorded inputs; the state keeps learning, as in a real run.
@@ -55,6 +58,10 @@ void BM_AdaptiveStep(benchmark::State& b) {
 }
 void BM_AdaptiveStepJoseph(benchmark::State& b) {
   stepBenchmark(b, ControllerKind::kAdaptive, CovarianceForm::kJoseph);
+}
+// The cautious law (docs/MODEL.md "Cautious control") on the same inputs as BM_AdaptiveStep.
+void BM_CautiousStep(benchmark::State& b) {
+  stepBenchmark(b, ControllerKind::kAdaptive, CovarianceForm::kStandard, ControlLaw::kCautious);
 }
 void BM_NonAdaptiveStep(benchmark::State& b) {
   stepBenchmark(b, ControllerKind::kNonAdaptive, CovarianceForm::kStandard);
@@ -101,6 +108,7 @@ void BM_PaperScenarioBothControllers(benchmark::State& b) {
 
 BENCHMARK(BM_AdaptiveStep)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_AdaptiveStepJoseph)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_CautiousStep)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_NonAdaptiveStep)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_KalmanUpdate)->Arg(0)->Arg(1)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_RbfActivations)->Repetitions(5)->ReportAggregatesOnly(true);

@@ -37,6 +37,7 @@ nadc_core_library(reference DEPS nadc_base SOURCES
   reference/src/waypoint_trajectory.cpp)
 # The laws: RBF network (12)–(14), Kalman tuner (23)–(28), Kanayama (29)–(31), (32)/(34).
 nadc_core_library(control DEPS nadc_robot nadc_reference SOURCES
+  control/src/cautious_law.cpp
   control/src/dynamic_controller.cpp
   control/src/kalman_tuner.cpp
   control/src/kinematic_controller.cpp

@@ -42,11 +42,13 @@ std::vector<ControllerInput> recordedInputs(ControllerKind kind) {
 }
 
 void expectControlStepsDoNotAllocate(ControllerKind kind, CovarianceForm form,
-                                     bool estimator_options = false) {
+                                     bool estimator_options = false,
+                                     ControlLaw law = ControlLaw::kCertaintyEquivalence) {
   // GIVEN a constructed, initialised controller and recorded inputs
   const std::vector<ControllerInput> inputs = recordedInputs(kind);
   Scenario scenario = paperScenario();
   scenario.kalman.form = form;
+  scenario.law = law;
   if (estimator_options) {  // every option of the update at once
     scenario.kalman.q_weights = 1e-4;
     scenario.kalman.forgetting = 0.999;
@@ -106,6 +108,16 @@ TEST(Allocation, adaptive_control_step_with_joseph_form_does_not_allocate) {
 
 TEST(Allocation, adaptive_control_step_with_every_estimator_option_does_not_allocate) {
   expectControlStepsDoNotAllocate(ControllerKind::kAdaptive, CovarianceForm::kJoseph, true);
+}
+
+TEST(Allocation, cautious_control_step_does_not_allocate) {
+  expectControlStepsDoNotAllocate(ControllerKind::kAdaptive, CovarianceForm::kStandard, false,
+                                  ControlLaw::kCautious);
+}
+
+TEST(Allocation, cautious_control_step_with_every_estimator_option_does_not_allocate) {
+  expectControlStepsDoNotAllocate(ControllerKind::kAdaptive, CovarianceForm::kJoseph, true,
+                                  ControlLaw::kCautious);
 }
 
 TEST(Allocation, non_adaptive_control_step_does_not_allocate) {

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <initializer_list>
 #include <sstream>
@@ -545,6 +546,24 @@ TEST(ScenarioSchema, paper_yaml_spells_out_exactly_the_defaults) {
   applyScenarioYaml(read, paper, "paper.yaml");
   EXPECT_EQ(scenarioToYaml(read), generated);
   EXPECT_EQ(corpus, paper);
+}
+
+TEST(ScenarioSchema, every_deployed_scenario_loads_and_validates) {
+  // GIVEN every deploy/scenarios/*.yaml
+  std::vector<std::string> files;
+  for (const auto& entry : std::filesystem::directory_iterator(kSourceDir + "/deploy/scenarios"))
+    if (entry.path().extension() == ".yaml") files.push_back(entry.path().string());
+  ASSERT_GE(files.size(), 6u);
+  for (const std::string& file : files) {
+    // WHEN loaded THEN it is accepted
+    EXPECT_NO_THROW(loadScenario(file, {})) << file;
+  }
+  // AND nadc-cautious.yaml is nadc.yaml with the cautious law, nothing else
+  Scenario cautious = loadScenario(kSourceDir + "/deploy/scenarios/nadc-cautious.yaml", {});
+  EXPECT_EQ(cautious.law, ControlLaw::kCautious);
+  cautious.law = ControlLaw::kCertaintyEquivalence;
+  EXPECT_EQ(scenarioToYaml(cautious),
+            scenarioToYaml(loadScenario(kSourceDir + "/deploy/scenarios/nadc.yaml", {})));
 }
 
 TEST(ScenarioYaml, a_duplicate_key_is_refused_naming_it_and_both_lines) {

@@ -4,6 +4,7 @@
 
 #include "nadc/base/finite.hpp"
 #include "nadc/base/random.hpp"
+#include "nadc/control/cautious_law.hpp"
 #include "nadc/robot/actuator.hpp"
 
 namespace nadc {
@@ -109,8 +110,14 @@ ControllerOutput DynamicController::step(ControllerState& s, const ControllerInp
   const Pose predicted = 2.0 * in.pose - s.pose_prev;
   const Vec2 nu_c_next = kinematicCommand(config_.kinematic, r, b, in.ref_next, predicted);
 
-  // Step 5: τ_k = f + G (ν^c_{k+1} − ν_k + k_d (ν^c_k − ν_k))  (32)/(34).
-  out.tau_cmd_Nm = f + G * (nu_c_next - in.nu_radps + config_.kd * (s.nu_c_now - in.nu_radps));
+  // Step 5: τ_k = f + G d, d = ν^c_{k+1} − ν_k + k_d (ν^c_k − ν_k)  (32)/(34), or the cautious
+  // law's f̂ + Ĝ (d + δ) with the covariance of the weights over [t_k, t_{k+1}).
+  const Vec2 increment = nu_c_next - in.nu_radps + config_.kd * (s.nu_c_now - in.nu_radps);
+  if (adaptive && config_.law == ControlLaw::kCautious)
+    out.tau_cmd_Nm = cautiousTorque(f, G, increment, cautiousModes(s.kalman.P, phi, config_.kalman),
+                                    config_.caution_rho_max);
+  else
+    out.tau_cmd_Nm = f + G * increment;
   out.tau_Nm = saturateTorque(out.tau_cmd_Nm, config_.torque_limit_Nm);
   out.saturated = (out.tau_Nm - out.tau_cmd_Nm).cwiseAbs().maxCoeff() > 0.0;
   out.nu_c_now = s.nu_c_now;

@@ -107,13 +107,12 @@ void addRegressorTranspose(double q, const Regressor& H, WeightGain& U) {
   U(kG + 1, 1) += q * H.dnu(0);
 }
 
-bool forgets(const KalmanTunerConfig& c) { return c.forgetting > 0.0 && c.forgetting < 1.0; }
-bool predicts(const KalmanTunerConfig& c) { return forgets(c) || c.q_weights > 0.0; }
+bool predicts(const KalmanTunerConfig& c) { return forgetsWeights(c) || c.q_weights > 0.0; }
 
 // The prediction P ← P/λ + q I (random walk w_{k+1} = w_k + η, η ~ N(0, q I), with
 // exponential forgetting λ); P/λ is a positive scaling, so P stays symmetric and ⪰ 0.
 void predictCovariance(const KalmanTunerConfig& c, WeightCovariance& P) {
-  if (forgets(c)) P *= 1.0 / c.forgetting;
+  if (forgetsWeights(c)) P *= 1.0 / c.forgetting;
   if (c.q_weights > 0.0) P.diagonal().array() += c.q_weights;
 }
 
@@ -179,7 +178,7 @@ KalmanUpdateResult kalmanUpdate(const KalmanTunerConfig& config, const Regressor
 
   // U = P⁻ Hᵀ with P⁻ = P/λ + q I, computed from P so that a rejection leaves P untouched.
   WeightGain U = covarianceTimesRegressor(s.P, H);
-  if (forgets(config)) U *= 1.0 / config.forgetting;
+  if (forgetsWeights(config)) U *= 1.0 / config.forgetting;
   if (config.q_weights > 0.0) addRegressorTranspose(config.q_weights, H, U);
   Mat2 S = regressorTimes(H, U);  // H P Hᵀ
   S = 0.5 * (S + S.transpose());  // exactly symmetric before the solve

@@ -20,6 +20,8 @@ ControllerConfig controllerConfig(const Scenario& s, ControllerKind kind) {
   c.kind = kind;
   c.kinematic = s.kinematic;
   c.kd = s.kd;
+  c.law = s.law;
+  c.caution_rho_max = s.caution_rho_max;
   c.T_s = s.timing.T_s;
   c.torque_limit_Nm = s.torque_limit_Nm;
   c.nominal = s.robot;

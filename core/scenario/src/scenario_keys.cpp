@@ -327,6 +327,13 @@ std::vector<KeyEntry> makeTable() {
                      "velocity error gain of (32)/(34)"));
   t.push_back(number("controller.torque_limit_Nm", NADC_FIELD(torque_limit_Nm), 50.0, "N m", gt(0),
                      kNone, "per-wheel torque saturation"));
+  t.push_back(choice<ControlLaw>(
+      "controller.law", NADC_FIELD(law),
+      {{"certainty_equivalence", ControlLaw::kCertaintyEquivalence},
+       {"cautious", ControlLaw::kCautious}},
+      "adaptive law: (34), or cautious (least expected velocity error under P)"));
+  t.push_back(number("controller.caution_rho_max", NADC_FIELD(caution_rho_max), 0.1, "", gt(0),
+                     kNone, "cautious law: largest relative gain variance it acts on"));
   // The estimator: RBF network (12)-(13), Kalman tuner (23)-(28) and its guards.
   t.push_back(number("estimator.nu_r_min_radps", NADC_FIELD(rbf.nu_r_min_radps), -4.0, "rad/s",
                      kNone, kNone, "RBF grid chi, first centre in nu_r"));

@@ -65,6 +65,8 @@ controller:
   k3_per_m: 5  # Kanayama k3 of (30) [1/m] (number)
   kd: 0.5  # velocity error gain of (32)/(34) (number)
   torque_limit_Nm: 50  # per-wheel torque saturation [N m] (number)
+  law: certainty_equivalence  # adaptive law: (34), or cautious (least expected velocity error under P) (one of certainty_equivalence|cautious)
+  caution_rho_max: 0.1  # cautious law: largest relative gain variance it acts on (number)
 
 estimator:
   nu_r_min_radps: -4  # RBF grid chi, first centre in nu_r [rad/s] (number)

@@ -13,6 +13,12 @@ namespace nadc {
 
 enum class ControllerKind { kAdaptive, kNonAdaptive };
 
+/// How the adaptive controller uses the estimate (scenario key controller.law).
+enum class ControlLaw {
+  kCertaintyEquivalence,  ///< (34): f̂, Ĝ as if exact
+  kCautious,  ///< minimise E‖ν* − ν_{k+1}‖² under w ~ N(ŵ, P⁻) (docs/MODEL.md "Cautious control")
+};
+
 /// Scenario keys estimator.w0_sigma, fixed_initial_gain, g1_0, g2_0 (defaults in
 /// core/scenario/src/scenario_keys.cpp: paperScenario().init).
 struct EstimatorInit {
@@ -27,6 +33,8 @@ struct EstimatorInit {
 /// that is a scenario key; a default-constructed config has zeros there.
 struct ControllerConfig {
   ControllerKind kind{ControllerKind::kAdaptive};
+  ControlLaw law{ControlLaw::kCertaintyEquivalence};  ///< adaptive kind only; (32) has no P
+  double caution_rho_max{};  ///< cautious law: largest var(ĝ1 ± ĝ2)/(ĝ1 ± ĝ2)² it acts on
   KinematicGains kinematic{};
   double kd{};               ///< velocity-error gain of (32)/(34), |kd| < 1
   double T_s{};              ///< [s] sampling interval

@@ -35,6 +35,11 @@ struct KalmanTunerConfig {
   double adaptive_r_floor_Nm2{};  ///< smallest eigenvalue of R̂ [N²·m²] (keeps S invertible)
 };
 
+/// Whether the prediction divides P by λ = forgetting (0 and 1 both mean no forgetting).
+inline bool forgetsWeights(const KalmanTunerConfig& c) {
+  return c.forgetting > 0.0 && c.forgetting < 1.0;
+}
+
 enum class KalmanUpdateResult : std::uint8_t { kApplied, kGated, kReset, kRejectedInput };
 
 struct KalmanTunerState {

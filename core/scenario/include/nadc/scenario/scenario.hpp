@@ -49,6 +49,8 @@ struct Scenario {
   KinematicGains kinematic{};
   double kd{};               ///< (32)/(34), |kd| < 1
   double torque_limit_Nm{};  ///< [N·m]
+  ControlLaw law{};          ///< the adaptive law: (34) or cautious
+  double caution_rho_max{};  ///< cautious law: its largest var(ĝ1 ± ĝ2)/(ĝ1 ± ĝ2)²
   RbfGridConfig rbf{};
   KalmanTunerConfig kalman{};
   EstimatorInit init{};
