@@ -4,6 +4,7 @@
 
 #include <memory>
 
+#include "nadc/control/cautious_law.hpp"
 #include "nadc/control/dynamic_controller.hpp"
 #include "nadc/robot/robot_simulator.hpp"
 #include "nadc/scenario/scenario.hpp"
@@ -82,6 +83,21 @@ void BM_KalmanUpdate(benchmark::State& b) {
   }
 }
 
+// The law's own part of BM_CautiousStep: cautiousModes and cautiousTorque on a learnt P.
+void BM_CautiousLaw(benchmark::State& b) {
+  WarmController warm(ControllerKind::kAdaptive, CovarianceForm::kStandard, ControlLaw::kCautious);
+  const KalmanTunerState& kalman = warm.state->kalman;
+  const RbfVector phi = RbfNetwork(paperScenario().rbf).activations(warm.inputs.back().nu_radps);
+  const Vec2 f = estimatedF(kalman.w, phi);
+  const Mat2 G = estimatedG(kalman.w);
+  const KalmanTunerConfig process = paperScenario().kalman;
+  Vec2 d{0.1, 0.05};
+  for (auto _ : b) {
+    benchmark::DoNotOptimize(cautiousTorque(f, G, d, cautiousModes(kalman.P, phi, process), 0.1));
+    d(0) += 1e-9;
+  }
+}
+
 void BM_RbfActivations(benchmark::State& b) {
   const RbfNetwork net(paperScenario().rbf);
   Vec2 x{1.0, 2.0};
@@ -111,6 +127,7 @@ BENCHMARK(BM_AdaptiveStepJoseph)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_CautiousStep)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_NonAdaptiveStep)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_KalmanUpdate)->Arg(0)->Arg(1)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_CautiousLaw)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_RbfActivations)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_PlantInterval)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_PaperScenarioBothControllers)

@@ -14,7 +14,7 @@ Vec2 fromModes(const Vec2& y) { return {y(0) + y(1), y(0) - y(1)}; }
 // λ_s = ĝ1 ± ĝ2, the eigenvalues of Ĝ (14).
 Vec2 modalGains(const Mat2& G) { return {G(0, 0) + G(0, 1), G(0, 0) - G(0, 1)}; }
 
-// P⁻ = scale · P + q I (docs/MODEL.md "Process models and adaptive R").
+// P⁻ = scale · P + q I (docs/MODEL.md "Discrete inverse dynamics and the estimator").
 double predictionScale(const KalmanTunerConfig& c) {
   return forgetsWeights(c) ? 1.0 / c.forgetting : 1.0;
 }
