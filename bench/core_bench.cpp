@@ -4,6 +4,7 @@
 
 #include <memory>
 
+#include "nadc/control/cautious_law.hpp"
 #include "nadc/control/dynamic_controller.hpp"
 #include "nadc/robot/robot_simulator.hpp"
 #include "nadc/scenario/scenario.hpp"
@@ -19,10 +20,12 @@ struct WarmController {
   std::unique_ptr<ControllerState> state = std::make_unique<ControllerState>();
   std::vector<ControllerInput> inputs;
 
-  explicit WarmController(ControllerKind kind, CovarianceForm form = CovarianceForm::kStandard)
+  explicit WarmController(ControllerKind kind, CovarianceForm form = CovarianceForm::kStandard,
+                          ControlLaw law = ControlLaw::kCertaintyEquivalence)
       : controller([&] {
           Scenario s = paperScenario();
           s.kalman.form = form;
+          s.law = law;
           return controllerConfig(s, kind);
         }()) {
     const Scenario s = paperScenario();
@@ -40,8 +43,9 @@ struct WarmController {
   }
 };
 
-void stepBenchmark(benchmark::State& bench, ControllerKind kind, CovarianceForm form) {
-  WarmController warm(kind, form);
+void stepBenchmark(benchmark::State& bench, ControllerKind kind, CovarianceForm form,
+                   ControlLaw law = ControlLaw::kCertaintyEquivalence) {
+  WarmController warm(kind, form, law);
   std::size_t i = 0;
   for (auto _ : bench) {
     // Replays recorded inputs; the state keeps learning, as in a real run.
@@ -55,6 +59,10 @@ void BM_AdaptiveStep(benchmark::State& b) {
 }
 void BM_AdaptiveStepJoseph(benchmark::State& b) {
   stepBenchmark(b, ControllerKind::kAdaptive, CovarianceForm::kJoseph);
+}
+// The cautious law (docs/MODEL.md "Cautious control") on the same inputs as BM_AdaptiveStep.
+void BM_CautiousStep(benchmark::State& b) {
+  stepBenchmark(b, ControllerKind::kAdaptive, CovarianceForm::kStandard, ControlLaw::kCautious);
 }
 void BM_NonAdaptiveStep(benchmark::State& b) {
   stepBenchmark(b, ControllerKind::kNonAdaptive, CovarianceForm::kStandard);
@@ -72,6 +80,21 @@ void BM_KalmanUpdate(benchmark::State& b) {
                       Vec2{0.01 * std::cos(t), 0.02 * std::sin(t)}};
     benchmark::DoNotOptimize(kalmanUpdate(config, H, Vec2{1.0, 2.0}, *state));
     t += 0.01;
+  }
+}
+
+// The law's own part of BM_CautiousStep: cautiousModes and cautiousTorque on a learnt P.
+void BM_CautiousLaw(benchmark::State& b) {
+  WarmController warm(ControllerKind::kAdaptive, CovarianceForm::kStandard, ControlLaw::kCautious);
+  const KalmanTunerState& kalman = warm.state->kalman;
+  const RbfVector phi = RbfNetwork(paperScenario().rbf).activations(warm.inputs.back().nu_radps);
+  const Vec2 f = estimatedF(kalman.w, phi);
+  const Mat2 G = estimatedG(kalman.w);
+  const KalmanTunerConfig process = paperScenario().kalman;
+  Vec2 d{0.1, 0.05};
+  for (auto _ : b) {
+    benchmark::DoNotOptimize(cautiousTorque(f, G, d, cautiousModes(kalman.P, phi, process), 0.1));
+    d(0) += 1e-9;
   }
 }
 
@@ -101,8 +124,10 @@ void BM_PaperScenarioBothControllers(benchmark::State& b) {
 
 BENCHMARK(BM_AdaptiveStep)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_AdaptiveStepJoseph)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_CautiousStep)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_NonAdaptiveStep)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_KalmanUpdate)->Arg(0)->Arg(1)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_CautiousLaw)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_RbfActivations)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_PlantInterval)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_PaperScenarioBothControllers)
