@@ -169,6 +169,10 @@ void MonitorApp::handle(const Arrival& a) {
     Robot& r = robot(w->robot_id());
     r.last_control_s = a.received_s;
     r.loop_closed = true;
+    if (!r.owner.seen()) {
+      spdlog::info("robot {}: commands from controller writer {}", w->robot_id(),
+                   writerName(a.writer));
+    }
     if (r.owner.update(a.writer)) {
       spdlog::warn(
           "robot {}: its commands come from another controller (writer {}) at t = {:.2f} "

@@ -44,24 +44,31 @@ checkpoint_reached() {
 run_case() {
   local name=$1 restart_dir=$2 i
   mkdir -p "$work/$name.first"
+  # The monitor reads every topic the recorder reads: each writer waits for one reader more
+  # (a wait counts readers, so without it the monitor could stand in for a recorder that has
+  # not matched yet, which then misses the first samples).
   start_service "$name.monitor" nadc-monitor --http off --publish-period 0.2
-  start_service "$name.controller" nadc-controller --torque-observers 1 \
+  start_service "$name.controller" nadc-controller --torque-observers 2 --wait-readers 2 \
     --checkpoint-dir "$work/$name.first"
-  start_service "$name.planner" nadc-planner --robot-id 1 --wait-readers 2
+  start_service "$name.planner" nadc-planner --robot-id 1 --wait-readers 3
   timeout --kill-after=5 "$child_timeout_s" $(weighted) "$NADC_BIN_DIR/nadc" record --profile "$profile" \
     --domain "$domain" --out "$work/$name.rec" >"$work/logs/$name.record.log" 2>&1 &
   local recorder=$!
   children+=($!)
-  start_service "$name.plant" nadc-plant --robot-id 1 --wait-readers 3
+  start_service "$name.plant" nadc-plant --robot-id 1 --wait-readers 4
   # Progress from the checkpoint file itself (k: i64 at byte 84, checkpoint_windows.py), read
   # by od, not a python3 start per turn: the lockstep loop runs ~1000 steps/s and a checkpoint
   # every 20 steps; a poll slower than the run (at load a python3 start takes ~1 s) killed
   # the controller only after the run's end.
+  # The monitor must have seen the first controller's commands before the kill, or the new
+  # controller is its first owner, not a change (a loaded machine can delay its discovery past
+  # the ~1.5 s the run takes to kill_k; the run then goes on beyond kill_k, which is allowed).
+  wait_for_log "$name.monitor" 'robot 1: commands from controller writer' 60 || true
   wait_until 60 checkpoint_reached "$work/$name.first/robot_1.ckpt" || true
   kill -KILL "${pid[$name.controller]}"
   wait "${wrapper[$name.controller]}" 2>/dev/null || true
   cp "$work/$name.first/robot_1.ckpt" "$work/logs/$name.ckpt" 2>/dev/null || true
-  start_service "$name.controller2" nadc-controller --torque-observers 1 \
+  start_service "$name.controller2" nadc-controller --torque-observers 2 --wait-readers 2 \
     --checkpoint-dir "$restart_dir"
   for i in $(seq 600); do
     log_has "$name.plant" 'run finished' >/dev/null && break

@@ -363,7 +363,9 @@ TEST(HealthRules, conditions_follow_the_ros_diagnostics_convention_and_stale_win
 TEST(HealthRules, owner_changes_count_every_new_writer_after_the_first) {
   OwnerChanges owner;
   const OwnerChanges::WriterId a{1, 2, 3}, b{1, 2, 4};
+  EXPECT_FALSE(owner.seen());
   EXPECT_FALSE(owner.update(a));  // the first controller is not a change
+  EXPECT_TRUE(owner.seen());
   EXPECT_FALSE(owner.update(a));
   EXPECT_TRUE(owner.update(b));  // a restarted (or another) controller
   EXPECT_FALSE(owner.update(b));

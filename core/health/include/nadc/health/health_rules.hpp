@@ -123,6 +123,7 @@ class OwnerChanges {
   bool update(const WriterId& writer);
   std::uint64_t changes() const { return changes_; }
   const WriterId& owner() const { return owner_; }
+  bool seen() const { return seen_; }  ///< a command has been seen
 
  private:
   WriterId owner_{};
