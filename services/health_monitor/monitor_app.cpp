@@ -228,7 +228,6 @@ RobotSnapshot MonitorApp::snapshotOf(std::uint32_t id, const Robot& r) const {
   s.owner_changes = r.owner.changes();
   s.since_last_data_s = now - newest;  // the newest is ≥ 0: every robot here sent something
   s.stale_after_s = scenario_.health.stale_after_s;
-  s.condition = condition(s.level, s.since_last_data_s, s.stale_after_s);
   return s;
 }
 

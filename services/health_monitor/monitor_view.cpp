@@ -97,7 +97,7 @@ std::string prometheusText(const MonitorSnapshot& s) {
   robots({"nadc_robot_condition", "gauge",
           "Condition of the robot (ROS diagnostics convention): 0 OK, 1 WARN, 2 ERROR, 3 STALE "
           "(no data for health.stale_after_s)."},
-         [](const RobotSnapshot& r) { return std::to_string(conditionValue(r.condition)); });
+         [](const RobotSnapshot& r) { return std::to_string(conditionValue(conditionOf(r))); });
   robots({"nadc_controller_owner_changes_total", "counter",
           "Times the robot's commands (WheelTorque) came from another writer than the previous "
           "command's: a restarted controller, or another controller taking over."},
@@ -180,7 +180,7 @@ std::string prometheusText(const MonitorSnapshot& s) {
 bool allOk(const MonitorSnapshot& s) {
   if (s.robots.empty()) return false;
   for (const RobotSnapshot& r : s.robots)
-    if (r.level != HealthLevel::kOk || r.condition != Condition::kOk) return false;
+    if (conditionOf(r) != Condition::kOk) return false;  // OK: level OK and data fresh
   return true;
 }
 
@@ -206,10 +206,11 @@ std::string healthJson(const MonitorSnapshot& s) {
   nlohmann::json robots = nlohmann::json::array();
   for (const RobotSnapshot& r : s.robots) {
     worst = worse(worst, r.level);
-    worst_condition = std::max(worst_condition, r.condition);
+    const Condition robot_condition = conditionOf(r);
+    worst_condition = std::max(worst_condition, robot_condition);
     nlohmann::json services = nlohmann::json::object();
     nlohmann::json reasons = reasonsJson(r.report.reasons);
-    if (r.condition == Condition::kStale) {
+    if (robot_condition == Condition::kStale) {
       char detail[128];
       std::snprintf(detail, sizeof detail, "no_data: no sample for %.3g s (stale after %.3g s)",
                     r.since_last_data_s, r.stale_after_s);
@@ -231,7 +232,7 @@ std::string healthJson(const MonitorSnapshot& s) {
     }
     robots.push_back({{"robot", r.robot_id},
                       {"state", healthLevelName(r.level)},
-                      {"condition", conditionName(r.condition)},
+                      {"condition", conditionName(robot_condition)},
                       {"data_age_s", r.since_last_data_s},
                       {"owner_changes", r.owner_changes},
                       {"k", r.figures.k},

@@ -25,14 +25,18 @@ struct RobotSnapshot {
   std::vector<ServiceSnapshot> services;
   std::uint64_t state_samples{0};
   std::uint64_t stale_intervals{0};
-  double sample_rate_hz{0};             ///< RobotState arrivals (wall clock)
-  double period_jitter_s{0};            ///< filtered std dev of their period
-  double t_s{0};                        ///< newest sample time
-  std::uint64_t owner_changes{0};       ///< changes of its commands' writer (OwnerChanges)
-  double since_last_data_s{0};          ///< [s] monitor clock since the newest sample of any topic
-  double stale_after_s{0};              ///< [s] health.stale_after_s
-  Condition condition{Condition::kOk};  ///< condition(level, since_last_data_s, stale_after_s)
+  double sample_rate_hz{0};        ///< RobotState arrivals (wall clock)
+  double period_jitter_s{0};       ///< filtered std dev of their period
+  double t_s{0};                   ///< newest sample time
+  std::uint64_t owner_changes{0};  ///< changes of its commands' writer (OwnerChanges)
+  double since_last_data_s{0};     ///< [s] monitor clock since the newest sample of any topic
+  double stale_after_s{0};         ///< [s] health.stale_after_s
 };
+
+/// The robot's condition, from its level and the age of its data (core/health condition()).
+inline Condition conditionOf(const RobotSnapshot& r) {
+  return condition(r.level, r.since_last_data_s, r.stale_after_s);
+}
 
 struct MonitorSnapshot {
   std::vector<RobotSnapshot> robots;

@@ -24,6 +24,8 @@ MonitorSnapshot twoRobots() {
     r.figures.p_diag_mean = 80;
     r.figures.tracking_error_norm = 0.01;
     r.figures.samples = 101;
+    r.since_last_data_s = 0.05;  // fresh: the condition follows the level
+    r.stale_after_s = 5.0;
     for (const char* name : {"plant", "controller", "planner"}) {
       ServiceSnapshot svc;
       svc.name = name;
@@ -34,7 +36,6 @@ MonitorSnapshot twoRobots() {
     s.robots.push_back(r);
   }
   s.robots[1].level = HealthLevel::kDegraded;
-  s.robots[1].condition = Condition::kWarn;
   s.robots[1].owner_changes = 2;
   s.robots[1].report.level = HealthLevel::kDegraded;
   s.robots[1].report.reasons.push_back({"innovation_high", HealthLevel::kDegraded, 7.25, 5.0});
@@ -113,7 +114,6 @@ TEST(MonitorView, healthz_is_ok_only_when_every_robot_is_ok) {
             "stale_commands (total 12)");
 
   s.robots[1].level = HealthLevel::kOk;
-  s.robots[1].condition = Condition::kOk;
   EXPECT_TRUE(allOk(s));
   EXPECT_EQ(nlohmann::json::parse(healthJson(s))["status"], "OK");
 
@@ -130,8 +130,7 @@ TEST(MonitorView, a_stale_robot_is_not_ok_and_says_since_when) {
   r.report = {};
   r.since_last_data_s = 7.0;
   r.stale_after_s = 5.0;
-  r.condition = condition(r.level, r.since_last_data_s, r.stale_after_s);
-  ASSERT_EQ(r.condition, Condition::kStale);
+  ASSERT_EQ(conditionOf(r), Condition::kStale);
   // THEN /healthz is not OK, STALE at the top and for the robot, with the no_data reason
   EXPECT_FALSE(allOk(s));
   const auto body = nlohmann::json::parse(healthJson(s));
