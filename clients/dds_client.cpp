@@ -109,6 +109,11 @@ fdds::DataWriter* CommandAudience::makeWriter(dds::Participant& participant, fdd
   }
   writer_ =
       participant.writer(topic, "command_writer", this, fdds::StatusMask::publication_matched());
+  const fdds::DomainParticipantQos qos = participant.get()->get_qos();
+  const double period_s =
+      qos.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod.to_ns() * 1e-9;
+  discovery_window_end_ = std::chrono::steady_clock::now() +
+                          std::chrono::milliseconds(static_cast<long>(1500 * period_s));
   return writer_;
 }
 
@@ -174,13 +179,23 @@ bool CommandAudience::waitForAudience(int min_readers,
 
 bool CommandAudience::deliver(const void* sample, std::chrono::steady_clock::time_point deadline) {
   if (!writer_->write(const_cast<void*>(sample))) return false;
+  const auto window_end = std::min(discovery_window_end_, deadline);
   // In slices, so that a signal is seen within one slice.
   for (;;) {
     const auto slice = std::min(remaining(deadline), std::chrono::milliseconds(50));
     const eprosima::fastrtps::Duration_t wait(0,
                                               static_cast<std::uint32_t>(slice.count() * 1000000));
-    if (writer_->wait_for_acknowledgments(wait) == ReturnCode_t::RETCODE_OK) return true;
-    if (interrupted() || std::chrono::steady_clock::now() >= deadline) return false;
+    const bool acked = writer_->wait_for_acknowledgments(wait) == ReturnCode_t::RETCODE_OK;
+    const auto now = std::chrono::steady_clock::now();
+    bool audience_complete = false;
+    {
+      std::lock_guard lock(mutex_);
+      audience_complete = complete(0);
+    }
+    if (acked && audience_complete && now >= window_end) return true;
+    if (interrupted() || now >= deadline) return false;
+    // Acknowledged by everyone known: wait_for_acknowledgments returns at once, so sleep.
+    if (acked) sleepUnlessInterrupted(std::chrono::milliseconds(20));
   }
 }
 

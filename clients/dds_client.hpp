@@ -54,7 +54,11 @@ std::chrono::milliseconds remaining(std::chrono::steady_clock::time_point deadli
 /// - waitForAudience() waits until at least `min_readers` readers are matched and every
 ///   announced reader and every known recorder's reader is matched;
 /// - deliver() writes and waits until every matched reader acknowledged (the writer is
-///   transient-local, so a reader that matches while we wait gets the sample too).
+///   transient-local, so a reader that matches while we wait gets the sample too), and keeps
+///   listening until one discovery announcement period (plus half of one) has passed since
+///   the writer was made: every live participant announces itself at least once per period,
+///   so a recorder whose answer to our announcement came late (a loaded machine) is found
+///   and served too (seen in CI: a recorder missed a PlanRequest written 0.3 s after start).
 /// Create it before the participant (it is the participant's listener) and destroy the
 /// participant first.
 /// (A DomainParticipantListener is a DataWriterListener too: the writer's listener is this.)
@@ -67,7 +71,9 @@ class CommandAudience : public eprosima::fastdds::dds::DomainParticipantListener
                                                  eprosima::fastdds::dds::Topic* topic);
   /// True once the audience is complete; false at `deadline` or on a signal.
   bool waitForAudience(int min_readers, std::chrono::steady_clock::time_point deadline);
-  /// write() then wait for every matched reader's acknowledgment, up to `deadline`.
+  /// write() then wait for every matched reader's acknowledgment and for the discovery
+  /// window (or `deadline`, if that comes first), then for the complete audience's
+  /// acknowledgment; false if that is not reached by `deadline` or on a signal.
   bool deliver(const void* sample, std::chrono::steady_clock::time_point deadline);
   /// "2 matched of 3 announced readers; recorders: 1 known, 0 matched" for messages.
   std::string describe() const;
@@ -86,6 +92,7 @@ class CommandAudience : public eprosima::fastdds::dds::DomainParticipantListener
   std::string topic_name_;
   eprosima::fastdds::dds::DataWriter* writer_{nullptr};
   eprosima::fastrtps::rtps::GuidPrefix_t own_prefix_;
+  std::chrono::steady_clock::time_point discovery_window_end_;  ///< see deliver()
   mutable std::mutex mutex_;
   std::set<eprosima::fastrtps::rtps::GUID_t> announced_;  ///< remote readers of the topic
   std::set<eprosima::fastrtps::rtps::GUID_t> matched_;

@@ -11,7 +11,8 @@
 #     ("1 matched"), not a hang or "0 of the 2" (the writer was used after the participant was
 #     deleted); `--subscribers 1` succeeds (positive control);
 #  4. a recorder started just before `nadc inject` / `nadc plan` (default --subscribers 1)
-#     records every Disturbance and PlanRequest sent: 4 rounds each;
+#     records every Disturbance and PlanRequest sent: 4 rounds each; and a recorder that
+#     answers discovery 0.5 s late (SIGSTOPped) still gets the PlanRequest;
 #  5. `nadc up` whose monitor cannot stop (SIGSTOPped) exits non-zero naming the SIGKILLed
 #     child (it exited 0 with a warning).
 # Usage: clients_stop_test.sh [BIN_DIR]; the harness is tests/support/lib.sh.
@@ -159,6 +160,32 @@ for round in 1 2 3 4; do
     awk -F, -v id="${plan_id:-none}" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "plan_id") c = i; next }
       c && $c == id { found = 1 } END { exit !found }' "$rec/PlanRequest.csv"
 done
+
+# A recorder that answers discovery late (a loaded machine; seen in CI): SIGSTOPped when
+# `nadc plan` starts and resumed 0.5 s later, after plan has written to the planner (plan waits
+# for the planner's Reference, then sends). Plan keeps listening for one announcement period
+# and a half (1.5 s) after its writer exists, finds the recorder and waits for its reader too.
+rec="$work/rec_late"
+start_client record_late record --out "$rec"
+rec_pid=$client_pid
+wait_for_log record_late "recording every nadc topic" 10 || failed "late recorder started"
+sleep 1  # the recorder is matched with the running services (its discovery is over)
+rec_nadc=$(pgrep -P "$rec_pid" -x nadc) || failed "no nadc under the late recorder's timeout"
+kill -STOP "${rec_nadc:-none}" || true
+code_plan=0
+timeout 30 "$nadc" plan line --wait 10 --domain "$domain" \
+  >"$work/logs/plan_late.log" 2>&1 &
+plan_pid=$!
+sleep 0.5
+kill -CONT "${rec_nadc:-none}" || true
+wait "$plan_pid" || code_plan=$?
+plan_id=$(sed -n 's/^sent plan \([0-9]*\) .*/\1/p' "$work/logs/plan_late.log")
+kill -INT "$rec_pid"
+wait "$rec_pid" || true
+check "late recorder: plan succeeded (exit $code_plan)" test "$code_plan" -eq 0
+check "late recorder: it has PlanRequest ${plan_id:-?} (it answered discovery 0.5 s late)" \
+  awk -F, -v id="${plan_id:-none}" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "plan_id") c = i; next }
+    c && $c == id { found = 1 } END { exit !found }' "$rec/PlanRequest.csv"
 
 stop_and_check plant 1
 stop_and_check planner 1
