@@ -94,7 +94,7 @@ std::vector<KeyDistribution> varyOf(const McOptions& o, const std::vector<std::s
 }
 
 std::string scenarioName(const std::string& file) {
-  return file.empty() ? "paper" : std::filesystem::path(file).stem().string();
+  return file.empty() ? "nadc" : std::filesystem::path(file).stem().string();
 }
 
 std::vector<MonteCarloConfiguration> configurationsOf(const McOptions& o,
@@ -200,8 +200,7 @@ void addMcCommand(CLI::App& app, Action& action) {
   c->add_option("--runs", o->runs, "number of runs (run i: seeds from --seed and i)")->required();
   c->add_option("--run", o->run, "only run I (0-based) of the --runs; with --out also its traces")
       ->type_name("I");
-  c->add_option("--scenario", o->scenario_file, "scenario YAML file (default: the paper's)")
-      ->check(CLI::ExistingFile);
+  c->add_option("--scenario", o->scenario_file, kScenarioOptionHelp)->check(CLI::ExistingFile);
   c->add_option("--compare", o->compare, "scenario files run on the same draws (paired)")
       ->check(CLI::ExistingFile)
       ->type_name("A.yaml B.yaml");

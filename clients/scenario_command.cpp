@@ -13,15 +13,22 @@ void addScenarioCommand(CLI::App& app, Action& action) {
     std::vector<std::string> overrides;
     bool keys{false};
     bool markdown{false};
+    bool paper{false};
   };
   auto options = std::make_shared<Options>();
   CLI::App* c = app.add_subcommand(
-      "scenario", "Print the effective scenario (defaults, file, --set) as YAML, validated");
+      "scenario",
+      "Print the effective scenario (nadc's default or the file, then --set) as YAML, validated");
   c->footer(
       "Example: nadc scenario --set controller.kd=0.3 > my.yaml\n"
+      "         nadc scenario --paper > deploy/scenarios/paper.yaml   (every key's paper value)\n"
       "         nadc scenario --keys\n"
       "         nadc scenario --keys --markdown   (the README's key table)");
-  c->add_option("--scenario", options->file, "scenario YAML file")->check(CLI::ExistingFile);
+  CLI::Option* file =
+      c->add_option("--scenario", options->file, kScenarioOptionHelp)->check(CLI::ExistingFile);
+  c->add_flag("--paper", options->paper,
+              "the paper's scenario (each key's default) instead of nadc's default")
+      ->excludes(file);
   c->add_option("--set", options->overrides, "override one key")->type_name("KEY=VALUE");
   c->add_flag("--keys", options->keys,
               "list every key: type, default, unit, allowed range, meaning");
@@ -33,7 +40,13 @@ void addScenarioCommand(CLI::App& app, Action& action) {
         return 0;
       }
       // Loaded (and refused) before anything is printed.
-      const Scenario scenario = loadScenario(options->file, options->overrides);
+      Scenario scenario = paperScenario();
+      if (options->paper) {
+        for (const auto& o : options->overrides) applyScenarioOverride(scenario, o);
+        requireValid(scenario);
+      } else {
+        scenario = loadScenario(options->file, options->overrides);
+      }
       std::cout << "# nadc scenario (every key; see `nadc scenario --keys`)\n"
                 << scenarioToYaml(scenario);
       return 0;

@@ -17,8 +17,7 @@ void ScenarioOptions::addTo(CLI::App& c) {
   c.add_option("--controller", controller, "adaptive, nonadaptive or both")
       ->check(CLI::IsMember({"adaptive", "nonadaptive", "both"}))
       ->capture_default_str();
-  c.add_option("--scenario", scenario_file, "scenario YAML file (default: the paper's)")
-      ->check(CLI::ExistingFile);
+  c.add_option("--scenario", scenario_file, kScenarioOptionHelp)->check(CLI::ExistingFile);
   c.add_option("--set", overrides, "override one scenario key, e.g. --set controller.kd=0.3")
       ->type_name("KEY=VALUE");
   // Parsed by the schema, not by CLI11 (whose checks accepted -1 into an unsigned seed and
@@ -60,7 +59,7 @@ void setFromOption(Scenario& s, const char* option, const char* key,
 
 Scenario ScenarioOptions::load() const {
   Scenario s = paperScenario();
-  if (!scenario_file.empty()) applyScenarioFile(s, scenario_file);
+  applyScenarioSource(s, scenario_file);
   for (const auto& o : overrides) applyScenarioOverride(s, o);
   setFromOption(s, "--seed", "seed", seed_text);
   setFromOption(s, "--duration", "timing.duration_s", duration_text);
@@ -68,6 +67,10 @@ Scenario ScenarioOptions::load() const {
   requireValid(s);
   if (!out_dir.empty()) requireWritableFolder("--out", out_dir);
   return s;
+}
+
+std::string ScenarioOptions::sourceName() const {
+  return scenario_file.empty() ? defaultScenarioName() : scenario_file;
 }
 
 void requireWritableFolder(const std::string& option, const std::string& dir) {

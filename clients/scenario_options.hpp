@@ -28,6 +28,8 @@ struct ScenarioOptions {
   /// The scenario after file, --set, --seed, --duration, --deterministic, validated; and a
   /// writable --out folder (created if missing). Throws ConfigError before any work.
   Scenario load() const;
+  /// What load() starts from: the --scenario file, or nadc's built-in default.
+  std::string sourceName() const;
   std::vector<ControllerKind> controllers() const;
 };
 

@@ -34,6 +34,7 @@ void addSimCommand(CLI::App& app, Action& action) {
   c->callback([options, robots, health, &action] {
     action = [options, robots, health] {
       const Scenario scenario = options->load();
+      std::cout << "scenario " << options->sourceName() << '\n';
       FleetTraces fleet;
       for (ControllerKind kind : options->controllers()) {
         const auto start = std::chrono::steady_clock::now();

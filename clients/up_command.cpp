@@ -206,6 +206,7 @@ void addUpCommand(CLI::App& app, Action& action) {
       applyScenarioOverride(scenario, "timing.mode=" + o->mode);
       std::signal(SIGINT, onInterrupt);
       std::signal(SIGTERM, onInterrupt);
+      if (!o->quiet) std::cout << "scenario " << o->scenario.sourceName() << '\n';
       std::string log_dir;
       if (!o->scenario.out_dir.empty()) {
         log_dir = o->scenario.out_dir + "/logs";

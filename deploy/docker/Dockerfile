@@ -48,6 +48,8 @@ COPY idl idl
 COPY services services
 COPY plant_sim plant_sim
 COPY clients clients
+# nadc's default scenario, built into every executable (services/common/CMakeLists.txt)
+COPY deploy/scenarios/nadc.yaml deploy/scenarios/
 COPY deploy/docker/stage-executables.sh deploy/docker/runtime-packages.txt deploy/docker/
 ARG NADC_JOBS
 RUN set -eu; \

@@ -26,8 +26,14 @@
 #   no-disturbance error 5.95 s after the fault (2x: 5.70 s); RMS [40, 180] s 0.00134 m.
 #   Seeds 1-5: NIS inside its interval in all 10 windows; recovery 5.9-5.95 s on seeds 1, 2,
 #   3, 5 and 23.1 s on seed 4 (a late excursion of the 5 s RMS above 1.5x); RMS 0.00131-
-#   0.00142 m. The issue's RMS <= 0.00133 m on seed 1 is NOT met (0.00134 m); over the 100
-#   Monte Carlo runs the mean is 0.001314 m against resetting.yaml's 0.001318 m.
+#   0.00142 m. The issue's RMS <= 0.00133 m on seed 1 is NOT met (0.0013419 m against
+#   resetting.yaml's 0.0013319 m); over the 100 Monte Carlo runs the mean is 0.001314 m against
+#   resetting.yaml's 0.001318 m.
+# Also tried, over the same 100 draws and on seed 1: resets after 2 rejections (q 2e-6 to
+# 2e-5), or q = 1e-5 with gate_nis 11 or 12.5. Several meet RMS <= 0.00133 m on seed 1 and
+# improve the fault figures (q = 5e-6, resets after 2: peak -5.5 mm, recovery -13 s against
+# resetting.yaml), but each resets the estimator during start-up or before the fault on some
+# seed of tests/unit/health_replay_test.cpp (DEGRADED before the fault): not chosen.
 estimator:
   q_weights: 2e-5
   adaptive_r: true

@@ -13,7 +13,8 @@
 #   - /healthz says OK, /metrics carries the per-robot series; HealthStatus says OK
 #   - EstimatorDiagnostics flow: finite innovations, mean diag(P) decreasing
 #   - the paper's disturbance (15 kg at 0.4 m, right wheel friction ×10, at t = 20 s)
-#     degrades health, and health recovers once the estimator has adapted
+#     degrades health, and health recovers once the estimator has adapted (nadc's estimator,
+#     the containers' default: seconds; a background watch of /healthz keeps every answer)
 #   - the plant container on the MuJoCo engine (plant.engine: mujoco): the controller drives it
 #   - with the controller container stopped the plant applies zero torque (stale intervals
 #     count up) and health reports the fault
@@ -72,11 +73,12 @@ health_window 5 "$work/health_ok.jsonl"
 
 # --- the paper's disturbance ---------------------------------------------------------------
 # Scheduled at t = 20 s of the run (the paper's is at 10 s, before this test can have checked
-# health): the estimator's gain falls as P shrinks, so the later the disturbance the longer it
-# takes to adapt (in the in-process simulation ~70 s at 10-20 s, ~220 s at 30 s). Sent late,
+# health). The paper's estimator would take the longer to adapt the later the disturbance (its
+# gain falls as P shrinks); nadc's keeps its gain (process noise on the weights). Sent late,
 # it applies at once. `nadc inject` returns once the plant's RobotState counts it as queued;
 # it sends once both subscribers (plant and recorder) matched, so the recorder has both too.
 step "inject the paper's disturbance"
+healthz_watch  # from here on every /healthz answer is kept (health degrades for seconds)
 timeout 90 docker-compose "${compose_files[@]}" run --rm -T --entrypoint /bin/sh cli -c "
   set -e
   nadc inject payload --mass 15 --offset 0.4 --at 20 --robot 1 --subscribers 2 $dds_options
@@ -108,12 +110,19 @@ for expected in RobotState:200 Reference:200 WheelTorque:200 EstimatorDiagnostic
 done
 
 step "health degrades"
-# The estimator sees the change first: its innovations jump (reason innovation_high).
-wait_healthz 503 60 'innovation_high' || fail "health did not degrade after the disturbance"
-prometheus_alert NadcRobotDegraded firing 30 || fail "Prometheus' DEGRADED alert did not fire"
+# The estimator sees the change first. The containers run nadc's estimator
+# (deploy/docker/scenario.yaml): it rejects the jumped innovations and, after 3 in a row,
+# reopens P (reason estimator_reset); the paper's estimator would say innovation_high. It is
+# DEGRADED for seconds (6 s in the in-process run), possibly over before this step began: the
+# watch kept every answer since the injection.
+watched_healthz 503 60 'estimator_reset|innovation_high' \
+  || fail "health did not degrade after the disturbance"
+degraded_line=$watched_line degraded_s=$watched_s
+prometheus_alert_fired NadcRobotDegraded 30 || fail "Prometheus' DEGRADED alert did not fire"
 
 step "health recovers (estimator adapts)"
-wait_healthz 200 200 || fail "health did not recover after the disturbance"
+watched_healthz 200 200 '' "$degraded_line" || fail "health did not recover after the disturbance"
+echo "DEGRADED for $(awk -v a="$degraded_s" -v b="$watched_s" 'BEGIN { printf "%.1f", b - a }') s"
 prometheus_alert NadcRobotDegraded absent 30 || fail "Prometheus' DEGRADED alert did not resolve"
 docker stats --no-stream --format '  {{.Name}}: CPU {{.CPUPerc}}, memory {{.MemUsage}}' || true
 

@@ -165,6 +165,51 @@ wait_healthz() {
   done
 }
 
+# healthz_watch: /healthz every 0.25 s in the background, each answer a line of
+# $work/healthz_watch.log: "SECONDS CODE BODY" (seconds since the watch began, the body on one
+# line). A state shorter than the steps between two checks is still seen: nadc's estimator
+# degrades for seconds, not minutes, after the paper's disturbance. compose_cleanup ends it.
+healthz_watch() {
+  local log=$work/healthz_watch.log
+  : >"$log"
+  (
+    t0=$(date +%s.%N)
+    while :; do
+      code=$(http_get /healthz "$work/healthz_watch.json")
+      printf '%s %s %s\n' "$(elapsed "$t0")" "$code" \
+        "$(tr -d '\n' <"$work/healthz_watch.json" 2>/dev/null | head -c 2000)" >>"$log"
+      sleep 0.25
+    done
+  ) &
+  background_pids+=("$!")
+}
+
+# watched_healthz CODE SECONDS [REGEX [AFTER]]: waits up to SECONDS until healthz_watch has
+# logged CODE (with a body matching REGEX) after line AFTER of its log (default 0); prints that
+# answer and sets watched_line to its line number and watched_s to its time.
+watched_healthz() {
+  local code=$1 seconds=$2 regex=${3:-} after=${4:-0} t0 hit
+  t0=$(date +%s.%N)
+  while :; do
+    hit=$(awk -v after="$after" -v code="$code" -v re="$regex" \
+      'NR > after && $2 == code && (re == "" || $0 ~ re) { print NR " " $1; exit }' \
+      "$work/healthz_watch.log")
+    if [ -n "$hit" ]; then
+      watched_line=${hit%% *}
+      watched_s=${hit##* }
+      echo "/healthz $code at $watched_s s of the watch: $(sed -n "${watched_line}p" \
+        "$work/healthz_watch.log" | cut -d' ' -f3- | head -c 400)"
+      return 0
+    fi
+    if awk -v t="$(elapsed "$t0")" -v s="$seconds" 'BEGIN {exit !(t > s)}'; then
+      echo "/healthz: no $code${regex:+ matching $regex} in the watch after line $after" \
+        "within $seconds s; last: $(tail -n 1 "$work/healthz_watch.log" | head -c 400)" >&2
+      return 1
+    fi
+    sleep 0.5
+  done
+}
+
 # up_and_subscribe N: `up` (with the profiles of up_profiles), and at once a client container reading N EstimatorDiagnostics into
 # $work/diagnostics.jsonl, so the window starts while the estimator still learns (P falls).
 up_and_subscribe() {
@@ -231,6 +276,17 @@ prometheus_alert() {
   prometheus_wait /api/v1/alerts "$2" "$3" '
 states = [a["state"] for a in data["alerts"] if a["labels"].get("alertname") == sys.argv[1]]
 print("firing" if "firing" in states else (states[0] if states else "absent"))' "$1"
+}
+
+# prometheus_alert_fired NAME SECONDS: Prometheus' ALERTS series has alert NAME firing at some
+# time of the last 15 minutes (seen also when it has resolved already).
+prometheus_alert_fired() {
+  local query
+  query=$(python3 -c 'import sys, urllib.parse; print(urllib.parse.quote(sys.argv[1]))' \
+    "max_over_time(ALERTS{alertname=\"$1\",alertstate=\"firing\"}[15m])")
+  echo "alert $1 (history):"
+  prometheus_wait "/api/v1/query?query=$query" fired "$2" '
+print("fired" if data["result"] else "never")'
 }
 
 # prometheus_target_up SECONDS: Prometheus scrapes the monitor (every active target "up").

@@ -31,7 +31,7 @@ short=(--set timing.duration_s=20 --vary 'disturbance.fault_time_s=uniform(8,12)
 "$nadc" mc --runs 4 "${short[@]}" --jobs 3 --out "$work/b" >/dev/null || exit 1
 "$nadc" mc --runs 4 "${short[@]}" --run 2 --out "$work/c" >/dev/null || exit 1
 for f in a/runs.csv a/summary.csv a/paired.csv a/summary.txt a/boxplots.png \
-  c/run_2_paper/trace_adaptive.csv c/run_2_paper/fig4.png; do
+  c/run_2_nadc/trace_adaptive.csv c/run_2_nadc/fig4.png; do
   [ -s "$work/$f" ] || { echo "FAIL: no $f"; fail=1; }
 done
 cmp -s "$work/a/runs.csv" "$work/b/runs.csv" || { echo "FAIL: --jobs 1 and 3 differ"; fail=1; }

@@ -541,7 +541,8 @@ TEST(ScenarioSchema, paper_yaml_spells_out_exactly_the_defaults) {
   // the defaults
   ASSERT_GE(paper.size(), generated.size());
   EXPECT_EQ(paper.substr(paper.size() - generated.size()), generated)
-      << "regenerate: build/bin/nadc scenario > deploy/scenarios/paper.yaml (keep the header)";
+      << "regenerate: build/bin/nadc scenario --paper > deploy/scenarios/paper.yaml (keep the "
+         "header)";
   Scenario read;
   applyScenarioYaml(read, paper, "paper.yaml");
   EXPECT_EQ(scenarioToYaml(read), generated);
@@ -564,6 +565,36 @@ TEST(ScenarioSchema, every_deployed_scenario_loads_and_validates) {
   cautious.law = ControlLaw::kCertaintyEquivalence;
   EXPECT_EQ(scenarioToYaml(cautious),
             scenarioToYaml(loadScenario(kSourceDir + "/deploy/scenarios/nadc.yaml", {})));
+}
+
+TEST(ScenarioDefault, without_a_file_nadc_yaml_built_in_is_the_scenario) {
+  // GIVEN deploy/scenarios/nadc.yaml as it is in the source tree
+  const std::string file = kSourceDir + "/deploy/scenarios/nadc.yaml";
+  // WHEN a scenario is loaded without a file
+  const Scenario by_default = loadScenario("", {});
+  // THEN it is that file's scenario (the built-in text is the file, byte for byte), not the
+  // paper's: nadc's estimator has process noise and adaptive R
+  EXPECT_EQ(defaultScenarioYaml(), readFile(file)) << "reconfigure: the built-in copy is stale";
+  EXPECT_EQ(scenarioToYaml(by_default), scenarioToYaml(loadScenario(file, {})));
+  EXPECT_NE(scenarioToYaml(by_default), scenarioToYaml(paperScenario()));
+  EXPECT_GT(by_default.kalman.q_weights, 0.0);
+  EXPECT_TRUE(by_default.kalman.adaptive_r);
+  // AND a file replaces the default (it applies onto the paper's scenario): paper.yaml runs
+  // the paper's estimator
+  EXPECT_EQ(scenarioToYaml(loadScenario(kSourceDir + "/deploy/scenarios/paper.yaml", {})),
+            scenarioToYaml(paperScenario()));
+}
+
+TEST(ScenarioDefault, the_containers_run_nadcs_default_but_for_timing_and_disturbances) {
+  // GIVEN the compose deployment's scenario (deploy/docker/scenario.yaml)
+  Scenario deployed = loadScenario(kSourceDir + "/deploy/docker/scenario.yaml", {});
+  const Scenario by_default = loadScenario("", {});
+  // WHEN its timing and disturbances (the deployment's own choices) are set aside
+  EXPECT_EQ(deployed.timing.mode, TimingMode::kRealtime);
+  deployed.timing = by_default.timing;
+  deployed.disturbances = by_default.disturbances;
+  // THEN every other key is nadc's default: the containers run nadc's estimator
+  EXPECT_EQ(scenarioToYaml(deployed), scenarioToYaml(by_default));
 }
 
 TEST(ScenarioYaml, a_duplicate_key_is_refused_naming_it_and_both_lines) {

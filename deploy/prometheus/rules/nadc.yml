@@ -36,9 +36,12 @@ groups:
         annotations:
           summary: "robot {{ $labels.robot }}: {{ $value | printf \"%.0f\" }} DDS deadline misses in the last minute"
 
+      # 2 s: nadc's estimator is DEGRADED for about 6 s after the paper's disturbance (it
+      # adapts in seconds); with a scrape and an evaluation every 2 s an alert that must hold
+      # for F seconds fires for every state of F + 2 s or longer (4 s would need 6 s).
       - alert: NadcRobotDegraded
         expr: nadc_health_state == 1
-        for: 4s
+        for: 2s
         labels:
           severity: warning
         annotations:

@@ -5,16 +5,17 @@ rule_files:
 evaluation_interval: 2s
 
 tests:
-  # DEGRADED from t = 6 s to 14 s: pending at 6 s, firing once it held 4 s (10 s), gone at 16 s.
+  # Robot 1 DEGRADED from t = 6 s to 14 s: pending at 6 s, firing once it held 2 s (8 s), gone
+  # at 16 s. Robot 2 DEGRADED in one sample (6 s): pending, never firing.
   - interval: 2s
     input_series:
       - series: 'nadc_health_state{robot="1"}'
         values: '0 0 0 1 1 1 1 1 0 0 0'
       - series: 'nadc_health_state{robot="2"}'
-        values: '0 0 0 0 0 0 0 0 0 0 0'
+        values: '0 0 0 1 0 0 0 0 0 0 0'
     alert_rule_test:
-      - {eval_time: 8s, alertname: NadcRobotDegraded, exp_alerts: []}
-      - eval_time: 10s
+      - {eval_time: 6s, alertname: NadcRobotDegraded, exp_alerts: []}
+      - eval_time: 8s
         alertname: NadcRobotDegraded
         exp_alerts:
           - exp_labels: {robot: "1", severity: warning}

@@ -120,6 +120,19 @@ void applyScenarioFile(Scenario& s, const std::string& path) {
   applyScenarioYaml(s, readFile(path), path);
 }
 
+const std::string& defaultScenarioName() {
+  static const std::string name = "deploy/scenarios/nadc.yaml (built in)";
+  return name;
+}
+
+void applyScenarioSource(Scenario& s, const std::string& file) {
+  if (file.empty()) {
+    applyScenarioYaml(s, defaultScenarioYaml(), defaultScenarioName());
+  } else {
+    applyScenarioFile(s, file);
+  }
+}
+
 std::vector<VaryText> readMonteCarloVary(const std::string& path) {
   std::vector<VaryText> out;
   try {
@@ -165,7 +178,7 @@ void requireValid(const Scenario& s) {
 
 Scenario loadScenario(const std::string& file, const std::vector<std::string>& overrides) {
   Scenario s = paperScenario();
-  if (!file.empty()) applyScenarioFile(s, file);
+  applyScenarioSource(s, file);
   for (const auto& o : overrides) applyScenarioOverride(s, o);
   requireValid(s);
   return s;

@@ -26,8 +26,7 @@ namespace nadc::dds {
 
 void ServiceOptions::addTo(CLI::App& app, bool with_robot_id, int default_wait_readers) {
   wait_readers = default_wait_readers;
-  app.add_option("--scenario", scenario_file, "scenario YAML file (default: the paper's)")
-      ->check(CLI::ExistingFile);
+  app.add_option("--scenario", scenario_file, kScenarioOptionHelp)->check(CLI::ExistingFile);
   app.add_option("--set", overrides, "override one scenario key, e.g. --set controller.kd=0.3")
       ->type_name("KEY=VALUE");
   if (with_robot_id) {

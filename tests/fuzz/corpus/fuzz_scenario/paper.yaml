@@ -1,6 +1,7 @@
 # The paper scenario (Bugeja & Fabri 2006, Section 5) with every choice docs/MODEL.md makes.
-# These are exactly the built-in defaults: a run with this file equals a run without it.
-# Regenerate: build/bin/nadc scenario > deploy/scenarios/paper.yaml
+# These are exactly the keys' defaults: run the paper's estimator with --scenario and this file
+# (without --scenario, nadc runs its own default, deploy/scenarios/nadc.yaml).
+# Regenerate: build/bin/nadc scenario --paper > deploy/scenarios/paper.yaml
 # nadc scenario (every key; see `nadc scenario --keys`)
 
 robot:

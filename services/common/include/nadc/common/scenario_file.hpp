@@ -32,10 +32,25 @@ struct VaryText {
 /// The file's montecarlo.vary entries in file order (none without the section); throws
 /// ConfigError naming the file:line of a malformed one.
 std::vector<VaryText> readMonteCarloVary(const std::string& path);
+/// nadc's default scenario file: deploy/scenarios/nadc.yaml, built into the binary (so an
+/// installed service or a container needs no source tree). Every command and service given
+/// no --scenario runs it: the paper's scenario with nadc's estimator, whose uncertainty is
+/// true (issue 13). A --scenario file replaces it; run the paper's own estimator with
+/// --scenario deploy/scenarios/paper.yaml.
+const std::string& defaultScenarioYaml();
+/// The --scenario option's help text (every command and service).
+inline constexpr const char* kScenarioOptionHelp =
+    "scenario YAML file (default: nadc's, deploy/scenarios/nadc.yaml, built in; the paper's "
+    "estimator: deploy/scenarios/paper.yaml)";
+/// How messages name the built-in default ("deploy/scenarios/nadc.yaml (built in)").
+const std::string& defaultScenarioName();
+/// The scenario source onto `scenario`: the file if one is given, else the built-in default.
+void applyScenarioSource(Scenario& scenario, const std::string& file);
 /// Applies "KEY=VALUE".
 void applyScenarioOverride(Scenario& scenario, const std::string& assignment);
 
-/// The paper scenario, then the file (if any), then the overrides, then validate(): throws
+/// The paper scenario, then the file (the built-in default if none: applyScenarioSource), then
+/// the overrides, then validate(): throws
 /// ConfigError listing every violation.
 Scenario loadScenario(const std::string& file, const std::vector<std::string>& overrides);
 
