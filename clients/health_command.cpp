@@ -1,5 +1,8 @@
 // `nadc health`: a live terminal view of every robot's health (HealthStatus from nadc-monitor)
-// and estimator (EstimatorDiagnostics), refreshed in place until Ctrl-C.
+// and estimator (EstimatorDiagnostics), refreshed in place until Ctrl-C. Each robot's condition
+// is the monitor's (/healthz): its level as OK / WARN / ERROR, or STALE when no HealthStatus
+// of the robot came for --stale-after seconds (the monitor publishes each robot every second:
+// a STALE robot's monitor, or the robot itself, is gone, and its last level is history).
 #include <unistd.h>
 
 #include <chrono>
@@ -13,7 +16,9 @@
 
 #include "commands.hpp"
 #include "dds_client.hpp"
+#include "nadc/dds/conversions.hpp"
 #include "nadc/dds/types.hpp"
+#include "nadc/scenario/scenario.hpp"
 
 namespace nadc::cli {
 
@@ -24,10 +29,12 @@ struct HealthOptions {
   double interval_s{0.5};
   bool once{false};
   double wait_s{10.0};
+  double stale_after_s{paperScenario().health.stale_after_s};
 };
 
 struct RobotView {
-  std::map<std::string, msg::HealthStatus> status;  ///< service → newest
+  std::map<std::string, msg::HealthStatus> status;          ///< service → newest
+  std::chrono::steady_clock::time_point system_received{};  ///< of the newest "system" status
   std::optional<msg::EstimatorDiagnostics> diag;
   double p_trace_prev{NAN};
   std::chrono::steady_clock::time_point p_prev_time{};
@@ -57,7 +64,21 @@ bool controllerStopped(const RobotView& r) {
   return false;
 }
 
-std::string renderHealthTable(const std::map<std::uint32_t, RobotView>& robots, bool color) {
+/// The robot's condition (health_rules.hpp "condition") from its newest "system" HealthStatus
+/// and that sample's age; "?" before the first one.
+std::string conditionOf(const RobotView& r, double stale_after_s,
+                        std::chrono::steady_clock::time_point now) {
+  const auto sys = r.status.find("system");
+  if (sys == r.status.end()) return "?";
+  const double age_s = std::chrono::duration<double>(now - r.system_received).count();
+  // An unknown level (a newer monitor's) is no verdict this build can map: ERROR.
+  const HealthLevel level = dds::toCore(sys->second.level()).value_or(HealthLevel::kFault);
+  return conditionName(condition(level, age_s, stale_after_s));
+}
+
+std::string renderHealthTable(const std::map<std::uint32_t, RobotView>& robots, bool color,
+                              double stale_after_s) {
+  const auto now = std::chrono::steady_clock::now();
   const auto paint = [&](msg::HealthLevel l) {
     if (!color) return std::string(levelName(l));
     const char* c = l == msg::HEALTH_OK         ? "\033[32m"
@@ -67,8 +88,9 @@ std::string renderHealthTable(const std::map<std::uint32_t, RobotView>& robots, 
   };
   std::string out;
   char line[512];
-  std::snprintf(line, sizeof line, "%-6s %-9s %8s %11s %9s %10s %12s %11s %9s\n", "robot", "state",
-                "k", "innov[N m]", "NIS", "trace(P)", "P trend[/s]", "err", "deadline");
+  std::snprintf(line, sizeof line, "%-6s %-9s %-9s %8s %11s %9s %10s %12s %11s %9s\n", "robot",
+                "state", "condition", "k", "innov[N m]", "NIS", "trace(P)", "P trend[/s]", "err",
+                "deadline");
   out += line;
   for (const auto& [id, r] : robots) {
     const auto sys = r.status.find("system");
@@ -90,8 +112,9 @@ std::string renderHealthTable(const std::map<std::uint32_t, RobotView>& robots, 
       trend = r.p_trend_per_s;
     }
     const unsigned long long deadline = sys == r.status.end() ? 0 : sys->second.deadline_missed();
-    std::snprintf(line, sizeof line, "%-6u %-*s %8s %11s %9s %10s %12s %11s %9llu\n", id, 9 + pad,
-                  state.c_str(), k.c_str(), cell("%.3f", innov).c_str(), cell("%.3g", nis).c_str(),
+    std::snprintf(line, sizeof line, "%-6u %-*s %-9s %8s %11s %9s %10s %12s %11s %9llu\n", id,
+                  9 + pad, state.c_str(), conditionOf(r, stale_after_s, now).c_str(), k.c_str(),
+                  cell("%.3f", innov).c_str(), cell("%.3g", nis).c_str(),
                   cell("%.1f", ptrace).c_str(), cell("%.4g", trend).c_str(),
                   cell("%.4f", err).c_str(), deadline);
     out += line;
@@ -111,7 +134,9 @@ int runHealth(const HealthOptions& o) {
   auto participant = o.dds.participant("health");
   dds::TakeListener<msg::HealthStatus> health([&](const msg::HealthStatus& h, const auto&) {
     std::lock_guard lock(mutex);
-    robots[h.robot_id()].status[h.service().to_string()] = h;
+    RobotView& r = robots[h.robot_id()];
+    r.status[h.service().to_string()] = h;
+    if (h.service().to_string() == "system") r.system_received = std::chrono::steady_clock::now();
   });
   dds::TakeListener<msg::EstimatorDiagnostics> diag(
       [&](const msg::EstimatorDiagnostics& d, const auto&) {
@@ -152,7 +177,7 @@ int runHealth(const HealthOptions& o) {
     bool have_status = false;
     {
       std::lock_guard lock(mutex);
-      text = renderHealthTable(robots, false);
+      text = renderHealthTable(robots, false, o.stale_after_s);
       for (const auto& [id, r] : robots) have_status = have_status || r.status.count("system");
     }
     participant.reset();
@@ -169,7 +194,7 @@ int runHealth(const HealthOptions& o) {
     std::string text;
     {
       std::lock_guard lock(mutex);
-      text = renderHealthTable(robots, tty);
+      text = renderHealthTable(robots, tty, o.stale_after_s);
     }
     if (tty) {
       std::cout << "\033[H\033[2J"
@@ -194,6 +219,11 @@ void addHealthCommand(CLI::App& app, Action& action) {
   c->add_flag("--once", o->once, "print one table (after the first HealthStatus) and exit");
   c->add_option("--wait", o->wait_s, "--once: seconds to wait for the monitor")
       ->check(CLI::Range(0.1, 3600.0))
+      ->capture_default_str();
+  c->add_option("--stale-after", o->stale_after_s,
+                "seconds without a robot's HealthStatus after which it is STALE (the key "
+                "health.stale_after_s)")
+      ->check(CLI::Range(0.1, 86400.0))
       ->capture_default_str();
   o->dds.addTo(*c);
   c->footer("Example: nadc health --domain 7");

@@ -13,18 +13,6 @@ namespace nadc::monitor {
 
 namespace {
 
-msg::HealthLevel toMsg(HealthLevel level) {
-  switch (level) {
-    case HealthLevel::kOk:
-      return msg::HEALTH_OK;
-    case HealthLevel::kDegraded:
-      return msg::HEALTH_DEGRADED;
-    case HealthLevel::kFault:
-      return msg::HEALTH_FAULT;
-  }
-  return msg::HEALTH_FAULT;
-}
-
 std::uint64_t deadlineOf(const WriterStatus& s, std::uint32_t id) {
   const auto it = s.deadline_missed.find(id);
   return it == s.deadline_missed.end() ? 0 : it->second;
@@ -248,7 +236,7 @@ void MonitorApp::publish(std::uint32_t id, const Robot& r, const std::string& se
   h.robot_id(id);
   h.service(service);
   h.k(r.k);
-  h.level(toMsg(report.level));
+  h.level(dds::toMsg(report.level));
   std::vector<msg::HealthReason> reasons;
   for (const HealthReason& reason : report.reasons) {
     if (reasons.size() == msg::HEALTH_REASONS_MAX) break;  // the IDL bounds

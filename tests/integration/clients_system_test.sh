@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # dds test: the `nadc` client commands against a running system (plant, controller, planner,
-# monitor in realtime mode): topics, echo, hz, record (+ trace), inject, plan, health, plot,
-# and their errors (unknown topic, no such robot, bad number).
+# monitor in realtime mode): topics, echo, hz, record (+ trace), inject, plan, health (with its
+# condition, STALE when the monitor stops), plot, and their errors (unknown topic, no such
+# robot, bad number).
 source "$(dirname "$0")/../support/lib.sh"
 enter_private_netns "$@"
 setup_work
@@ -94,6 +95,26 @@ $N health --once --wait 10 --domain $domain >"$work/health.txt" 2>"$work/logs/he
   || fail "health: $(cat "$work/logs/health.log")"
 cat "$work/health.txt"
 grep -Eq '^1 +(OK|DEGRADED|FAULT)' "$work/health.txt" || fail "health table"
+# The condition column is the level in ROS diagnostics' words while the monitor speaks
+grep -Eq '^1 +(OK +OK|DEGRADED +WARN|FAULT +ERROR) ' "$work/health.txt" \
+  || fail "health: condition is not the level's: $(cat "$work/health.txt")"
+# …and STALE once no HealthStatus of the robot came for --stale-after: the monitor (which
+# publishes every robot every second) is SIGSTOPped under a live view. Positive control: the
+# live view shows no STALE while the monitor runs.
+timeout 60 "$NADC_BIN_DIR/nadc" health --interval 0.25 --stale-after 3 --domain $domain \
+  >"$work/health_live.txt" 2>"$work/logs/health_live.log" &
+live_pid=$!
+sleep 4
+grep -Eq '^1 +[A-Z]+ +STALE ' "$work/health_live.txt" \
+  && fail "health: STALE while the monitor runs: $(grep -E '^1 ' "$work/health_live.txt" | sort | uniq -c)"
+kill -STOP "${pid[monitor]}"
+sleep 5  # 3 s without a HealthStatus, and margin
+kill -CONT "${pid[monitor]}"
+kill -INT "$live_pid"
+wait "$live_pid" || true
+grep -Eq '^1 +[A-Z]+ +STALE ' "$work/health_live.txt" \
+  || fail "health: no STALE with the monitor stopped: $(tail -n 4 "$work/health_live.txt")"
+echo "health: STALE with the monitor stopped ($(grep -Ec '^1 +[A-Z]+ +STALE ' "$work/health_live.txt") tables)"
 
 echo "== --help has an example for every command"
 for c in topics echo hz record health plot inject plan; do

@@ -63,7 +63,7 @@ fi
 # --- nadc health: a running controller, then a stopped one ---------------------------------------
 timeout 30 "$nadc" health --once --domain "$domain" >"$work/logs/health_running.log" 2>&1 || true
 check "positive control: a running controller's row has its k" \
-  grep -E '^1 +[A-Z]+ +[0-9]+ ' "$work/logs/health_running.log"
+  grep -E '^1 +[A-Z]+ +[A-Z]+ +[0-9]+ ' "$work/logs/health_running.log"
 
 # positive control of the deadline rule: a miss after the loop closed is one
 kill -STOP "${pid[plant]}"
@@ -75,7 +75,7 @@ check_log monitor 'deadline_missed' "positive control: a 0.6 s stop of the plant
 stop_service controller
 wait_for_log monitor 'controller\.(service_gone|not_alive)' 20 || true
 timeout 30 "$nadc" health --once --domain "$domain" >"$work/logs/health_stopped.log" 2>&1 || true
-check "a stopped controller's row says stopped" grep -E '^1 +[A-Z]+ +stopped ' "$work/logs/health_stopped.log"
+check "a stopped controller's row says stopped" grep -E '^1 +[A-Z]+ +[A-Z]+ +stopped ' "$work/logs/health_stopped.log"
 check "…and shows no nan and no k -1" fails grep -E -i 'nan| -1 ' "$work/logs/health_stopped.log"
 sed 's/^/      | /' "$work/logs/health_stopped.log" | head -6
 

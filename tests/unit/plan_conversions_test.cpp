@@ -68,5 +68,12 @@ TEST(GateConversions, EveryLevelSurvivesTheRoundTripAndAnUnknownCodeIsNone) {
   EXPECT_FALSE(toCore(static_cast<msg::GateLevelCode>(9)));  // a rogue writer's CDR
 }
 
+TEST(HealthConversions, EveryLevelSurvivesTheRoundTripAndAnUnknownOneIsNone) {
+  for (const HealthLevel level : {HealthLevel::kOk, HealthLevel::kDegraded, HealthLevel::kFault})
+    EXPECT_EQ(toCore(toMsg(level)), level) << healthLevelName(level);
+  EXPECT_EQ(toMsg(HealthLevel::kDegraded), msg::HEALTH_DEGRADED);
+  EXPECT_FALSE(toCore(static_cast<msg::HealthLevel>(7)));  // a rogue writer's CDR
+}
+
 }  // namespace
 }  // namespace nadc::dds

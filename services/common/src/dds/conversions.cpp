@@ -63,6 +63,30 @@ std::optional<GateLevel> toCore(msg::GateLevelCode code) {
   return std::nullopt;
 }
 
+msg::HealthLevel toMsg(HealthLevel level) {
+  switch (level) {
+    case HealthLevel::kOk:
+      return msg::HEALTH_OK;
+    case HealthLevel::kDegraded:
+      return msg::HEALTH_DEGRADED;
+    case HealthLevel::kFault:
+      return msg::HEALTH_FAULT;
+  }
+  return msg::HEALTH_FAULT;  // unreachable: every level is named above
+}
+
+std::optional<HealthLevel> toCore(msg::HealthLevel level) {
+  switch (level) {
+    case msg::HEALTH_OK:
+      return HealthLevel::kOk;
+    case msg::HEALTH_DEGRADED:
+      return HealthLevel::kDegraded;
+    case msg::HEALTH_FAULT:
+      return HealthLevel::kFault;
+  }
+  return std::nullopt;
+}
+
 msg::ReferencePoint toMsg(const ReferencePoint& ref) {
   msg::ReferencePoint m;
   m.pose({ref.pose(0), ref.pose(1), ref.pose(2)});

@@ -8,9 +8,11 @@
 #include "diagnostics.h"
 #include "disturbance.h"
 #include "gate_status.h"
+#include "health_status.h"
 #include "nadc/control/dynamic_controller.hpp"
 #include "nadc/control/kinematic_controller.hpp"
 #include "nadc/health/command_gate.hpp"
+#include "nadc/health/health_rules.hpp"
 #include "nadc/reference/plan_spec.hpp"
 #include "nadc/reference/trajectory.hpp"
 #include "nadc/robot/plant.hpp"
@@ -31,6 +33,10 @@ inline constexpr double kMaxTorque_Nm = 1e6;
 msg::GateLevelCode toMsg(GateLevel level);
 /// nullopt for a code this build does not know (a newer peer's, or garbage).
 std::optional<GateLevel> toCore(msg::GateLevelCode code);
+
+msg::HealthLevel toMsg(HealthLevel level);
+/// nullopt for a level this build does not know (a newer peer's, or garbage).
+std::optional<HealthLevel> toCore(msg::HealthLevel level);
 
 msg::ReferencePoint toMsg(const ReferencePoint& ref);
 ReferencePoint toCore(const msg::ReferencePoint& ref);
