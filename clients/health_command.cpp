@@ -135,8 +135,9 @@ int runHealth(const HealthOptions& o) {
   dds::TakeListener<msg::HealthStatus> health([&](const msg::HealthStatus& h, const auto&) {
     std::lock_guard lock(mutex);
     RobotView& r = robots[h.robot_id()];
-    r.status[h.service().to_string()] = h;
-    if (h.service().to_string() == "system") r.system_received = std::chrono::steady_clock::now();
+    const std::string service = h.service().to_string();
+    r.status[service] = h;
+    if (service == "system") r.system_received = std::chrono::steady_clock::now();
   });
   dds::TakeListener<msg::EstimatorDiagnostics> diag(
       [&](const msg::EstimatorDiagnostics& d, const auto&) {

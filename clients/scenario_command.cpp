@@ -40,13 +40,8 @@ void addScenarioCommand(CLI::App& app, Action& action) {
         return 0;
       }
       // Loaded (and refused) before anything is printed.
-      Scenario scenario = paperScenario();
-      if (options->paper) {
-        for (const auto& o : options->overrides) applyScenarioOverride(scenario, o);
-        requireValid(scenario);
-      } else {
-        scenario = loadScenario(options->file, options->overrides);
-      }
+      const Scenario scenario = options->paper ? withOverrides(paperScenario(), options->overrides)
+                                               : loadScenario(options->file, options->overrides);
       std::cout << "# nadc scenario (every key; see `nadc scenario --keys`)\n"
                 << scenarioToYaml(scenario);
       return 0;

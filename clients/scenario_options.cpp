@@ -69,9 +69,7 @@ Scenario ScenarioOptions::load() const {
   return s;
 }
 
-std::string ScenarioOptions::sourceName() const {
-  return scenario_file.empty() ? defaultScenarioName() : scenario_file;
-}
+std::string ScenarioOptions::sourceName() const { return scenarioSourceName(scenario_file); }
 
 void requireWritableFolder(const std::string& option, const std::string& dir) {
   const std::string what = option + " " + dir + ": ";

@@ -184,30 +184,30 @@ healthz_watch() {
   background_pids+=("$!")
 }
 
-# watched_healthz CODE SECONDS [REGEX [AFTER]]: waits up to SECONDS until healthz_watch has
-# logged CODE (with a body matching REGEX) after line AFTER of its log (default 0); prints that
-# answer and sets watched_line to its line number and watched_s to its time.
+# healthz_logged CODE REGEX AFTER: whether healthz_watch has logged CODE (with a body matching
+# REGEX, if not empty) after line AFTER of its log; if so, sets watched_line to the first such
+# line's number and watched_s to its time.
+healthz_logged() {
+  local hit
+  hit=$(awk -v after="$3" -v code="$1" -v re="$2" \
+    'NR > after && $2 == code && (re == "" || $0 ~ re) { print NR " " $1; exit }' \
+    "$work/healthz_watch.log")
+  [ -n "$hit" ] || return 1
+  watched_line=${hit%% *}
+  watched_s=${hit##* }
+}
+
+# watched_healthz CODE SECONDS [REGEX [AFTER]]: waits up to SECONDS (whole) until
+# healthz_logged CODE REGEX AFTER (AFTER: default 0); prints that answer.
 watched_healthz() {
-  local code=$1 seconds=$2 regex=${3:-} after=${4:-0} t0 hit
-  t0=$(date +%s.%N)
-  while :; do
-    hit=$(awk -v after="$after" -v code="$code" -v re="$regex" \
-      'NR > after && $2 == code && (re == "" || $0 ~ re) { print NR " " $1; exit }' \
-      "$work/healthz_watch.log")
-    if [ -n "$hit" ]; then
-      watched_line=${hit%% *}
-      watched_s=${hit##* }
-      echo "/healthz $code at $watched_s s of the watch: $(sed -n "${watched_line}p" \
-        "$work/healthz_watch.log" | cut -d' ' -f3- | head -c 400)"
-      return 0
-    fi
-    if awk -v t="$(elapsed "$t0")" -v s="$seconds" 'BEGIN {exit !(t > s)}'; then
-      echo "/healthz: no $code${regex:+ matching $regex} in the watch after line $after" \
-        "within $seconds s; last: $(tail -n 1 "$work/healthz_watch.log" | head -c 400)" >&2
-      return 1
-    fi
-    sleep 0.5
-  done
+  local code=$1 seconds=$2 regex=${3:-} after=${4:-0}
+  if ! wait_until "$seconds" healthz_logged "$code" "$regex" "$after"; then
+    echo "/healthz: no $code${regex:+ matching $regex} in the watch after line $after" \
+      "within $seconds s; last: $(tail -n 1 "$work/healthz_watch.log" | head -c 400)" >&2
+    return 1
+  fi
+  echo "/healthz $code at $watched_s s of the watch: $(sed -n "${watched_line}p" \
+    "$work/healthz_watch.log" | cut -d' ' -f3- | head -c 400)"
 }
 
 # up_and_subscribe N: `up` (with the profiles of up_profiles), and at once a client container reading N EstimatorDiagnostics into

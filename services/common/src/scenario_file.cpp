@@ -5,6 +5,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <utility>
 
 #include "nadc/scenario/scenario_keys.hpp"
 
@@ -120,14 +121,13 @@ void applyScenarioFile(Scenario& s, const std::string& path) {
   applyScenarioYaml(s, readFile(path), path);
 }
 
-const std::string& defaultScenarioName() {
-  static const std::string name = "deploy/scenarios/nadc.yaml (built in)";
-  return name;
+std::string scenarioSourceName(const std::string& file) {
+  return file.empty() ? "deploy/scenarios/nadc.yaml (built in)" : file;
 }
 
 void applyScenarioSource(Scenario& s, const std::string& file) {
   if (file.empty()) {
-    applyScenarioYaml(s, defaultScenarioYaml(), defaultScenarioName());
+    applyScenarioYaml(s, defaultScenarioYaml(), scenarioSourceName(file));
   } else {
     applyScenarioFile(s, file);
   }
@@ -176,12 +176,16 @@ void requireValid(const Scenario& s) {
   throw ConfigError(message);
 }
 
-Scenario loadScenario(const std::string& file, const std::vector<std::string>& overrides) {
-  Scenario s = paperScenario();
-  applyScenarioSource(s, file);
+Scenario withOverrides(Scenario s, const std::vector<std::string>& overrides) {
   for (const auto& o : overrides) applyScenarioOverride(s, o);
   requireValid(s);
   return s;
+}
+
+Scenario loadScenario(const std::string& file, const std::vector<std::string>& overrides) {
+  Scenario s = paperScenario();
+  applyScenarioSource(s, file);
+  return withOverrides(std::move(s), overrides);
 }
 
 std::string scenarioToYaml(const Scenario& s) {

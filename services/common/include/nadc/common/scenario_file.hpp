@@ -42,8 +42,9 @@ const std::string& defaultScenarioYaml();
 inline constexpr const char* kScenarioOptionHelp =
     "scenario YAML file (default: nadc's, deploy/scenarios/nadc.yaml, built in; the paper's "
     "estimator: deploy/scenarios/paper.yaml)";
-/// How messages name the built-in default ("deploy/scenarios/nadc.yaml (built in)").
-const std::string& defaultScenarioName();
+/// How messages name the scenario source of `file`: the file, or for none the built-in default
+/// ("deploy/scenarios/nadc.yaml (built in)").
+std::string scenarioSourceName(const std::string& file);
 /// The scenario source onto `scenario`: the file if one is given, else the built-in default.
 void applyScenarioSource(Scenario& scenario, const std::string& file);
 /// Applies "KEY=VALUE".
@@ -56,6 +57,8 @@ Scenario loadScenario(const std::string& file, const std::vector<std::string>& o
 
 /// Throws ConfigError listing every violation of scenario.validate().
 void requireValid(const Scenario& scenario);
+/// `scenario` with the overrides applied, then validate()d (requireValid).
+Scenario withOverrides(Scenario scenario, const std::vector<std::string>& overrides);
 
 /// Every key and its value as a YAML document (nested by the dotted names), with comments.
 std::string scenarioToYaml(const Scenario& scenario);
