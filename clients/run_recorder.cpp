@@ -61,7 +61,7 @@ RunRecorder::RunRecorder(const std::string& profile_file, int domain, bool realt
   participant_->reader(state_topic, qos.control_reader, state_listener_.get());
   participant_->reader(ref_topic, qos.reference_reader, reference_listener_.get());
   participant_->reader(diag_topic, qos.stream_reader, diag_listener_.get());
-  participant_->reader(torque_topic, qos.control_reader, torque_listener_.get());
+  participant_->reader(torque_topic, qos.torque_reader, torque_listener_.get());
   participant_->reader(health_topic, "realtime_reader", health_listener_.get());
 }
 

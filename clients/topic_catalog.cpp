@@ -108,7 +108,7 @@ const std::vector<TopicInfo>& topicCatalog() {
   static const std::vector<TopicInfo> topics{
       {dds::topic::kRobotState, "RobotState", "nadc::msg::RobotState", "realtime_reader"},
       {dds::topic::kReference, "Reference", "nadc::msg::Reference", "realtime_reader"},
-      {dds::topic::kWheelTorque, "WheelTorque", "nadc::msg::WheelTorque", "realtime_reader"},
+      {dds::topic::kWheelTorque, "WheelTorque", "nadc::msg::WheelTorque", "torque_observer_reader"},
       {dds::topic::kDiagnostics, "EstimatorDiagnostics", "nadc::msg::EstimatorDiagnostics",
        "realtime_reader"},
       {dds::topic::kHealth, "HealthStatus", "nadc::msg::HealthStatus", "command_reader"},

@@ -118,7 +118,7 @@ PlantApp::PlantApp(const dds::ServiceOptions& options)
   auto* disturbance_topic = dds::topicOf<msg::Disturbance>(*participant_, dds::topic::kDisturbance);
   state_writer_ = participant_->writer(state_topic, qos.control_writer);
   dds::requireInstances(state_writer_, qos.control_writer, ids_.size());
-  torque_reader_ = participant_->reader(torque_topic, qos.control_reader, torque_listener_.get());
+  torque_reader_ = participant_->reader(torque_topic, qos.torque_reader, torque_listener_.get());
   participant_->reader(disturbance_topic, qos.command_reader, disturbance_listener_.get());
   participant_->reader(dds::topicOf<msg::GateRequest>(*participant_, dds::topic::kGateRequest),
                        qos.command_reader, gate_listener_.get());

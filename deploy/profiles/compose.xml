@@ -142,6 +142,114 @@
       </times>
     </data_reader>
 
+    <!-- WheelTorque: as the control (or lockstep) profiles, with EXCLUSIVE ownership. Each
+         robot's commands come from one controller only, the alive writer with the highest
+         ownership strength (a primary 100, `nadc-controller --standby` 50,
+         `--ownership-strength N` any); readers drop every other writer's samples. When the
+         owner's liveliness lapses (lease 1 s: killed, stopped, cut off) or it leaves, the
+         next strongest writer owns the robot from its next sample: the hot standby. Equal
+         strengths are broken by the writer's GUID. Ownership is request/offered: every
+         WheelTorque reader and writer must be EXCLUSIVE, a SHARED one matches nothing. -->
+    <data_writer profile_name="lockstep_torque_writer">
+      <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <ownershipStrength><value>100</value></ownershipStrength>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>5</sec></max_blocking_time></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>100000</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>100000000</max_samples>
+          <max_instances>1000</max_instances>
+          <max_samples_per_instance>100000</max_samples_per_instance>
+          <allocated_samples>4096</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <times>
+        <heartbeatPeriod><nanosec>20000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+      </times>
+    </data_writer>
+    <data_reader profile_name="lockstep_torque_reader">
+      <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>100000000</max_samples>
+          <max_instances>1000</max_instances>
+          <max_samples_per_instance>100000</max_samples_per_instance>
+          <allocated_samples>4096</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <times>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
+    </data_reader>
+    <data_writer profile_name="realtime_torque_writer">
+      <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <ownershipStrength><value>100</value></ownershipStrength>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><nanosec>10000000</nanosec></max_blocking_time></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <deadline><period><nanosec>200000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>1</sec></lease_duration>
+          <announcement_period><nanosec>250000000</nanosec></announcement_period>
+        </liveliness>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>64000</max_samples>
+          <max_instances>1000</max_instances>
+          <max_samples_per_instance>64</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <!-- fast repair: with the 3 s default heartbeat one lost packet on a lossy link holds
+           back every later sample of a reliable writer for seconds -->
+      <times>
+        <heartbeatPeriod><nanosec>10000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+      </times>
+    </data_writer>
+    <data_reader profile_name="realtime_torque_reader">
+      <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><nanosec>200000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>1</sec></lease_duration>
+        </liveliness>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>64000</max_samples>
+          <max_instances>1000</max_instances>
+          <max_samples_per_instance>64</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <times>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
+    </data_reader>
+
     <!-- realtime, everything else (references, diagnostics, health, commands) -->
     <data_writer profile_name="realtime_writer">
       <qos>
@@ -169,6 +277,29 @@
     <data_reader profile_name="realtime_reader">
       <qos>
         <data_sharing><kind>OFF</kind></data_sharing>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>200</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>200000</max_samples>
+          <max_instances>1000</max_instances>
+          <max_samples_per_instance>200</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <times>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
+    </data_reader>
+
+    <!-- observers of WheelTorque (nadc echo, record) in either timing mode: realtime_reader
+         (no deadline or liveliness asked, so a lockstep writer matches too), EXCLUSIVE -->
+    <data_reader profile_name="torque_observer_reader">
+      <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>

@@ -149,7 +149,9 @@ void CheckpointStore::writerLoop() {
 
 bool CheckpointStore::writeFile(std::uint32_t robot_id) {
   const std::filesystem::path path = pathOf(robot_id);
-  const std::filesystem::path temp = path.string() + ".tmp";
+  // Per process: a primary and its standby may share the folder (the primary then resumes from
+  // the standby's state), and two writers of one temporary file would mix their bytes.
+  const std::filesystem::path temp = path.string() + ".tmp." + std::to_string(::getpid());
   const auto fail = [&](const char* what) {
     const std::string why = errnoText();
     if (failed_ == 0)

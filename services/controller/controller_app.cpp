@@ -1,7 +1,9 @@
 #include "controller_app.hpp"
 
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 
@@ -30,9 +32,16 @@ ReferenceSample toSample(const msg::Reference& r) {
 
 }  // namespace
 
+std::string controllerIdentity(std::int32_t ownership_strength) {
+  std::array<char, 256> host{};
+  if (::gethostname(host.data(), host.size() - 1) != 0) host[0] = '\0';
+  return fmt::format("nadc.controller strength={} host={} pid={}", ownership_strength, host.data(),
+                     ::getpid());
+}
+
 ControllerApp::ControllerApp(const dds::ServiceOptions& options, ControllerKind kind,
                              int torque_observers, const CheckpointOptions& checkpoints,
-                             std::optional<Shard> shard)
+                             std::optional<Shard> shard, std::int32_t ownership_strength)
     : scenario_(options.loadScenario()),
       options_(options),
       realtime_(scenario_.timing.mode == TimingMode::kRealtime),
@@ -73,13 +82,14 @@ ControllerApp::ControllerApp(const dds::ServiceOptions& options, ControllerKind 
       });
   const dds::QosProfiles qos = dds::qosProfiles(realtime_);
   participant_ = std::make_unique<dds::Participant>(dds::resolveProfileFile(options.profile),
-                                                    options.domain, "controller");
+                                                    options.domain, "controller", nullptr,
+                                                    controllerIdentity(ownership_strength));
   auto* state_topic = dds::topicOf<msg::RobotState>(*participant_, dds::topic::kRobotState);
   auto* ref_topic = dds::topicOf<msg::Reference>(*participant_, dds::topic::kReference);
   auto* torque_topic = dds::topicOf<msg::WheelTorque>(*participant_, dds::topic::kWheelTorque);
   auto* diag_topic =
       dds::topicOf<msg::EstimatorDiagnostics>(*participant_, dds::topic::kDiagnostics);
-  torque_writer_ = participant_->writer(torque_topic, qos.control_writer);
+  torque_writer_ = participant_->writer(torque_topic, qos.torque_writer, ownership_strength);
   diagnostics_writer_ = participant_->writer(diag_topic, qos.stream_writer);
   const auto served = [&](dds::fdds::Topic* topic) -> dds::fdds::TopicDescription* {
     if (!shard) return topic;
@@ -87,9 +97,12 @@ ControllerApp::ControllerApp(const dds::ServiceOptions& options, ControllerKind 
   };
   participant_->reader(served(state_topic), qos.control_reader, state_listener_.get());
   participant_->reader(served(ref_topic), qos.reference_reader, reference_listener_.get());
-  spdlog::info("{} controller ready ({} mode, domain {}{}{})",
+  spdlog::info("{} controller ready ({} mode, domain {}, ownership strength {}{}{}{})",
                kind == ControllerKind::kAdaptive ? "adaptive" : "non-adaptive",
-               realtime_ ? "realtime" : "lockstep", options.domain,
+               realtime_ ? "realtime" : "lockstep", options.domain, ownership_strength,
+               ownership_strength < kPrimaryStrength ? ": standby, in shadow while a stronger "
+                                                       "controller is alive"
+                                                     : "",
                shard ? fmt::format(", shard {}/{}: robots with robot_id mod {} = {}", shard->index,
                                    shard->count, shard->count, shard->index)
                      : std::string(),

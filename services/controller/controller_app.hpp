@@ -4,6 +4,7 @@
 // runs one DynamicController step and publishes WheelTorque k and EstimatorDiagnostics k.
 // Listeners only validate and queue; the loop thread steps.
 #include <atomic>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <variant>
@@ -20,6 +21,15 @@
 
 namespace nadc::controller {
 
+/// Ownership strengths of the WheelTorque writer (EXCLUSIVE, localhost.xml): the plant applies
+/// the commands of the strongest alive controller only.
+inline constexpr std::int32_t kPrimaryStrength = 100;
+inline constexpr std::int32_t kStandbyStrength = 50;
+
+/// What a controller announces of itself in its participant's USER_DATA, so that the monitor
+/// can name the owner of each robot: "nadc.controller strength=N host=H pid=P".
+std::string controllerIdentity(std::int32_t ownership_strength);
+
 struct CheckpointOptions {
   std::string dir;       ///< empty: no checkpoints
   double period_s{1.0};  ///< [s] of sim time between two checkpoints of a robot
@@ -28,8 +38,10 @@ struct CheckpointOptions {
 class ControllerApp : public dds::Service {
  public:
   /// `shard`: serve only the robots of that shard (their samples are filtered by the writers).
+  /// `ownership_strength`: of its WheelTorque writer; a standby's is below the primary's.
   ControllerApp(const dds::ServiceOptions& options, ControllerKind kind, int torque_observers,
-                const CheckpointOptions& checkpoints, std::optional<Shard> shard = std::nullopt);
+                const CheckpointOptions& checkpoints, std::optional<Shard> shard = std::nullopt,
+                std::int32_t ownership_strength = kPrimaryStrength);
   ~ControllerApp() override;
   void run() override;
   void stop() override;

@@ -22,6 +22,20 @@ int main(int argc, char** argv) {
                  "sim time between two checkpoints of a robot [s]")
       ->check(CLI::Range(0.001, 3600.0))
       ->capture_default_str();
+  std::int32_t strength = nadc::controller::kPrimaryStrength;
+  auto* strength_option =
+      cli.add_option("--ownership-strength", strength,
+                     "ownership strength of its WheelTorque writer: each robot applies the "
+                     "commands of the strongest alive controller only")
+          ->check(CLI::Range(0, 1000000))
+          ->capture_default_str();
+  bool standby = false;
+  cli.add_flag("--standby", standby,
+               "hot standby: ownership strength " +
+                   std::to_string(nadc::controller::kStandbyStrength) +
+                   "; it learns in shadow from the same states and takes the robots over when "
+                   "the primary's liveliness lapses")
+      ->excludes(strength_option);
   std::string shard_text;
   cli.add_option("--shard", shard_text,
                  "serve only shard I of N of the fleet: the robots with robot_id mod N = I "
@@ -40,6 +54,7 @@ int main(int argc, char** argv) {
     return std::make_unique<nadc::controller::ControllerApp>(
         options,
         kind == "adaptive" ? nadc::ControllerKind::kAdaptive : nadc::ControllerKind::kNonAdaptive,
-        torque_observers, checkpoints, shard);
+        torque_observers, checkpoints, shard,
+        standby ? nadc::controller::kStandbyStrength : strength);
   });
 }

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <string_view>
 
 #include "http_endpoint.hpp"
 #include "nadc/dds/conversions.hpp"
@@ -71,6 +73,31 @@ std::string reasonList(const HealthReport& r) {
 
 }  // namespace
 
+void ControllerDirectory::on_participant_discovery(
+    fdds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) {
+  using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
+  if (info.status != Status::DISCOVERED_PARTICIPANT &&
+      info.status != Status::CHANGED_QOS_PARTICIPANT)
+    return;  // a participant that left keeps its name: an owner change still names the old one
+  const auto& data = info.info.m_userData.data_vec();
+  std::string identity = decodeControllerIdentity(
+      std::string_view(reinterpret_cast<const char*>(data.data()), data.size()));  // NOLINT
+  if (identity.empty()) return;
+  Prefix prefix{};
+  const auto& guid = info.info.m_guid.guidPrefix.value;
+  std::copy(std::begin(guid), std::end(guid), prefix.begin());
+  std::lock_guard lock(mutex_);
+  identities_[prefix] = std::move(identity);
+}
+
+std::string ControllerDirectory::identityOf(const OwnerChanges::WriterId& writer) const {
+  Prefix prefix{};
+  std::copy_n(writer.begin(), prefix.size(), prefix.begin());
+  std::lock_guard lock(mutex_);
+  const auto it = identities_.find(prefix);
+  return it == identities_.end() ? std::string() : it->second;
+}
+
 MonitorApp::MonitorApp(const MonitorOptions& options)
     : options_(options),
       scenario_(options.service.loadScenario()),
@@ -99,8 +126,9 @@ MonitorApp::MonitorApp(const MonitorOptions& options)
   }
 
   const dds::QosProfiles qos = dds::qosProfiles(realtime_);
-  participant_ = std::make_unique<dds::Participant>(
-      dds::resolveProfileFile(options.service.profile), options.service.domain, "monitor");
+  participant_ =
+      std::make_unique<dds::Participant>(dds::resolveProfileFile(options.service.profile),
+                                         options.service.domain, "monitor", &controllers_);
   auto& p = *participant_;
   auto* health_topic = dds::topicOf<msg::HealthStatus>(p, dds::topic::kHealth);
   // Durable (TRANSIENT_LOCAL, keep last per robot and service): a late `nadc health` or
@@ -110,7 +138,7 @@ MonitorApp::MonitorApp(const MonitorOptions& options)
            state_listener_.get());
   p.reader(dds::topicOf<msg::Reference>(p, dds::topic::kReference), qos.stream_reader,
            reference_listener_.get());
-  p.reader(dds::topicOf<msg::WheelTorque>(p, dds::topic::kWheelTorque), qos.control_reader,
+  p.reader(dds::topicOf<msg::WheelTorque>(p, dds::topic::kWheelTorque), qos.torque_reader,
            torque_listener_.get());
   p.reader(dds::topicOf<msg::EstimatorDiagnostics>(p, dds::topic::kDiagnostics), qos.stream_reader,
            diag_listener_.get());
@@ -157,15 +185,20 @@ void MonitorApp::handle(const Arrival& a) {
     Robot& r = robot(w->robot_id());
     r.last_control_s = a.received_s;
     r.loop_closed = true;
-    if (!r.owner.seen()) {
-      spdlog::info("robot {}: commands from controller writer {}", w->robot_id(),
-                   writerName(a.writer));
-    }
-    if (r.owner.update(a.writer)) {
-      spdlog::warn(
-          "robot {}: its commands come from another controller (writer {}) at t = {:.2f} "
-          "s: owner change {}",
-          w->robot_id(), writerName(a.writer), r.t_s, r.owner.changes());
+    const bool first = !r.owner.seen();
+    if (r.owner.update(a.writer) || first) {
+      r.owner_identity = controllers_.identityOf(a.writer);
+      const std::string who =
+          r.owner_identity.empty() ? std::string("unknown controller") : r.owner_identity;
+      if (first) {
+        spdlog::info("robot {}: commands from controller writer {} ({})", w->robot_id(),
+                     writerName(a.writer), who);
+      } else {
+        spdlog::warn(
+            "robot {}: its commands come from another controller (writer {}, {}) at t = {:.2f} "
+            "s: owner change {}",
+            w->robot_id(), writerName(a.writer), who, r.t_s, r.owner.changes());
+      }
     }
   } else if (const auto* d = std::get_if<msg::EstimatorDiagnostics>(&a.sample)) {
     Robot& r = robot(d->robot_id());
@@ -214,6 +247,12 @@ RobotSnapshot MonitorApp::snapshotOf(std::uint32_t id, const Robot& r) const {
   s.level = combined(s).level;
   const double newest = std::max({r.last_state_s, r.last_reference_s, r.last_control_s});
   s.owner_changes = r.owner.changes();
+  if (r.owner.seen()) {
+    s.owner_writer = writerName(r.owner.owner());
+    s.owner_controller =
+        r.owner_identity.empty() ? controllers_.identityOf(r.owner.owner()) : r.owner_identity;
+    s.owner_strength = identityStrength(s.owner_controller);
+  }
   s.since_last_data_s = now - newest;  // the newest is ≥ 0: every robot here sent something
   s.stale_after_s = scenario_.health.stale_after_s;
   return s;

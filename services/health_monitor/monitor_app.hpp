@@ -3,6 +3,7 @@
 // every robot, runs the health rules of core (nadc/health_rules.hpp) per robot and per service,
 // publishes HealthStatus (durable, on every change and once per period), logs each change
 // once, and serves /healthz and /metrics over HTTP.
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <map>
@@ -10,6 +11,7 @@
 #include <mutex>
 #include <string>
 #include <variant>
+#include <vector>
 
 #include "monitor_view.hpp"
 #include "nadc/dds/mailbox.hpp"
@@ -24,6 +26,21 @@
 namespace nadc::monitor {
 
 class HttpEndpoint;
+
+/// The nadc controllers discovered (their participants' USER_DATA, controllerIdentity() of the
+/// controller service), by GUID prefix: names the writer that owns a robot's commands.
+class ControllerDirectory : public fdds::DomainParticipantListener {
+ public:
+  using Prefix = std::array<std::uint8_t, 12>;
+  void on_participant_discovery(fdds::DomainParticipant* self,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
+  /// "strength=100 host=h pid=1" for the participant of `writer`; empty if unknown.
+  std::string identityOf(const OwnerChanges::WriterId& writer) const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<Prefix, std::string> identities_;
+};
 
 struct MonitorOptions {
   dds::ServiceOptions service;
@@ -52,7 +69,8 @@ class MonitorApp : public dds::Service {
     RobotHealth rules;
     ServiceHealth plant, controller, planner;
     PeriodFilter arrivals;
-    OwnerChanges owner;  ///< the writer of its WheelTorque
+    OwnerChanges owner;          ///< the writer of its WheelTorque
+    std::string owner_identity;  ///< ControllerDirectory::identityOf(owner)
     double last_state_s{-1}, last_reference_s{-1}, last_control_s{-1};  ///< monitor clock
     double t_s{0};
     long k{-1};
@@ -87,6 +105,7 @@ class MonitorApp : public dds::Service {
   std::unique_ptr<WatchListener<msg::Reference>> reference_listener_;
   std::unique_ptr<WatchListener<msg::WheelTorque>> torque_listener_;
   std::unique_ptr<WatchListener<msg::EstimatorDiagnostics>> diag_listener_;
+  ControllerDirectory controllers_;
   std::unique_ptr<dds::Participant> participant_;
   dds::fdds::DataWriter* health_writer_{nullptr};
   std::unique_ptr<HttpEndpoint> http_;

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <nlohmann/json.hpp>
 
@@ -57,6 +58,27 @@ using ServiceValue = std::function<std::string(const ServiceSnapshot&)>;
 
 }  // namespace
 
+std::string decodeControllerIdentity(std::string_view user_data) {
+  static constexpr std::string_view kPrefix = "nadc.controller ";
+  if (user_data.substr(0, kPrefix.size()) != kPrefix) return {};
+  std::string out;
+  for (const char c : user_data.substr(kPrefix.size(), 160)) {
+    const bool printable = c >= 0x20 && c < 0x7f && c != '"' && c != '\\';
+    out += printable ? c : '?';
+  }
+  return out;
+}
+
+long identityStrength(const std::string& identity) {
+  static constexpr std::string_view kKey = "strength=";
+  const std::size_t at = identity.find(kKey);
+  if (at == std::string::npos) return -1;
+  const char* begin = identity.c_str() + at + kKey.size();
+  char* end = nullptr;
+  const long value = std::strtol(begin, &end, 10);
+  return end == begin ? -1 : value;
+}
+
 std::string describe(const HealthReason& r) {
   char buf[160];
   const auto endsWith = [&](const char* suffix) {
@@ -102,6 +124,21 @@ std::string prometheusText(const MonitorSnapshot& s) {
           "Times the robot's commands (WheelTorque) came from another writer than the previous "
           "command's: a restarted controller, or another controller taking over."},
          [](const RobotSnapshot& r) { return number(r.owner_changes); });
+  header(out, {"nadc_controller_owner", "gauge",
+               "The controller whose commands the robot applies (WheelTorque is EXCLUSIVE: the "
+               "strongest alive writer): 1 for its writer GUID and identity, one series per "
+               "robot."});
+  for (const RobotSnapshot& r : s.robots) {
+    if (r.owner_writer.empty()) continue;
+    sample(out, "nadc_controller_owner",
+           robotLabel(r.robot_id) + ",writer=\"" + r.owner_writer + "\",controller=\"" +
+               (r.owner_controller.empty() ? "unknown" : r.owner_controller) + "\"",
+           "1");
+  }
+  robots({"nadc_controller_owner_strength", "gauge",
+          "Ownership strength of the robot's owning controller (100 primary, 50 standby; -1 "
+          "unknown)."},
+         [](const RobotSnapshot& r) { return std::to_string(r.owner_strength); });
   robots({"nadc_robot_data_age_seconds", "gauge",
           "Seconds since the newest sample of the robot (any topic) reached the monitor."},
          [](const RobotSnapshot& r) { return number(r.since_last_data_s); });
@@ -235,6 +272,10 @@ std::string healthJson(const MonitorSnapshot& s) {
                       {"condition", conditionName(robot_condition)},
                       {"data_age_s", r.since_last_data_s},
                       {"owner_changes", r.owner_changes},
+                      {"owner",
+                       {{"writer", r.owner_writer},
+                        {"controller", r.owner_controller},
+                        {"strength", r.owner_strength}}},
                       {"k", r.figures.k},
                       {"t_s", r.t_s},
                       {"reasons", reasons},

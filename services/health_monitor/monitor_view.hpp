@@ -4,6 +4,7 @@
 // no HTTP here, so both are unit-tested.
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "nadc/health/health_rules.hpp"
@@ -29,9 +30,22 @@ struct RobotSnapshot {
   double period_jitter_s{0};       ///< filtered std dev of their period
   double t_s{0};                   ///< newest sample time
   std::uint64_t owner_changes{0};  ///< changes of its commands' writer (OwnerChanges)
-  double since_last_data_s{0};     ///< [s] monitor clock since the newest sample of any topic
-  double stale_after_s{0};         ///< [s] health.stale_after_s
+  std::string owner_writer;        ///< GUID (hex) of its commands' writer; empty: none yet
+  /// The owning controller as it announces itself ("strength=100 host=h pid=1"); empty if
+  /// its participant was not discovered (or is not a nadc-controller).
+  std::string owner_controller;
+  long owner_strength{-1};      ///< the owner's ownership strength; -1: unknown
+  double since_last_data_s{0};  ///< [s] monitor clock since the newest sample of any topic
+  double stale_after_s{0};      ///< [s] health.stale_after_s
 };
+
+/// The identity a nadc-controller announces in its participant's USER_DATA ("nadc.controller
+/// strength=N host=H pid=P", controller_app.hpp) without its prefix: printable ASCII, quotes and
+/// backslashes replaced by '?' (it becomes a Prometheus label), at most 160 characters; empty
+/// when `user_data` is not a controller's. Remote bytes: anything may come.
+std::string decodeControllerIdentity(std::string_view user_data);
+/// The N of "strength=N" in an identity; -1 without one.
+long identityStrength(const std::string& identity);
 
 /// The robot's condition, from its level and the age of its data (core/health condition()).
 inline Condition conditionOf(const RobotSnapshot& r) {

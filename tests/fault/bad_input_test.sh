@@ -7,6 +7,11 @@
 #     RobotState, WheelTorque, Reference, EstimatorDiagnostics, PlanRequest, Disturbance;
 #   absurd: well-formed samples with NaN/Inf or absurd values (WheelTorque NaN, Inf, 1e12 N m;
 #     RobotState at 1e12 m or NaN; Reference NaN/Inf) for robot 1, with k far ahead.
+#     WheelTorque is EXCLUSIVE (the hot standby, deploy/profiles/localhost.xml): the rogue's
+#     torques at DDS's default strength 0 never reach the plant, the controller's (strength 100)
+#     own robot 1; a second rogue at strength 1000 owns robot 1 while it lives, and the plant
+#     refuses its torques (zero torque, never a NaN) until it leaves and the controller owns
+#     the robot again.
 # Asserted: every service stays up, RobotState k keeps increasing, the plant keeps applying the
 # controller's (finite) commands, the drops are counted (controller: EstimatorDiagnostics.
 # dropped_samples, monitor: HealthStatus.dropped_samples, plant: its exit log line), and
@@ -37,7 +42,8 @@ else
   # Reference: controller, monitor.
   run_probe inject rogue --count $n --rate-hz 100 --readers 3 4 2 --case torque_nan torque_inf torque_huge \
     state_huge state_nan reference_nan reference_inf || true
-  min_controller=$((4 * n)) min_monitor=$((7 * n))
+  # The monitor's WheelTorque reader is EXCLUSIVE too: the weaker rogue's torques are dropped.
+  min_controller=$((4 * n)) min_monitor=$((4 * n))
 fi
 cat "$work/logs/inject.log"
 grep -q '^mark end' "$work/logs/inject.log" || { echo "FATAL: the probe did not inject"; exit 1; }
@@ -53,6 +59,19 @@ check "the loop goes on after the $kind samples" \
 check "the drops are counted and the loop kept its commands" \
   python3 "$analyse" counters "$work/logs/watch.log" --marks "$work/logs/inject.log" \
   --min-controller $min_controller --min-monitor $min_monitor --max-stale 3
+if [ "$kind" = absurd ]; then
+  # A rogue stronger than the controller owns robot 1 while it lives: its absurd torques are
+  # refused by the plant (counted at its exit, below), which brakes; once it has left, the
+  # controller's commands own the robot again.
+  run_probe inject_strong --torque-strength 1000 rogue --count $n --rate-hz 100 --readers 3 4 2 \
+    --case torque_nan torque_inf torque_huge || true
+  grep -q '^mark end' "$work/logs/inject_strong.log" || { echo "FATAL: the strong rogue did not inject"; exit 1; }
+  sleep 3
+  end_s=$(awk '$1 == "S" { if (!t0) t0 = $9; t = $9 } END { printf "%.1f", (t - t0) / 1e9 - 2.5 }' \
+    "$work/logs/watch.log")
+  check "the loop goes on once the stronger rogue has left" \
+    python3 "$analyse" progress "$work/logs/watch.log" --after-s "$end_s" --min-steps 40 --max-stale 2
+fi
 check "every torque the plant applied was finite" python3 "$analyse" finite "$work/logs/watch.log"
 
 for s in plant planner controller monitor; do
@@ -68,9 +87,9 @@ if [ "$kind" = malformed ]; then
   check "the plant counted its malformed samples (>= $((2 * 3 * n)))" bash -c \
     "grep -E -o 'malformed samples [0-9]+' '$work/logs/plant.log' | awk '{ exit !(\$3 >= $((2 * 3 * n))) }'"
 else
-  # The rogue torques share robot 1's instance with the controller's in a KEEP_LAST 8 reader:
+  # The stronger rogue's torques own robot 1's instance while it lives, in a KEEP_LAST reader:
   # some are replaced before the listener takes them (never applied either way).
-  check "the plant refused the NaN/Inf/1e12 torques it took (>= $n of $((3 * n)) sent)" bash -c \
-    "grep -E -o 'refused samples [0-9]+' '$work/logs/plant.log' | awk '{ exit !(\$3 >= $n) }'"
+  check "the plant refused the stronger rogue's NaN/Inf/1e12 torques it took (>= $n of $((3 * n)) sent), none of the weaker one's" bash -c \
+    "grep -E -o 'refused samples [0-9]+' '$work/logs/plant.log' | awk '{ exit !(\$3 >= $n && \$3 <= $((3 * n))) }'"
 fi
 finish

@@ -26,6 +26,9 @@ MonitorSnapshot twoRobots() {
     r.figures.samples = 101;
     r.since_last_data_s = 0.05;  // fresh: the condition follows the level
     r.stale_after_s = 5.0;
+    r.owner_writer = id == 1 ? "0a0b" : "0c0d";
+    r.owner_controller = id == 1 ? "strength=100 host=edge pid=7" : "strength=50 host=c pid=9";
+    r.owner_strength = identityStrength(r.owner_controller);
     for (const char* name : {"plant", "controller", "planner"}) {
       ServiceSnapshot svc;
       svc.name = name;
@@ -57,7 +60,9 @@ TEST(MonitorView, metrics_are_valid_exposition_with_every_series_per_robot) {
                                           "nadc_diagnostics_samples_total",
                                           "nadc_robot_condition",
                                           "nadc_robot_data_age_seconds",
-                                          "nadc_controller_owner_changes_total"};
+                                          "nadc_controller_owner_changes_total",
+                                          "nadc_controller_owner",
+                                          "nadc_controller_owner_strength"};
   for (const std::string& name : required) {
     ASSERT_TRUE(families.count(name)) << name;
     const test::PromFamily& f = families.at(name);
@@ -78,6 +83,15 @@ TEST(MonitorView, metrics_are_valid_exposition_with_every_series_per_robot) {
   EXPECT_EQ(value("nadc_robot_condition", "2"), 1);  // WARN
   EXPECT_EQ(value("nadc_controller_owner_changes_total", "1"), 0);
   EXPECT_EQ(value("nadc_controller_owner_changes_total", "2"), 2);
+  EXPECT_EQ(value("nadc_controller_owner_strength", "1"), 100);
+  EXPECT_EQ(value("nadc_controller_owner_strength", "2"), 50);
+  for (const auto& s : families.at("nadc_controller_owner").samples) {
+    EXPECT_EQ(s.value, 1);
+    EXPECT_EQ(s.labels.at("writer"), s.labels.at("robot") == "1" ? "0a0b" : "0c0d");
+    EXPECT_EQ(s.labels.at("controller"), s.labels.at("robot") == "1"
+                                             ? "strength=100 host=edge pid=7"
+                                             : "strength=50 host=c pid=9");
+  }
   EXPECT_EQ(value("nadc_innovation_norm", "2"), 1.0);
   EXPECT_TRUE(std::isnan(value("nadc_nis", "2")));
   EXPECT_EQ(value("nadc_deadline_missed_total", "2"), 6);  // 3 services × 2
@@ -86,6 +100,27 @@ TEST(MonitorView, metrics_are_valid_exposition_with_every_series_per_robot) {
     EXPECT_TRUE(s.labels.count("service"));
   }
   EXPECT_EQ(families.at("nadc_service_health_state").samples.size(), 6u);
+}
+
+TEST(MonitorView, healthz_names_each_robots_owner) {
+  const auto body = nlohmann::json::parse(healthJson(twoRobots()));
+  EXPECT_EQ(body["robots"][0]["owner"]["controller"], "strength=100 host=edge pid=7");
+  EXPECT_EQ(body["robots"][1]["owner"]["strength"], 50);
+  EXPECT_EQ(body["robots"][1]["owner"]["writer"], "0c0d");
+}
+
+TEST(MonitorView, a_controller_identity_is_decoded_from_untrusted_user_data) {
+  EXPECT_EQ(decodeControllerIdentity("nadc.controller strength=50 host=c pid=9"),
+            "strength=50 host=c pid=9");
+  EXPECT_EQ(decodeControllerIdentity("nadc.plant 1-20 started=5"), "");  // not a controller
+  EXPECT_EQ(decodeControllerIdentity(""), "");
+  // Quotes, backslashes and control bytes cannot break out of a Prometheus label.
+  EXPECT_EQ(decodeControllerIdentity(std::string_view("nadc.controller a\"b\\c\n\0d", 24)),
+            "a?b?c??d");
+  EXPECT_EQ(decodeControllerIdentity("nadc.controller " + std::string(500, 'x')).size(), 160u);
+  EXPECT_EQ(identityStrength("strength=100 host=a pid=1"), 100);
+  EXPECT_EQ(identityStrength("host=a pid=1"), -1);
+  EXPECT_EQ(identityStrength("strength= host=a"), -1);
 }
 
 TEST(MonitorView, healthz_is_ok_only_when_every_robot_is_ok) {

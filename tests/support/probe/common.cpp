@@ -16,13 +16,22 @@ Clock::duration seconds(double s) {
 
 std::string writerProfileOf(const std::string& name) {
   namespace topic = nadc::dds::topic;
-  if (name == topic::kRobotState || name == topic::kWheelTorque) return "realtime_control_writer";
+  if (name == topic::kWheelTorque) return "realtime_torque_writer";
+  if (name == topic::kRobotState) return "realtime_control_writer";
   if (name == topic::kReference) return "realtime_reference_writer";
   if (name == topic::kDisturbance || name == topic::kPlanRequest || name == topic::kHealth ||
       name == topic::kGateRequest || name == topic::kGateStatus) {
     return "command_writer";
   }
   return "realtime_writer";
+}
+
+eprosima::fastdds::dds::DataWriter* testWriter(const Common& c, nadc::dds::Participant& p,
+                                               eprosima::fastdds::dds::Topic* topic) {
+  const std::string name = topic->get_name();
+  if (name == nadc::dds::topic::kWheelTorque)
+    return p.writer(topic, writerProfileOf(name), c.torque_strength);
+  return p.writer(topic, writerProfileOf(name));
 }
 
 }  // namespace nadc::probe

@@ -19,9 +19,9 @@ namespace topic = nadc::dds::topic;
 
 int flood(const Common& c, std::uint32_t robot_id, double rate_hz, double duration_s) {
   nadc::dds::Participant p(c.profile, c.domain, "fault_flood");
-  fdds::DataWriter* torque = writerOf<msg::WheelTorque>(p, topic::kWheelTorque);
-  fdds::DataWriter* state = writerOf<msg::RobotState>(p, topic::kRobotState);
-  fdds::DataWriter* reference = writerOf<msg::Reference>(p, topic::kReference);
+  fdds::DataWriter* torque = writerOf<msg::WheelTorque>(c, p, topic::kWheelTorque);
+  fdds::DataWriter* state = writerOf<msg::RobotState>(c, p, topic::kRobotState);
+  fdds::DataWriter* reference = writerOf<msg::Reference>(c, p, topic::kReference);
   const auto keep = [] { return !g_stop.load(); };
   for (auto* w : {torque, state, reference}) {
     nadc::dds::waitForReaders(w, 1, std::chrono::seconds(10), keep);

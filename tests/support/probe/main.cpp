@@ -28,6 +28,11 @@ int main(int argc, char** argv) {
       ->required()
       ->check(CLI::Range(0, 232))
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  cli.add_option("--torque-strength", c.torque_strength,
+                 "ownership strength of the probe's WheelTorque writers (EXCLUSIVE; the "
+                 "controllers' are 100 and 50)")
+      ->check(CLI::Range(0, 1000000))
+      ->capture_default_str();
   cli.require_subcommand(1);
 
   double duration_s = 30, startup_s = 60;

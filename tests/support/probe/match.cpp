@@ -87,9 +87,8 @@ struct Observation {
 std::string serviceQos(const MatchOptions& o) {
   namespace topic = nadc::dds::topic;
   const nadc::dds::QosProfiles q = nadc::dds::qosProfiles(o.realtime);
-  if (o.topic == topic::kRobotState || o.topic == topic::kWheelTorque) {
-    return o.publish ? q.control_writer : q.control_reader;
-  }
+  if (o.topic == topic::kWheelTorque) return o.publish ? q.torque_writer : q.torque_reader;
+  if (o.topic == topic::kRobotState) return o.publish ? q.control_writer : q.control_reader;
   if (o.topic == topic::kReference) return o.publish ? q.reference_writer : q.reference_reader;
   if (o.topic == topic::kDisturbance || o.topic == topic::kPlanRequest ||
       o.topic == topic::kGateRequest || o.topic == topic::kGateStatus) {

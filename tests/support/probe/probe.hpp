@@ -32,6 +32,9 @@ enum Exit : int { kDone = 0, kFailed = 1, kUsage = 2, kNothing = 3 };
 struct Common {
   std::string profile;  ///< Fast DDS XML profile file
   int domain{0};        ///< DDS domain id
+  /// Ownership strength of its WheelTorque writers (an EXCLUSIVE topic): 0, DDS's default,
+  /// is below every controller's, so the services' readers drop those samples.
+  std::int32_t torque_strength{0};
 };
 
 /// Set by SIGINT/SIGTERM: every loop of a subcommand ends at its next turn.
@@ -45,10 +48,16 @@ Clock::duration seconds(double s);
 /// liveliness on the control topics, durability on commands).
 std::string writerProfileOf(const std::string& name);
 
+/// A writer of `topic` with the QoS the services' readers need (WheelTorque: with
+/// c.torque_strength).
+eprosima::fastdds::dds::DataWriter* testWriter(const Common& c, nadc::dds::Participant& p,
+                                               eprosima::fastdds::dds::Topic* topic);
+
 /// A writer of topic `name` with the QoS the services' readers need.
 template <class Msg>
-eprosima::fastdds::dds::DataWriter* writerOf(nadc::dds::Participant& p, const char* name) {
-  return p.writer(nadc::dds::topicOf<Msg>(p, name), writerProfileOf(name));
+eprosima::fastdds::dds::DataWriter* writerOf(const Common& c, nadc::dds::Participant& p,
+                                             const char* name) {
+  return testWriter(c, p, nadc::dds::topicOf<Msg>(p, name));
 }
 
 int watch(const Common& c, double duration_s, double startup_s,

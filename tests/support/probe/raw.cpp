@@ -222,7 +222,7 @@ int raw(const Common& c, const std::vector<std::string>& topics,
   for (const RawTopic& t : rawTopics()) {
     if (std::find(topics.begin(), topics.end(), t.topic) == topics.end()) continue;
     fdds::Topic* ft = p.topic(t.topic, fdds::TypeSupport(new RawType(t.type_name)));
-    targets.push_back({t, p.writer(ft, writerProfileOf(t.topic))});
+    targets.push_back({t, testWriter(c, p, ft)});
     std::printf("raw: topic=%s type=%s valid_bytes=%zu\n", t.topic.c_str(), t.type_name.c_str(),
                 t.valid.size());
   }

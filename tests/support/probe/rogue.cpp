@@ -24,9 +24,9 @@ namespace topic = nadc::dds::topic;
 int rogue(const Common& c, const std::vector<std::string>& cases, int count, double rate_hz,
           const std::vector<int>& readers) {
   nadc::dds::Participant p(c.profile, c.domain, "fault_rogue");
-  fdds::DataWriter* torque = writerOf<msg::WheelTorque>(p, topic::kWheelTorque);
-  fdds::DataWriter* state = writerOf<msg::RobotState>(p, topic::kRobotState);
-  fdds::DataWriter* reference = writerOf<msg::Reference>(p, topic::kReference);
+  fdds::DataWriter* torque = writerOf<msg::WheelTorque>(c, p, topic::kWheelTorque);
+  fdds::DataWriter* state = writerOf<msg::RobotState>(c, p, topic::kRobotState);
+  fdds::DataWriter* reference = writerOf<msg::Reference>(c, p, topic::kReference);
   const auto keep = [] { return !g_stop.load(); };
   // Every reader the test has (a reader matched after the first samples of a volatile topic
   // never gets them), then a margin for the readers' side of the match.

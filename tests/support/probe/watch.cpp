@@ -174,7 +174,7 @@ int watch(const Common& c, double duration_s, double startup_s,
   nadc::dds::Participant p(c.profile, c.domain, "fault_watch");
   const auto qos = nadc::dds::qosProfiles(/*realtime=*/true);
   p.reader(nadc::dds::topicOf<msg::RobotState>(p, topic::kRobotState), qos.control_reader, &states);
-  p.reader(nadc::dds::topicOf<msg::WheelTorque>(p, topic::kWheelTorque), qos.control_reader,
+  p.reader(nadc::dds::topicOf<msg::WheelTorque>(p, topic::kWheelTorque), qos.torque_reader,
            &torques);
   p.reader(nadc::dds::topicOf<msg::EstimatorDiagnostics>(p, topic::kDiagnostics), qos.stream_reader,
            &diags);

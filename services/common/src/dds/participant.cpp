@@ -136,7 +136,21 @@ fdds::Topic* Participant::topic(const std::string& name, fdds::TypeSupport type)
 fdds::DataWriter* Participant::writer(fdds::Topic* t, const std::string& profile,
                                       fdds::DataWriterListener* listener,
                                       const fdds::StatusMask& mask) {
-  fdds::DataWriter* w = publisher_->create_datawriter_with_profile(t, profile, listener, mask);
+  return adopt(publisher_->create_datawriter_with_profile(t, profile, listener, mask), t, profile);
+}
+
+fdds::DataWriter* Participant::writer(fdds::Topic* t, const std::string& profile,
+                                      std::int32_t ownership_strength) {
+  fdds::DataWriterQos qos;
+  if (publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError("no writer profile " + profile + " for " + t->get_name());
+  }
+  qos.ownership_strength().value = static_cast<std::uint32_t>(ownership_strength);
+  return adopt(publisher_->create_datawriter(t, qos), t, profile);
+}
+
+fdds::DataWriter* Participant::adopt(fdds::DataWriter* w, fdds::Topic* t,
+                                     const std::string& profile) {
   if (w == nullptr) {
     throw DdsError("cannot create writer of " + t->get_name() + " from profile " + profile);
   }
@@ -268,6 +282,8 @@ QosProfiles qosProfiles(bool realtime) {
   if (realtime) {
     q.control_writer = "realtime_control_writer";
     q.control_reader = "realtime_control_reader";
+    q.torque_writer = "realtime_torque_writer";
+    q.torque_reader = "realtime_torque_reader";
     q.reference_writer = "realtime_reference_writer";
     q.reference_reader = "realtime_reference_reader";
     q.stream_writer = "realtime_writer";
@@ -275,6 +291,8 @@ QosProfiles qosProfiles(bool realtime) {
   } else {
     q.control_writer = q.reference_writer = q.stream_writer = "lockstep_writer";
     q.control_reader = q.reference_reader = q.stream_reader = "lockstep_reader";
+    q.torque_writer = "lockstep_torque_writer";
+    q.torque_reader = "lockstep_torque_reader";
   }
   return q;
 }

@@ -13,6 +13,7 @@
 // from its own thread: a writer is alive while its process runs, whether or not it has data.
 #include <chrono>
 #include <condition_variable>
+#include <cstdint>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -81,6 +82,10 @@ class Participant {
   fdds::DataWriter* writer(fdds::Topic* topic, const std::string& profile,
                            fdds::DataWriterListener* listener = nullptr,
                            const fdds::StatusMask& mask = fdds::StatusMask::all());
+  /// A writer with the profile's QoS but the ownership strength `ownership_strength` (of an
+  /// EXCLUSIVE topic: the hot standby, see the torque profiles of localhost.xml).
+  fdds::DataWriter* writer(fdds::Topic* topic, const std::string& profile,
+                           std::int32_t ownership_strength);
   /// A reader of a topic or of a content-filtered topic (shard_filter.hpp).
   fdds::DataReader* reader(fdds::TopicDescription* topic, const std::string& profile,
                            fdds::DataReaderListener* listener,
@@ -89,6 +94,7 @@ class Participant {
   fdds::DomainParticipant* get() const { return participant_; }
 
  private:
+  fdds::DataWriter* adopt(fdds::DataWriter* writer, fdds::Topic* topic, const std::string& profile);
   void assertLiveliness(fdds::DataWriter* writer);
   void stopAsserting();
 
@@ -123,11 +129,12 @@ bool waitForReaders(fdds::DataWriter* writer, int count, std::chrono::millisecon
 bool waitForWriters(fdds::DataReader* reader, int count, std::chrono::milliseconds timeout,
                     const std::function<bool()>& keep_waiting);
 
-/// The QoS profile names of a timing mode: control topics (RobotState, WheelTorque), references
-/// (late readers get the last few, realtime too), other streaming topics, and commands.
+/// The QoS profile names of a timing mode: control topics (RobotState; WheelTorque the same with
+/// EXCLUSIVE ownership), references (late readers get the last few, realtime too), other
+/// streaming topics, and commands.
 struct QosProfiles {
-  std::string control_writer, control_reader, reference_writer, reference_reader, stream_writer,
-      stream_reader;
+  std::string control_writer, control_reader, torque_writer, torque_reader, reference_writer,
+      reference_reader, stream_writer, stream_reader;
   std::string command_writer{"command_writer"}, command_reader{"command_reader"};
 };
 QosProfiles qosProfiles(bool realtime);
