@@ -108,7 +108,8 @@ const std::vector<TopicInfo>& topicCatalog() {
   static const std::vector<TopicInfo> topics{
       {dds::topic::kRobotState, "RobotState", "nadc::msg::RobotState", "realtime_reader"},
       {dds::topic::kReference, "Reference", "nadc::msg::Reference", "realtime_reader"},
-      {dds::topic::kWheelTorque, "WheelTorque", "nadc::msg::WheelTorque", "torque_observer_reader"},
+      {dds::topic::kWheelTorque, "WheelTorque", "nadc::msg::WheelTorque", "torque_observer_reader",
+       "realtime_reader"},
       {dds::topic::kDiagnostics, "EstimatorDiagnostics", "nadc::msg::EstimatorDiagnostics",
        "realtime_reader"},
       {dds::topic::kHealth, "HealthStatus", "nadc::msg::HealthStatus", "command_reader"},
@@ -296,30 +297,35 @@ bool isLiveSample(double source_s, double opened_s) {
 
 TopicTap::TopicTap(dds::Participant& participant, const TopicInfo& topic, Callback callback)
     : topic_(topic) {
-  std::pair<std::unique_ptr<dds::fdds::DataReaderListener>, dds::fdds::DataReader*> made;
-  if (topic.short_name == "RobotState") {
-    made = makeReader<msg::RobotState>(participant, topic, std::move(callback));
-  } else if (topic.short_name == "Reference") {
-    made = makeReader<msg::Reference>(participant, topic, std::move(callback));
-  } else if (topic.short_name == "WheelTorque") {
-    made = makeReader<msg::WheelTorque>(participant, topic, std::move(callback));
-  } else if (topic.short_name == "EstimatorDiagnostics") {
-    made = makeReader<msg::EstimatorDiagnostics>(participant, topic, std::move(callback));
-  } else if (topic.short_name == "HealthStatus") {
-    made = makeReader<msg::HealthStatus>(participant, topic, std::move(callback));
-  } else if (topic.short_name == "Disturbance") {
-    made = makeReader<msg::Disturbance>(participant, topic, std::move(callback));
-  } else if (topic.short_name == "PlanRequest") {
-    made = makeReader<msg::PlanRequest>(participant, topic, std::move(callback));
-  } else if (topic.short_name == "GateRequest") {
-    made = makeReader<msg::GateRequest>(participant, topic, std::move(callback));
-  } else if (topic.short_name == "GateStatus") {
-    made = makeReader<msg::GateStatus>(participant, topic, std::move(callback));
-  } else {
-    throw std::invalid_argument("no reader for topic " + topic.name);
+  const auto make = [&](const TopicInfo& t)
+      -> std::pair<std::unique_ptr<dds::fdds::DataReaderListener>, dds::fdds::DataReader*> {
+    if (t.short_name == "RobotState") return makeReader<msg::RobotState>(participant, t, callback);
+    if (t.short_name == "Reference") return makeReader<msg::Reference>(participant, t, callback);
+    if (t.short_name == "WheelTorque")
+      return makeReader<msg::WheelTorque>(participant, t, callback);
+    if (t.short_name == "EstimatorDiagnostics")
+      return makeReader<msg::EstimatorDiagnostics>(participant, t, callback);
+    if (t.short_name == "HealthStatus")
+      return makeReader<msg::HealthStatus>(participant, t, callback);
+    if (t.short_name == "Disturbance")
+      return makeReader<msg::Disturbance>(participant, t, callback);
+    if (t.short_name == "PlanRequest")
+      return makeReader<msg::PlanRequest>(participant, t, callback);
+    if (t.short_name == "GateRequest")
+      return makeReader<msg::GateRequest>(participant, t, callback);
+    if (t.short_name == "GateStatus") return makeReader<msg::GateStatus>(participant, t, callback);
+    throw std::invalid_argument("no reader for topic " + t.name);
+  };
+  std::vector<TopicInfo> readers{topic};
+  if (!topic.second_reader_profile.empty()) {
+    readers.push_back(topic);
+    readers.back().reader_profile = topic.second_reader_profile;
   }
-  listener_ = std::move(made.first);
-  reader_ = made.second;
+  for (const TopicInfo& t : readers) {
+    auto made = make(t);
+    listeners_.push_back(std::move(made.first));
+    readers_.push_back(made.second);
+  }
 }
 
 // The participant owns the reader and must be destroyed first (it deletes the reader, which
@@ -327,9 +333,13 @@ TopicTap::TopicTap(dds::Participant& participant, const TopicInfo& topic, Callba
 TopicTap::~TopicTap() = default;
 
 int TopicTap::matchedWriters() const {
-  dds::fdds::SubscriptionMatchedStatus s;
-  reader_->get_subscription_matched_status(s);
-  return s.current_count;
+  int matched = 0;
+  for (dds::fdds::DataReader* reader : readers_) {
+    dds::fdds::SubscriptionMatchedStatus s;
+    reader->get_subscription_matched_status(s);
+    matched += s.current_count;
+  }
+  return matched;
 }
 
 }  // namespace nadc::cli

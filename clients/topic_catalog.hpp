@@ -21,6 +21,10 @@ struct TopicInfo {
   std::string short_name;      ///< type's short name, e.g. "RobotState"
   std::string type_name;       ///< registered type, e.g. "nadc::msg::RobotState"
   std::string reader_profile;  ///< QoS profile of an observer's reader
+  /// A second observer reader's profile (empty: none). WheelTorque is EXCLUSIVE in realtime
+  /// and SHARED in lockstep (docs/TOPICS.md), and a reader matches only writers of its own
+  /// kind: an observer, which does not know the mode, reads with one of each.
+  std::string second_reader_profile{};
 };
 
 const std::vector<TopicInfo>& topicCatalog();
@@ -73,8 +77,8 @@ class TopicTap {
 
  private:
   TopicInfo topic_;
-  std::unique_ptr<dds::fdds::DataReaderListener> listener_;
-  dds::fdds::DataReader* reader_{nullptr};
+  std::vector<std::unique_ptr<dds::fdds::DataReaderListener>> listeners_;
+  std::vector<dds::fdds::DataReader*> readers_;
 };
 
 }  // namespace nadc::cli

@@ -33,7 +33,8 @@ struct UpOptions {
   ScenarioOptions scenario;
   std::string mode{"lockstep"};
   int robots{1};
-  int controllers{1};  ///< controller shards
+  int controllers{1};   ///< controller shards
+  bool standby{false};  ///< a hot standby beside each controller (README "Hot standby")
   int domain{0};
   std::string profile;
   bool quiet{false};
@@ -98,18 +99,23 @@ RunResult runSystem(const UpOptions& o, const Scenario& scenario, ControllerKind
   // besides the plant: monitor, recorder; diagnostics: monitor, recorder.
   const std::string robots = "1-" + std::to_string(o.robots);
   children.start(spec("nadc-monitor", "nadc-monitor", {}));
-  for (int i = 0; i < o.controllers; ++i) {
+  const int controller_processes = o.controllers * (o.standby ? 2 : 1);
+  for (int i = 0; i < controller_processes; ++i) {
+    const int shard = i % o.controllers;
+    const bool standby = i >= o.controllers;
     std::vector<std::string> args{
         "--controller", controllerName(kind), "--wait-readers", "2", "--torque-observers", "2"};
-    std::string name = "nadc-controller";
+    std::string name = standby ? "nadc-controller-standby" : "nadc-controller";
     if (o.controllers > 1) {
-      args.insert(args.end(), {"--shard", std::to_string(i) + "/" + std::to_string(o.controllers)});
-      name += "-shard" + std::to_string(i);
+      args.insert(args.end(),
+                  {"--shard", std::to_string(shard) + "/" + std::to_string(o.controllers)});
+      name += "-shard" + std::to_string(shard);
     }
+    if (standby) args.emplace_back("--standby");
     children.start(spec(name, "nadc-controller", args));
   }
-  const std::string reference_readers = std::to_string(o.controllers + 2);
-  const std::string state_readers = std::to_string(o.controllers + 3);
+  const std::string reference_readers = std::to_string(controller_processes + 2);
+  const std::string state_readers = std::to_string(controller_processes + 3);
   children.start(spec("nadc-planner", "nadc-planner",
                       {"--robots", robots, "--wait-readers", reference_readers}));
   children.start(
@@ -194,6 +200,10 @@ void addUpCommand(CLI::App& app, Action& action) {
                 "controller shards: controller I serves the robots with robot_id mod K = I")
       ->check(CLI::Range(1, static_cast<int>(kMaxShards)))
       ->capture_default_str();
+  c->add_flag("--standby", o->standby,
+              "a hot standby beside each controller (nadc-controller --standby): the plant "
+              "applies the primary's commands while it is alive, the standby's after")
+      ->capture_default_str();
   c->add_option("--domain", o->domain, "DDS domain id")
       ->check(CLI::Range(0, 232))
       ->capture_default_str();
@@ -204,6 +214,12 @@ void addUpCommand(CLI::App& app, Action& action) {
     action = [o] {
       Scenario scenario = o->scenario.load();
       applyScenarioOverride(scenario, "timing.mode=" + o->mode);
+      if (o->standby && scenario.timing.mode != TimingMode::kRealtime) {
+        throw ConfigError(
+            "--standby needs --mode realtime: in lockstep the plant waits for each step's command "
+            "whoever sends it (WheelTorque is SHARED there), so a standby has nothing to stand by "
+            "for");
+      }
       std::signal(SIGINT, onInterrupt);
       std::signal(SIGTERM, onInterrupt);
       if (!o->quiet) std::cout << "scenario " << o->scenario.sourceName() << '\n';

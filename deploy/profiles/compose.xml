@@ -142,57 +142,21 @@
       </times>
     </data_reader>
 
-    <!-- WheelTorque: as the control (or lockstep) profiles, with EXCLUSIVE ownership. Each
+    <!-- WheelTorque, realtime: as the control profiles, with EXCLUSIVE ownership. Each
          robot's commands come from one controller only, the alive writer with the highest
-         ownership strength (a primary 100, `nadc-controller --standby` 50,
-         `--ownership-strength N` any); readers drop every other writer's samples. When the
-         owner's liveliness lapses (lease 1 s: killed, stopped, cut off) or it leaves, the
-         next strongest writer owns the robot from its next sample: the hot standby. Equal
-         strengths are broken by the writer's GUID. Ownership is request/offered: every
-         WheelTorque reader and writer must be EXCLUSIVE, a SHARED one matches nothing. -->
-    <data_writer profile_name="lockstep_torque_writer">
-      <qos>
-        <data_sharing><kind>OFF</kind></data_sharing>
-        <ownership><kind>EXCLUSIVE</kind></ownership>
-        <ownershipStrength><value>100</value></ownershipStrength>
-        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>5</sec></max_blocking_time></reliability>
-        <durability><kind>TRANSIENT_LOCAL</kind></durability>
-        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
-      </qos>
-      <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>100000</depth></historyQos>
-        <resourceLimitsQos>
-          <max_samples>100000000</max_samples>
-          <max_instances>1000</max_instances>
-          <max_samples_per_instance>100000</max_samples_per_instance>
-          <allocated_samples>4096</allocated_samples>
-        </resourceLimitsQos>
-      </topic>
-      <times>
-        <heartbeatPeriod><nanosec>20000000</nanosec></heartbeatPeriod>
-        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
-      </times>
-    </data_writer>
-    <data_reader profile_name="lockstep_torque_reader">
-      <qos>
-        <data_sharing><kind>OFF</kind></data_sharing>
-        <ownership><kind>EXCLUSIVE</kind></ownership>
-        <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>TRANSIENT_LOCAL</kind></durability>
-      </qos>
-      <topic>
-        <historyQos><kind>KEEP_ALL</kind></historyQos>
-        <resourceLimitsQos>
-          <max_samples>100000000</max_samples>
-          <max_instances>1000</max_instances>
-          <max_samples_per_instance>100000</max_samples_per_instance>
-          <allocated_samples>4096</allocated_samples>
-        </resourceLimitsQos>
-      </topic>
-      <times>
-        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
-      </times>
-    </data_reader>
+         ownership strength (a primary 100, a standby 50, or any N: nadc-controller's standby
+         and ownership-strength options); readers drop every other writer's samples. Fast DDS
+         2.9.1 passes ownership on when the owner misses the reader's DEADLINE (200 ms: a
+         killed, stopped or cut-off controller) or leaves (its participant's lease, 10 s), NOT
+         when its liveliness lapses (DataReaderHistory::writer_not_alive runs on unmatch
+         only): every reader of this topic must ask for the deadline, or a dead owner holds
+         the robot for 10 s. Equal strengths: the lower writer GUID wins. Ownership is
+         request/offered: a SHARED reader or writer matches none of these.
+         Lockstep keeps SHARED ownership (lockstep_writer/_reader): a sample that ownership
+         rejects is lost for good (reliable, acknowledged), and the lockstep plant, which
+         waits for the command of each step, would wait forever on a controller restarted
+         with the strength of a dead one that still owns the robot. Lockstep has no real time
+         to keep, so no standby either: the controller refuses one there. -->
     <data_writer profile_name="realtime_torque_writer">
       <qos>
         <data_sharing><kind>OFF</kind></data_sharing>
@@ -294,12 +258,14 @@
       </times>
     </data_reader>
 
-    <!-- observers of WheelTorque (nadc echo, record) in either timing mode: realtime_reader
-         (no deadline or liveliness asked, so a lockstep writer matches too), EXCLUSIVE -->
+    <!-- observers of realtime WheelTorque (nadc echo, record; a second, SHARED reader
+         realtime_reader sees lockstep's): EXCLUSIVE with the deadline that passes ownership on,
+         KEEP_LAST 200 -->
     <data_reader profile_name="torque_observer_reader">
       <qos>
         <data_sharing><kind>OFF</kind></data_sharing>
         <ownership><kind>EXCLUSIVE</kind></ownership>
+        <deadline><period><nanosec>200000000</nanosec></period></deadline>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "nadc/common/scenario_file.hpp"
 #include "nadc/dds/conversions.hpp"
 #include "nadc/dds/shard_filter.hpp"
 
@@ -47,6 +48,12 @@ ControllerApp::ControllerApp(const dds::ServiceOptions& options, ControllerKind 
       realtime_(scenario_.timing.mode == TimingMode::kRealtime),
       torque_observers_(torque_observers),
       started_ns_(dds::steadyNowNs()) {
+  if (!realtime_ && ownership_strength != kPrimaryStrength) {
+    throw ConfigError(
+        "--standby and --ownership-strength need timing.mode realtime: lockstep's WheelTorque "
+        "is SHARED (deploy/profiles/localhost.xml), so the plant would take every controller's "
+        "commands");
+  }
   if (!checkpoints.dir.empty()) {
     checkpoints_ =
         std::make_unique<CheckpointStore>(checkpoints.dir, controllerConfig(scenario_, kind));

@@ -20,6 +20,7 @@ endfunction()
 
 nadc_dds_test(dds_lockstep_equals_sim lockstep_equals_sim.sh 180)
 nadc_dds_test(dds_lockstep_equals_sim_mujoco lockstep_equals_sim_mujoco.sh 240)
+nadc_dds_test(dds_up_standby up_standby_test.sh 180)
 nadc_dds_test(dds_robots_three robots_three.sh 180)
 nadc_dds_test(dds_realtime_tracking realtime_tracking.sh 90)
 nadc_dds_test(dds_late_reference_reader late_reference_test.sh 120)

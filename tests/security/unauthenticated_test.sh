@@ -45,14 +45,23 @@ start_probe plain_publishes_torque match "${plain[@]}" --publish --topic nadc/Wh
   --robot-id 66 --duration-s "$w"
 start_probe plain_publishes_state match "${plain[@]}" --publish --topic nadc/RobotState \
   --robot-id 66 --duration-s "$w"
-start_probe controller_id_publishes_torque match --profile "$(profile_of controller)" --publish \
-  --topic nadc/WheelTorque --robot-id 99 --duration-s "$w"
+start_probe controller_id_publishes_torque --torque-strength 1000 match \
+  --profile "$(profile_of controller)" --publish --topic nadc/WheelTorque --robot-id 99 --duration-s "$w"
+# A rogue controller stronger than the real one (1000 > 100), authenticated with the monitor's
+# valid certificate, whose permissions only let it read WheelTorque: access control refuses
+# its writer, so it can never own robot 1 (without security it would: fault_absurd_values).
+start_probe rogue_strong_controller --torque-strength 1000 match --profile "$(profile_of monitor)" \
+  --publish --topic nadc/WheelTorque --robot-id 1 --duration-s "$w"
 start_probe plant_id_publishes_state match --profile "$(profile_of plant)" --publish \
   --topic nadc/RobotState --robot-id 99 --min-matched 3 --duration-s "$w"
 finish_probe plain_publishes_torque 5 "unauthenticated WheelTorque writer: matched no reader"
 finish_probe plain_publishes_state 5 "unauthenticated RobotState writer: matched no reader"
 finish_probe controller_id_publishes_torque 0 \
-  "control: a controller-identity WheelTorque writer matches the plant's reader"
+  "control: a controller-identity WheelTorque writer (strength 1000) matches the plant's reader"
+finish_probe rogue_strong_controller 4 \
+  "a stronger rogue controller without the permission to publish WheelTorque: its writer is refused"
+check "the monitor saw no other owner of robot 1's commands" \
+  bash -c "! grep -q 'robot 1: its commands come from another controller' '$work/logs/monitor.log'"
 finish_probe plant_id_publishes_state 0 \
   "control: a plant-identity RobotState writer matches controller, planner and monitor"
 check_log controller "serving robot 99" "control: the controller served the authorised state (robot 99)"

@@ -159,11 +159,17 @@ int runOn(const MatchOptions& o, fdds::DomainParticipant* participant, Observati
   if (o.publish) {
     fdds::Publisher* publisher = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
     WriterCounts listener(seen);
-    fdds::DataWriter* writer = publisher == nullptr
-                                   ? nullptr
-                                   : publisher->create_datawriter_with_profile(
-                                         topic, o.qos.empty() ? serviceQos(o) : o.qos, &listener,
-                                         fdds::StatusMask::offered_incompatible_qos());
+    fdds::DataWriterQos qos;
+    fdds::DataWriter* writer = nullptr;
+    if (publisher != nullptr &&
+        publisher->get_datawriter_qos_from_profile(o.qos.empty() ? serviceQos(o) : o.qos, qos) ==
+            ReturnCode_t::RETCODE_OK) {
+      // WheelTorque is EXCLUSIVE: the strength decides whether its samples reach a reader.
+      if (o.topic == nadc::dds::topic::kWheelTorque)
+        qos.ownership_strength().value = static_cast<std::uint32_t>(o.torque_strength);
+      writer = publisher->create_datawriter(topic, qos, &listener,
+                                            fdds::StatusMask::offered_incompatible_qos());
+    }
     if (writer == nullptr) {
       seen.entity = "refused";
       return kEntityRefused;
@@ -227,7 +233,9 @@ int runProbe(const MatchOptions& o, fdds::DomainParticipant* participant, Observ
 
 }  // namespace
 
-int match(const Common& c, const MatchOptions& o) {
+int match(const Common& c, const MatchOptions& options) {
+  MatchOptions o = options;
+  o.torque_strength = c.torque_strength;
   ParticipantCounts counts;
   Observation seen;
   auto* factory = fdds::DomainParticipantFactory::get_instance();

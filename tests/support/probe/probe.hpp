@@ -81,6 +81,7 @@ struct MatchOptions {
   std::string qos;      ///< writer/reader profile; default: the one a service uses for the topic
   bool realtime{true};  ///< which services' QoS to mirror by default: realtime or lockstep
   std::uint32_t robot_id{1};
+  std::int32_t torque_strength{0};  ///< a WheelTorque writer's ownership strength (Common's)
 };
 int match(const Common& c, const MatchOptions& o);
 

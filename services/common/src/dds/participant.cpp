@@ -291,8 +291,8 @@ QosProfiles qosProfiles(bool realtime) {
   } else {
     q.control_writer = q.reference_writer = q.stream_writer = "lockstep_writer";
     q.control_reader = q.reference_reader = q.stream_reader = "lockstep_reader";
-    q.torque_writer = "lockstep_torque_writer";
-    q.torque_reader = "lockstep_torque_reader";
+    q.torque_writer = "lockstep_writer";  // SHARED: localhost.xml, the realtime torque profiles
+    q.torque_reader = "lockstep_reader";
   }
   return q;
 }

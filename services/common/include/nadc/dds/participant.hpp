@@ -129,8 +129,8 @@ bool waitForReaders(fdds::DataWriter* writer, int count, std::chrono::millisecon
 bool waitForWriters(fdds::DataReader* reader, int count, std::chrono::milliseconds timeout,
                     const std::function<bool()>& keep_waiting);
 
-/// The QoS profile names of a timing mode: control topics (RobotState; WheelTorque the same with
-/// EXCLUSIVE ownership), references (late readers get the last few, realtime too), other
+/// The QoS profile names of a timing mode: control topics (RobotState; WheelTorque the same,
+/// with EXCLUSIVE ownership in realtime), references (late readers get the last few, realtime too), other
 /// streaming topics, and commands.
 struct QosProfiles {
   std::string control_writer, control_reader, torque_writer, torque_reader, reference_writer,
