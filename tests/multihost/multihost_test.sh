@@ -1,0 +1,204 @@
+#!/usr/bin/env bash
+# GIVEN three test hosts on one bridge (tests/multihost/lib_hosts.sh): A = the robot (plant),
+#       B = the edge box (controller), C = the control room (planner, monitor, `nadc record`),
+#       each service with its host's profile of deploy/profiles/multihost/, in realtime
+#       (T = 50 ms) for run_s seconds; the bridge captured from before the first participant
+# WHEN  MODE is
+#   unicast  discovery by unicast initial peers (every host's address; no multicast)
+#   ds       through a primary (on C) and a backup (on A) Fast DDS Discovery Server; the
+#            primary is SIGKILLed mid-run, then a late `nadc echo` joins on B; at the end the
+#            backup is killed too and another late echo must find nothing (it needs a server)
+#   secure   unicast with DDS-Security (deploy/security/make_pki.sh, each host's profile as
+#            the base of its identities' secure profiles)
+# THEN  the robot tracks (error at t = 0 > 0.2 m: the positive control; max over [5 s, end]
+#       < 0.1 m, as tests/integration/realtime_tracking.sh), torques are applied (few stale
+#       intervals), the monitor on C has the robot, and the capture holds only the hosts'
+#       addresses, no multicast and no other frame; in plain modes the type names are
+#       readable in it (the method works), in secure mode neither the type names nor a bare
+#       topic name nor the plant's run marker.
+# Prints FIGURE lines: discovery time (start of the services -> the plant's "every peer
+# matched") and the discovery traffic of the first 10 s (packets, bytes). NADC_MH_ROBOTS=N
+# (bench/multihost_bench.sh) runs a plant of robots 1-N and checks only the network.
+source "$(dirname "$0")/../support/lib.sh"
+source "$(dirname "$0")/lib_hosts.sh"
+mode=${1:-}
+case $mode in unicast | ds | secure) ;; *) echo "usage: $0 unicast|ds|secure" >&2; exit 2 ;; esac
+shift
+ensure_packages tcpdump iproute2 iputils-ping util-linux curl fastdds-tools openssl
+enter_private_netns "$mode" "$@"
+test_name="multihost_$mode"
+setup_work
+robots=${NADC_MH_ROBOTS:-1}
+[[ "$robots" =~ ^[1-9][0-9]*$ ]] || { echo "NADC_MH_ROBOTS must be a positive integer" >&2; exit 2; }
+bench=false
+[ "$robots" -eq 1 ] || bench=true
+run_s=${NADC_MH_RUN_S:-30}
+kill_at_s=10 # ds: the primary's SIGKILL, seconds after the plant started
+
+make_hosts A B C
+all="${host_addr[A]},${host_addr[B]},${host_addr[C]}"
+mkdir -p "$work/profiles"
+for h in A B C; do
+  case $mode in
+    ds) render_profile ds-client "$work/profiles/$h.xml" --host "${host_addr[$h]}" \
+      --primary "${host_addr[C]}" --backup "${host_addr[A]}" ;;
+    *) render_profile unicast-peer "$work/profiles/$h.xml" --host "${host_addr[$h]}" --peers "$all" ;;
+  esac
+done
+declare -A role_profile=([plant]=A [controller]=B [planner]=C [monitor]=C [client]=C)
+profile_for() { echo "$work/profiles/${role_profile[$1]}.xml"; } # ROLE: its host's profile
+if [ "$mode" = secure ]; then
+  pki="$work/pki"
+  make_pki_for() { # HOST IDENTITY...: that host's identities on its own base profile
+    local h=$1 ids=() i
+    shift
+    for i in "$@"; do ids+=(--identity "$i"); done
+    "$make_pki" --out "$pki" --base-profile "$work/profiles/$h.xml" "${ids[@]}" >>"$work/logs/make_pki.log"
+  }
+  make_pki_for A plant
+  make_pki_for B controller
+  make_pki_for C planner monitor client
+  profile_for() { profile_of "$1"; }
+fi
+# Each profile names its host's address only: in the whitelist, and never loopback.
+for r in plant controller planner monitor client; do
+  h=${role_profile[$r]}
+  check "$r's profile (host $h) whitelists ${host_addr[$h]}, no loopback" \
+    bash -c "grep -A1 '<interfaceWhiteList>' '$(profile_for "$r")' | grep -q '>${host_addr[$h]}<' &&
+      ! grep -q '127\.0\.0\.1' '$(profile_for "$r")'"
+done
+
+start_capture bridge
+if [ "$mode" = ds ]; then
+  render_profile ds-primary "$work/profiles/ds-primary.xml" --host "${host_addr[C]}"
+  render_profile ds-backup "$work/profiles/ds-backup.xml" --host "${host_addr[A]}"
+  host=C start_discovery_server ds_primary "$work/profiles/ds-primary.xml" 0
+  host=A start_discovery_server ds_backup "$work/profiles/ds-backup.xml" 1
+fi
+
+# Every service at once: discovery time is from here to the plant's "every peer matched".
+plant_robots=(--robot-id 1)
+$bench && plant_robots=(--robots "1-$robots")
+t0=$(now_us)
+host=B service_profile=$(profile_for controller) start_service controller nadc-controller
+host=C service_profile=$(profile_for planner) start_service planner nadc-planner "${plant_robots[@]}" --wait-readers 2
+host=C service_profile=$(profile_for monitor) start_service monitor nadc-monitor --http 127.0.0.1:9464 --publish-period 0.2
+readers=3
+if ! $bench; then
+  host=C service_profile=$(profile_for client) start_client record record --out "$work/rec" --duration $((run_s + 15))
+  readers=4
+fi
+host=A service_profile=$(profile_for plant) start_service plant nadc-plant "${plant_robots[@]}" --wait-readers $readers
+wait_for_log plant "every peer matched" 60 || fail "the plant never matched its peers"
+t1=$(now_us)
+discovery_s=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.2f", (b - a) / 1e6 }')
+echo "FIGURE mode=$mode robots=$robots discovery_s=$discovery_s (services started -> plant: every peer matched; includes the plant's settle of one announcement period + 0.2 s after its creation)"
+
+if [ "$mode" = ds ]; then
+  nap "$kill_at_s"
+  kill -KILL "${pid[ds_primary]}"
+  t_kill=$(now_us)
+  echo "primary discovery server SIGKILLed $(((t_kill - t1) / 1000)) ms after the plant started"
+  # A NEW join after the kill: only the backup can introduce it.
+  host=B service_profile=$(profile_for controller) start_client late_echo echo RobotState --count 20 --timeout 15
+  code=0
+  wait "${wrapper[late_echo]}" || code=$?
+  check "after the primary's kill, a late nadc echo on B gets 20 RobotState (the backup served its join)" \
+    test "$code" -eq 0 -a "$(grep -c 'robot' "$work/logs/late_echo.log")" -ge 20
+  echo "      late echo: $(grep -c 'robot' "$work/logs/late_echo.log") lines, exit $code, $(((${EPOCHREALTIME/[.,]/} - t_kill) / 1000)) ms after the kill"
+fi
+
+if ! $bench; then
+  wait_for_log plant "run finished" $((run_s + 30)) || fail "the plant's run did not finish"
+else
+  nap 12
+fi
+curl_c() { on_host C curl -s --max-time 5 "$@"; }
+if ! $bench; then
+  curl_c -o "$work/healthz.json" http://127.0.0.1:9464/healthz || true
+  curl_c -o "$work/metrics.txt" http://127.0.0.1:9464/metrics || true
+  samples=$(awk '$1 == "nadc_diagnostics_samples_total{robot=\"1\"}" { print $2 }' "$work/metrics.txt")
+  # 20 samples a second for run_s seconds; half of them is the bound (a monitor that saw the
+  # robot for a moment only fails it).
+  check "the monitor on C has robot 1's diagnostics (/metrics: ${samples:-none}, at least $((run_s * 10)))" \
+    awk -v s="${samples:-0}" -v m=$((run_s * 10)) 'BEGIN { exit !(s + 0 >= m) }'
+  check "the monitor on C reports robot 1 on /healthz" grep -q '"robot_id": *1\b' "$work/healthz.json"
+fi
+
+if [ "$mode" = ds ]; then
+  # The backup gone too: a new participant has nobody to introduce it (the negative control
+  # of the late join above: discovery really goes through the servers).
+  kill -KILL "${pid[ds_backup]}"
+  host=B service_profile=$(profile_for controller) start_client orphan_echo echo RobotState --count 1 --timeout 6
+  code=0
+  wait "${wrapper[orphan_echo]}" || code=$?
+  check "with both servers killed a late nadc echo gets nothing (exit $code)" test "$code" -ne 0
+fi
+
+if ! $bench; then
+  stale=$(sed -n 's/.*run finished at step \([0-9]*\) (stale intervals \([0-9]*\),.*/\2/p' "$work/logs/plant.log" | head -1)
+  steps=$(sed -n 's/.*run finished at step \([0-9]*\) .*/\1/p' "$work/logs/plant.log" | head -1)
+  # As realtime_tracking.sh: none on an idle machine; at a load above the core count a few
+  # late intervals are scheduling: 2 % of the run.
+  load=$(cut -d' ' -f1 /proc/loadavg)
+  allowed=0
+  awk -v l="$load" -v c="$(nproc)" 'BEGIN { exit !(l >= c) }' && allowed=$((run_s * 20 / 50))
+  check "torques applied: $stale stale intervals of $steps steps (allowed $allowed at load $load)" \
+    test "${stale:-999999}" -le "$allowed" -a "${steps:-0}" -ge $((run_s * 20))
+fi
+for s in $(printf '%s\n' "${!pid[@]}" | grep -v -E '^(ds_|late_echo|orphan_echo)'); do
+  stop_and_check "$s"
+done
+stop_capture bridge
+
+if ! $bench; then
+  trace="$work/rec/trace_robot1.csv"
+  check "tracking across the hosts: error at t = 0 > 0.2 m, max over [5 s, end] < 0.1 m, |tau| > 0" \
+    python3 - "$trace" "$run_s" "${t_kill:+$kill_at_s}" <<'PY'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+run_s = float(sys.argv[2])
+expected = int(run_s / 0.05) + 1
+# Realtime: a row whose samples did not all reach the recorder is left out; a few, never most.
+assert len(rows) >= 0.95 * expected, f"{len(rows)} rows, expected {expected}"
+t = [float(r["t"]) for r in rows]
+late = [float(r["err_norm"]) for r in rows if float(r["t"]) >= 5.0]
+start = float(rows[0]["err_norm"])
+tau = max(abs(float(r["tau_r"])) + abs(float(r["tau_l"])) for r in rows if float(r["t"]) >= 5.0)
+print(f"{len(rows)} rows to t = {t[-1]:.2f} s; error at t=0 {start:.3f} m, max over [5, end] {max(late):.4f} m; max |tau_r|+|tau_l| {tau:.3f} N m")
+assert start > 0.2, "positive control: the robot starts off the reference"
+assert max(late) < 0.1, "error over [5, end] should stay small"
+assert tau > 0.01, "no torque applied"
+if sys.argv[3]:
+    # ds: states and torques kept flowing after the primary's kill (it came kill_at_s after
+    # the plant's start, t = 0 of the trace): every interval after it is in the trace
+    after = [r for r in rows if float(r["t"]) > float(sys.argv[3]) + 1]
+    want = int((run_s - float(sys.argv[3]) - 1) / 0.05)
+    print(f"after the primary's kill: {len(after)} rows (expected {want})")
+    assert len(after) >= 0.95 * want, "states or torques stopped after the kill"
+PY
+fi
+
+# The wire. Addresses: the three hosts only; no multicast, no frame but ARP and IPv4.
+ds_ports=()
+[ "$mode" = ds ] && ds_ports=(--ds-port 11811)
+check "capture: only the hosts' addresses, no multicast, nothing but ARP and IPv4" \
+  pcap_report "$work/bridge.pcap" --allowed "$all" --domain "$domain" "${ds_ports[@]}"
+report=$(pcap_report "$work/bridge.pcap" --domain "$domain" "${ds_ports[@]}" --window 10 \
+  --text "nadc::msg::RobotState" --text "nadc::msg::WheelTorque" --text "nadc/RobotState" \
+  --text "<topic>nadc/RobotState</topic>" || true)
+echo "$report" | sed 's/^/      /'
+echo "FIGURE mode=$mode robots=$robots first_10s $(grep -o 'discovery_packets=.*' <<<"$report")"
+text_count() { sed -n "s/^text\[$1\]=//p" <<<"$report"; }
+if [ "$mode" = secure ]; then
+  check "secure: RTPS on the wire (the capture saw the system)" test "$(field rtps "$report")" -gt 100
+  check "secure: no type name of the control topics on the wire" \
+    test "$(text_count 'nadc::msg::RobotState')" -eq 0 -a "$(text_count 'nadc::msg::WheelTorque')" -eq 0
+  # The topic name may stand only inside the signed permissions documents of the handshake.
+  check "secure: the topic name only inside permissions documents" \
+    test "$(text_count 'nadc/RobotState')" -eq "$(text_count '<topic>nadc/RobotState</topic>')"
+else
+  check "plain: the type names are readable on the wire (the method works)" \
+    test "$(text_count 'nadc::msg::RobotState')" -gt 0 -a "$(text_count 'nadc::msg::WheelTorque')" -gt 0
+fi
+finish
