@@ -38,7 +38,7 @@
 #                               lib.sh's starters, on host NAME (host empty: the test's own
 #                               namespace, i.e. loopback only)
 #   host_link NAME down|up      the host's link on the bridge (its cable): down cuts it
-#   start_capture NAME [FILTER] tcpdump -i $host_bridge into $work/NAME.pcap (every frame)
+#   start_capture NAME [FILTER] tcpdump -i $host_bridge into $work/logs/NAME.pcap (every frame; kept with the logs)
 #   stop_capture NAME           ends it (what it buffered is written)
 #   pcap_report FILE [ARGS]     tests/multihost/pcap_report.py on a capture (addresses, bytes)
 
@@ -133,7 +133,7 @@ host_link() {
 start_capture() {
   local name=$1
   shift
-  tcpdump -i "$host_bridge" -U -n -w "$work/$name.pcap" "$@" >"$work/logs/tcpdump_$name.log" 2>&1 &
+  tcpdump -i "$host_bridge" -U -n -w "$work/logs/$name.pcap" "$@" >"$work/logs/tcpdump_$name.log" 2>&1 &
   capture_pid[$name]=$!
   children+=($!)
   wait_for_log "tcpdump_$name" "listening on" 10 || { echo "FATAL: tcpdump did not start" >&2; exit 1; }

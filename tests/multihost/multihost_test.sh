@@ -98,6 +98,7 @@ if [ "$mode" = ds ]; then
   nap "$kill_at_s"
   kill -KILL "${pid[ds_primary]}"
   t_kill=$(now_us)
+  { wait "${wrapper[ds_primary]}"; } 2>/dev/null || true
   echo "primary discovery server SIGKILLed $(((t_kill - t1) / 1000)) ms after the plant started"
   # A NEW join after the kill: only the backup can introduce it.
   host=B service_profile=$(profile_for controller) start_client late_echo echo RobotState --count 20 --timeout 15
@@ -115,20 +116,24 @@ else
 fi
 curl_c() { on_host C curl -s --max-time 5 "$@"; }
 if ! $bench; then
-  curl_c -o "$work/healthz.json" http://127.0.0.1:9464/healthz || true
-  curl_c -o "$work/metrics.txt" http://127.0.0.1:9464/metrics || true
-  samples=$(awk '$1 == "nadc_diagnostics_samples_total{robot=\"1\"}" { print $2 }' "$work/metrics.txt")
+  curl_c -o "$work/logs/healthz.json" http://127.0.0.1:9464/healthz || true
+  curl_c -o "$work/logs/metrics.txt" http://127.0.0.1:9464/metrics || true
+  samples=$(awk '$1 == "nadc_diagnostics_samples_total{robot=\"1\"}" { print $2 }' "$work/logs/metrics.txt")
   # 20 samples a second for run_s seconds; half of them is the bound (a monitor that saw the
   # robot for a moment only fails it).
   check "the monitor on C has robot 1's diagnostics (/metrics: ${samples:-none}, at least $((run_s * 10)))" \
     awk -v s="${samples:-0}" -v m=$((run_s * 10)) 'BEGIN { exit !(s + 0 >= m) }'
-  check "the monitor on C reports robot 1 on /healthz" grep -q '"robot_id": *1\b' "$work/healthz.json"
+  check "the monitor on C reports robot 1 on /healthz" python3 -c '
+import json, sys
+robots = {r["robot"]: r for r in json.load(open(sys.argv[1]))["robots"]}
+print({k: robots[1][k] for k in ("state", "condition") if k in robots[1]})' "$work/logs/healthz.json"
 fi
 
 if [ "$mode" = ds ]; then
   # The backup gone too: a new participant has nobody to introduce it (the negative control
   # of the late join above: discovery really goes through the servers).
   kill -KILL "${pid[ds_backup]}"
+  { wait "${wrapper[ds_backup]}"; } 2>/dev/null || true
   host=B service_profile=$(profile_for controller) start_client orphan_echo echo RobotState --count 1 --timeout 6
   code=0
   wait "${wrapper[orphan_echo]}" || code=$?
@@ -183,20 +188,22 @@ fi
 ds_ports=()
 [ "$mode" = ds ] && ds_ports=(--ds-port 11811)
 check "capture: only the hosts' addresses, no multicast, nothing but ARP and IPv4" \
-  pcap_report "$work/bridge.pcap" --allowed "$all" --domain "$domain" "${ds_ports[@]}"
-report=$(pcap_report "$work/bridge.pcap" --domain "$domain" "${ds_ports[@]}" --window 10 \
+  pcap_report "$work/logs/bridge.pcap" --allowed "$all" --domain "$domain" "${ds_ports[@]}"
+report=$(pcap_report "$work/logs/bridge.pcap" --domain "$domain" "${ds_ports[@]}" --window 10 \
   --text "nadc::msg::RobotState" --text "nadc::msg::WheelTorque" --text "nadc/RobotState" \
-  --text "<topic>nadc/RobotState</topic>" || true)
+  --text "<topic>nadc/RobotState</topic>" --text "nadc/WheelTorque" \
+  --text "<topic>nadc/WheelTorque</topic>" || true)
 echo "$report" | sed 's/^/      /'
 echo "FIGURE mode=$mode robots=$robots first_10s $(grep -o 'discovery_packets=.*' <<<"$report")"
-text_count() { sed -n "s/^text\[$1\]=//p" <<<"$report"; }
+text_count() { awk -v k="text[$1]=" 'index($0, k) == 1 { print substr($0, length(k) + 1) }' <<<"$report"; }
 if [ "$mode" = secure ]; then
   check "secure: RTPS on the wire (the capture saw the system)" test "$(field rtps "$report")" -gt 100
   check "secure: no type name of the control topics on the wire" \
     test "$(text_count 'nadc::msg::RobotState')" -eq 0 -a "$(text_count 'nadc::msg::WheelTorque')" -eq 0
   # The topic name may stand only inside the signed permissions documents of the handshake.
   check "secure: the topic name only inside permissions documents" \
-    test "$(text_count 'nadc/RobotState')" -eq "$(text_count '<topic>nadc/RobotState</topic>')"
+    test "$(text_count 'nadc/RobotState')" -eq "$(text_count '<topic>nadc/RobotState</topic>')" \
+      -a "$(text_count 'nadc/WheelTorque')" -eq "$(text_count '<topic>nadc/WheelTorque</topic>')"
 else
   check "plain: the type names are readable on the wire (the method works)" \
     test "$(text_count 'nadc::msg::RobotState')" -gt 0 -a "$(text_count 'nadc::msg::WheelTorque')" -gt 0

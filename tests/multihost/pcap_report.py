@@ -52,6 +52,8 @@ def frames(path):
     while off + 16 <= len(data):
         sec, frac, incl, orig = struct.unpack(endian + "IIII", data[off:off + 16])
         off += 16
+        if off + incl > len(data):
+            break  # the last record cut short (a capture ended mid-write): left out
         yield sec + frac / (1e9 if nano else 1e6), data[off:off + incl], orig
         off += incl
 
@@ -88,6 +90,9 @@ def main():
             other += 1
             continue
         ip = frame[14:]
+        if len(ip) < 20:
+            other += 1
+            continue
         ihl = (ip[0] & 0x0F) * 4
         src, dst = ipaddress.IPv4Address(ip[12:16]), ipaddress.IPv4Address(ip[16:20])
         addresses |= {src, dst}
@@ -99,6 +104,8 @@ def main():
             non_udp += 1
             continue
         udp = ip[ihl:]
+        if len(udp) < 8:
+            continue  # cut by the snapshot length: no ports to tell
         dport = struct.unpack("!H", udp[2:4])[0]
         payload = udp[8:]
         if payload[:4] == b"RTPS":
