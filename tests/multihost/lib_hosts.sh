@@ -17,8 +17,9 @@
 # loopback and one veth (eth0 inside, h<NAME> on the bridge) with the address
 # $host_subnet.<10+N>/24 (N: the host's position in make_hosts). No default route anywhere,
 # no address on the bridge, nothing routed: a host reaches the other hosts and nothing else.
-# IPv6 is off in every namespace (no router solicitation or MLD on the bridge), so a capture
-# of the bridge holds ARP and the hosts' IPv4 packets only.
+# IPv6 is off in every namespace (no router solicitation or MLD on the bridge) and the bridge
+# does no multicast snooping (no IGMP of its own), so a capture of the bridge holds ARP and the
+# hosts' IPv4 packets only.
 #
 # A host is held by a sleeping process (`unshare --net --mount … sleep`), not by `ip netns
 # add`: nothing is named or mounted outside the test's namespaces, and everything of a host
@@ -75,7 +76,12 @@ make_hosts() {
   [ -n "${NADC_TEST_IN_NETNS:-}" ] || { echo "FATAL: make_hosts outside the test's namespace" >&2; exit 1; }
   [ -n "$work" ] || { echo "FATAL: make_hosts before setup_work" >&2; exit 1; }
   sysctl -q -w net.ipv6.conf.all.disable_ipv6=1 net.ipv6.conf.default.disable_ipv6=1
-  ip link add "$host_bridge" type bridge
+  # No multicast snooping: with it the bridge itself joins 224.0.0.106 (IGMPv3 report from
+  # 0.0.0.0, seen in a capture), and its own interface in no multicast group either. It still
+  # floods any multicast frame of a host to every port, and tcpdump (promiscuous) sees every
+  # frame it forwards.
+  ip link add "$host_bridge" type bridge mcast_snooping 0
+  ip link set "$host_bridge" multicast off
   ip link set "$host_bridge" up
   local name n=0 p i w
   for name in "$@"; do

@@ -17,8 +17,9 @@
 #       readable in it (the method works), in secure mode neither the type names nor a bare
 #       topic name nor the plant's run marker.
 # Prints FIGURE lines: discovery time (start of the services -> the plant's "every peer
-# matched") and the discovery traffic of the first 10 s (packets, bytes). NADC_MH_ROBOTS=N
-# (bench/multihost_bench.sh) runs a plant of robots 1-N and checks only the network.
+# matched"), the join time of a late `nadc echo` on B (start -> its first RobotState) and the
+# discovery traffic of the first 10 s (packets, bytes). NADC_MH_BENCH=1 NADC_MH_ROBOTS=N
+# (bench/multihost_bench.sh): plant and planner of robots 1-N, no recorder, network checks only.
 source "$(dirname "$0")/../support/lib.sh"
 source "$(dirname "$0")/lib_hosts.sh"
 mode=${1:-}
@@ -31,7 +32,7 @@ setup_work
 robots=${NADC_MH_ROBOTS:-1}
 [[ "$robots" =~ ^[1-9][0-9]*$ ]] || { echo "NADC_MH_ROBOTS must be a positive integer" >&2; exit 2; }
 bench=false
-[ "$robots" -eq 1 ] || bench=true
+[ -z "${NADC_MH_BENCH:-}" ] || bench=true
 run_s=${NADC_MH_RUN_S:-30}
 kill_at_s=10 # ds: the primary's SIGKILL, seconds after the plant started
 
@@ -94,19 +95,36 @@ t1=$(now_us)
 discovery_s=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.2f", (b - a) / 1e6 }')
 echo "FIGURE mode=$mode robots=$robots discovery_s=$discovery_s (services started -> plant: every peer matched; includes the plant's settle of one announcement period + 0.2 s after its creation)"
 
+# late_join NAME HOST: a new participant (nadc echo RobotState) on HOST; prints the time from its
+# start to its first sample [s] (its discovery of the running system + one period at most).
+late_join() {
+  local name=$1 h=$2 t code=0
+  t=$(now_us)
+  host=$h service_profile=$(profile_for controller) start_client "$name" echo RobotState --count 20 --timeout 15
+  wait_for_log "$name" "robot" 15 && join_s=$(awk -v a="$t" -v b="$(now_us)" 'BEGIN { printf "%.2f", (b - a) / 1e6 }')
+  wait "${wrapper[$name]}" || code=$?
+  join_lines=$(grep -c 'robot' "$work/logs/$name.log" || true)
+  join_code=$code
+}
+nap 3
+join_s=none
+late_join join_B B
+echo "FIGURE mode=$mode robots=$robots join_s=$join_s (a late nadc echo on B: start -> first RobotState)"
+check "a late nadc echo on B gets 20 RobotState (exit $join_code)" test "$join_code" -eq 0 -a "$join_lines" -ge 20
+
 if [ "$mode" = ds ]; then
-  nap "$kill_at_s"
+  nap $((kill_at_s - 3))
   kill -KILL "${pid[ds_primary]}"
   t_kill=$(now_us)
   { wait "${wrapper[ds_primary]}"; } 2>/dev/null || true
-  echo "primary discovery server SIGKILLed $(((t_kill - t1) / 1000)) ms after the plant started"
+  kill_after_s=$(awk -v a="$t1" -v b="$t_kill" 'BEGIN { printf "%.2f", (b - a) / 1e6 }')
+  echo "primary discovery server SIGKILLed $kill_after_s s after the plant started"
   # A NEW join after the kill: only the backup can introduce it.
-  host=B service_profile=$(profile_for controller) start_client late_echo echo RobotState --count 20 --timeout 15
-  code=0
-  wait "${wrapper[late_echo]}" || code=$?
+  join_s=none
+  late_join late_echo B
   check "after the primary's kill, a late nadc echo on B gets 20 RobotState (the backup served its join)" \
-    test "$code" -eq 0 -a "$(grep -c 'robot' "$work/logs/late_echo.log")" -ge 20
-  echo "      late echo: $(grep -c 'robot' "$work/logs/late_echo.log") lines, exit $code, $(((${EPOCHREALTIME/[.,]/} - t_kill) / 1000)) ms after the kill"
+    test "$join_code" -eq 0 -a "$join_lines" -ge 20
+  echo "FIGURE mode=$mode robots=$robots join_after_primary_kill_s=$join_s"
 fi
 
 if ! $bench; then
@@ -151,7 +169,7 @@ if ! $bench; then
   check "torques applied: $stale stale intervals of $steps steps (allowed $allowed at load $load)" \
     test "${stale:-999999}" -le "$allowed" -a "${steps:-0}" -ge $((run_s * 20))
 fi
-for s in $(printf '%s\n' "${!pid[@]}" | grep -v -E '^(ds_|late_echo|orphan_echo)'); do
+for s in $(printf '%s\n' "${!pid[@]}" | grep -v -E '^(ds_|late_echo|orphan_echo|join_B)'); do
   stop_and_check "$s"
 done
 stop_capture bridge
@@ -159,7 +177,7 @@ stop_capture bridge
 if ! $bench; then
   trace="$work/rec/trace_robot1.csv"
   check "tracking across the hosts: error at t = 0 > 0.2 m, max over [5 s, end] < 0.1 m, |tau| > 0" \
-    python3 - "$trace" "$run_s" "${t_kill:+$kill_at_s}" <<'PY'
+    python3 - "$trace" "$run_s" "${kill_after_s:-}" <<'PY'
 import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
 run_s = float(sys.argv[2])
@@ -175,8 +193,8 @@ assert start > 0.2, "positive control: the robot starts off the reference"
 assert max(late) < 0.1, "error over [5, end] should stay small"
 assert tau > 0.01, "no torque applied"
 if sys.argv[3]:
-    # ds: states and torques kept flowing after the primary's kill (it came kill_at_s after
-    # the plant's start, t = 0 of the trace): every interval after it is in the trace
+    # ds: states and torques kept flowing after the primary's kill (it came kill_after_s after
+    # the plant's start, about t = 0 of the trace): every interval after it is in the trace
     after = [r for r in rows if float(r["t"]) > float(sys.argv[3]) + 1]
     want = int((run_s - float(sys.argv[3]) - 1) / 0.05)
     print(f"after the primary's kill: {len(after)} rows (expected {want})")
