@@ -10,8 +10,8 @@
 #            backup is killed too and another late echo must find nothing (it needs a server)
 #   secure   unicast with DDS-Security (deploy/security/make_pki.sh, each host's profile as
 #            the base of its identities' secure profiles)
-# THEN  the robot tracks (error at t = 0 > 0.2 m: the positive control; max over [5 s, end]
-#       < 0.1 m, as tests/integration/realtime_tracking.sh), torques are applied (few stale
+# THEN  the robot tracks (error at the trace's start > 0.1 m: the positive control; max over
+#       [5 s, end] < 0.1 m, as tests/integration/realtime_tracking.sh), torques are applied (few stale
 #       intervals), the monitor on C has the robot, and the capture holds only the hosts'
 #       addresses, no multicast and no other frame; in plain modes the type names are
 #       readable in it (the method works), in secure mode neither the type names nor a bare
@@ -176,7 +176,7 @@ stop_capture bridge
 
 if ! $bench; then
   trace="$work/rec/trace_robot1.csv"
-  check "tracking across the hosts: error at t = 0 > 0.2 m, max over [5 s, end] < 0.1 m, |tau| > 0" \
+  check "tracking across the hosts: error at the start > 0.1 m, max over [5 s, end] < 0.1 m, |tau| > 0" \
     python3 - "$trace" "$run_s" "${kill_after_s:-}" <<'PY'
 import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
@@ -188,8 +188,14 @@ t = [float(r["t"]) for r in rows]
 late = [float(r["err_norm"]) for r in rows if float(r["t"]) >= 5.0]
 start = float(rows[0]["err_norm"])
 tau = max(abs(float(r["tau_r"])) + abs(float(r["tau_l"])) for r in rows if float(r["t"]) >= 5.0)
-print(f"{len(rows)} rows to t = {t[-1]:.2f} s; error at t=0 {start:.3f} m, max over [5, end] {max(late):.4f} m; max |tau_r|+|tau_l| {tau:.3f} N m")
-assert start > 0.2, "positive control: the robot starts off the reference"
+print(f"{len(rows)} rows from t = {t[0]:.2f} to {t[-1]:.2f} s; error at t = {t[0]:.2f} s {start:.3f} m, max over [5, end] {max(late):.4f} m; max |tau_r|+|tau_l| {tau:.3f} N m")
+# Positive control: the robot starts 0.276 m off its reference (the scenario's initial pose)
+# and the loop takes seconds to close that gap. A loaded recorder may miss the first rows (its
+# torque reader matches the controller's writer late, in secure mode above all): the first
+# row is within 1.5 s and still > 0.1 m off, and the error over [5, end] is below it.
+assert t[0] <= 1.5, f"the trace starts at t = {t[0]} s"
+assert start > 0.1, "positive control: the robot starts off the reference"
+assert max(late) < start, "the error did not shrink"
 assert max(late) < 0.1, "error over [5, end] should stay small"
 assert tau > 0.01, "no torque applied"
 if sys.argv[3]:
