@@ -8,6 +8,9 @@
 #   ds       through a primary (on C) and a backup (on A) Fast DDS Discovery Server; the
 #            primary is SIGKILLed mid-run, then a late `nadc echo` joins on B; at the end the
 #            backup is killed too and another late echo must find nothing (it needs a server)
+#   link     unicast; host B's link (its cable on the bridge, lib_hosts.sh host_link) is cut
+#            for cut_s seconds mid-run, then plugged back: the plant brakes on stale commands
+#            for about that long, then the loop resumes and the robot tracks again
 #   secure   unicast with DDS-Security (deploy/security/make_pki.sh, each host's profile as
 #            the base of its identities' secure profiles)
 # THEN  the robot tracks (error at the trace's start > 0.1 m: the positive control; max over
@@ -23,7 +26,7 @@
 source "$(dirname "$0")/../support/lib.sh"
 source "$(dirname "$0")/lib_hosts.sh"
 mode=${1:-}
-case $mode in unicast | ds | secure) ;; *) echo "usage: $0 unicast|ds|secure" >&2; exit 2 ;; esac
+case $mode in unicast | ds | secure | link) ;; *) echo "usage: $0 unicast|ds|secure|link" >&2; exit 2 ;; esac
 shift
 ensure_packages tcpdump iproute2 iputils-ping util-linux curl fastdds-tools openssl
 enter_private_netns "$mode" "$@"
@@ -35,6 +38,7 @@ bench=false
 [ -z "${NADC_MH_BENCH:-}" ] || bench=true
 run_s=${NADC_MH_RUN_S:-30}
 kill_at_s=10 # ds: the primary's SIGKILL, seconds after the plant started
+cut_s=3      # link: how long B's link is down [s]
 
 make_hosts A B C
 all="${host_addr[A]},${host_addr[B]},${host_addr[C]}"
@@ -101,9 +105,9 @@ late_join() {
   local name=$1 h=$2 t code=0
   t=$(now_us)
   host=$h service_profile=$(profile_for controller) start_client "$name" echo RobotState --count 20 --timeout 15
-  wait_for_log "$name" "robot" 15 && join_s=$(awk -v a="$t" -v b="$(now_us)" 'BEGIN { printf "%.2f", (b - a) / 1e6 }')
+  wait_for_log "$name" "^robot_id:" 15 && join_s=$(awk -v a="$t" -v b="$(now_us)" 'BEGIN { printf "%.2f", (b - a) / 1e6 }')
   wait "${wrapper[$name]}" || code=$?
-  join_lines=$(grep -c 'robot' "$work/logs/$name.log" || true)
+  join_lines=$(grep -c '^robot_id:' "$work/logs/$name.log" || true)
   join_code=$code
 }
 nap 3
@@ -125,6 +129,16 @@ if [ "$mode" = ds ]; then
   check "after the primary's kill, a late nadc echo on B gets 20 RobotState (the backup served its join)" \
     test "$join_code" -eq 0 -a "$join_lines" -ge 20
   echo "FIGURE mode=$mode robots=$robots join_after_primary_kill_s=$join_s"
+fi
+
+if [ "$mode" = link ]; then
+  nap 5
+  host_link B down
+  t_cut=$(now_us)
+  nap "$cut_s"
+  host_link B up
+  cut_after_s=$(awk -v a="$t1" -v b="$t_cut" 'BEGIN { printf "%.2f", (b - a) / 1e6 }')
+  echo "host B's link down for $cut_s s from $cut_after_s s after the plant started"
 fi
 
 if ! $bench; then
@@ -166,8 +180,16 @@ if ! $bench; then
   load=$(cut -d' ' -f1 /proc/loadavg)
   allowed=0
   awk -v l="$load" -v c="$(nproc)" 'BEGIN { exit !(l >= c) }' && allowed=$((run_s * 20 / 50))
-  check "torques applied: $stale stale intervals of $steps steps (allowed $allowed at load $load)" \
-    test "${stale:-999999}" -le "$allowed" -a "${steps:-0}" -ge $((run_s * 20))
+  if [ "$mode" = link ]; then
+    # Every interval of the cut but the first deadline (100 ms = 2 intervals) is stale; the
+    # plant resumes once B's commands reach it again (within a heartbeat of the repair).
+    lo=$((cut_s * 20 - 2 - 4)) hi=$((cut_s * 20 + 10 + allowed))
+    check "link cut: $stale stale intervals (the cut is $((cut_s * 20)) intervals: $lo..$hi) of $steps steps" \
+      test "${stale:-0}" -ge "$lo" -a "${stale:-999999}" -le "$hi" -a "${steps:-0}" -ge $((run_s * 20))
+  else
+    check "torques applied: $stale stale intervals of $steps steps (allowed $allowed at load $load)" \
+      test "${stale:-999999}" -le "$allowed" -a "${steps:-0}" -ge $((run_s * 20))
+  fi
 fi
 for s in $(printf '%s\n' "${!pid[@]}" | grep -v -E '^(ds_|late_echo|orphan_echo|join_B)'); do
   stop_and_check "$s"
@@ -177,18 +199,26 @@ stop_capture bridge
 if ! $bench; then
   trace="$work/rec/trace_robot1.csv"
   check "tracking across the hosts: error at the start > 0.1 m, max over [5 s, end] < 0.1 m, |tau| > 0" \
-    python3 - "$trace" "$run_s" "${kill_after_s:-}" <<'PY'
+    python3 - "$trace" "$run_s" "${kill_after_s:-}" "${cut_after_s:-}" "$cut_s" <<'PY'
 import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
 run_s = float(sys.argv[2])
+cut_at = float(sys.argv[4]) if sys.argv[4] else None
 expected = int(run_s / 0.05) + 1
+if cut_at is not None:  # no torque reached C during the cut: no trace row
+    expected -= int(float(sys.argv[5]) / 0.05)
 # Realtime: a row whose samples did not all reach the recorder is left out; a few, never most.
 assert len(rows) >= 0.95 * expected, f"{len(rows)} rows, expected {expected}"
 t = [float(r["t"]) for r in rows]
-late = [float(r["err_norm"]) for r in rows if float(r["t"]) >= 5.0]
+# link: the robot braked during the cut and lags; it must be back on track 10 s after it
+late_from = 5.0 if cut_at is None else cut_at + float(sys.argv[5]) + 10
+late = [float(r["err_norm"]) for r in rows if float(r["t"]) >= late_from]
+if cut_at is not None:
+    worst = max(float(r["err_norm"]) for r in rows if cut_at <= float(r["t"]) < late_from)
+    print(f"link cut at t = {cut_at:.2f} s: error up to {worst:.3f} m; back over [{late_from:.1f}, end]")
 start = float(rows[0]["err_norm"])
-tau = max(abs(float(r["tau_r"])) + abs(float(r["tau_l"])) for r in rows if float(r["t"]) >= 5.0)
-print(f"{len(rows)} rows from t = {t[0]:.2f} to {t[-1]:.2f} s; error at t = {t[0]:.2f} s {start:.3f} m, max over [5, end] {max(late):.4f} m; max |tau_r|+|tau_l| {tau:.3f} N m")
+tau = max(abs(float(r["tau_r"])) + abs(float(r["tau_l"])) for r in rows if float(r["t"]) >= late_from)
+print(f"{len(rows)} rows from t = {t[0]:.2f} to {t[-1]:.2f} s; error at t = {t[0]:.2f} s {start:.3f} m, max over [{late_from:.1f}, end] {max(late):.4f} m; max |tau_r|+|tau_l| {tau:.3f} N m")
 # Positive control: the robot starts 0.276 m off its reference (the scenario's initial pose)
 # and the loop takes seconds to close that gap. A loaded recorder may miss the first rows (its
 # torque reader matches the controller's writer late, in secure mode above all): the first
