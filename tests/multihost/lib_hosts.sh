@@ -1,4 +1,4 @@
-# shellcheck shell=bash disable=SC2034 # (variables for the test scripts)
+# shellcheck shell=bash disable=SC2034,SC2154,SC2004 # (variables for and from lib.sh; its associative arrays)
 # Test hosts made of network namespaces, for tests of several hosts. Sourced after
 # tests/support/lib.sh (its enter_private_netns and setup_work first):
 #
@@ -29,7 +29,10 @@
 # the host.
 #
 # Variables: host_addr[NAME] (its address), host_pid[NAME] (its holder), hosts (the names in
-# order), host_bridge, host_subnet (default 10.250.0; NADC_HOSTS_SUBNET).
+# order), host_bridge, host_subnet (default 10.250.0; NADC_HOSTS_SUBNET), host (read by
+# lib.sh's starters: keep it empty, or set it for one call only, `host=B start_service …`).
+# A holder lives at most child_timeout_s (lib.sh, NADC_TEST_CHILD_TIMEOUT_S: 200 s by default;
+# a longer test raises it). A test on these hosts runs as root (namespaces, bridge, tcpdump).
 #
 # Functions:
 #   make_hosts NAME...          the bridge and one host per NAME (letters/digits, at most 8)

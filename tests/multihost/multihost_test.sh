@@ -50,7 +50,7 @@ for h in A B C; do
     *) render_profile unicast-peer "$work/profiles/$h.xml" --host "${host_addr[$h]}" --peers "$all" ;;
   esac
 done
-declare -A role_profile=([plant]=A [controller]=B [planner]=C [monitor]=C [client]=C)
+declare -A role_profile=([plant]=A [controller]=B [planner]=C [monitor]=C [client]=C [client-b]=B)
 profile_for() { echo "$work/profiles/${role_profile[$1]}.xml"; } # ROLE: its host's profile
 if [ "$mode" = secure ]; then
   pki="$work/pki"
@@ -61,12 +61,12 @@ if [ "$mode" = secure ]; then
     "$make_pki" --out "$pki" --base-profile "$work/profiles/$h.xml" "${ids[@]}" >>"$work/logs/make_pki.log"
   }
   make_pki_for A plant
-  make_pki_for B controller
+  make_pki_for B controller client-b:client
   make_pki_for C planner monitor client
   profile_for() { profile_of "$1"; }
 fi
 # Each profile names its host's address only: in the whitelist, and never loopback.
-for r in plant controller planner monitor client; do
+for r in plant controller planner monitor client client-b; do
   h=${role_profile[$r]}
   check "$r's profile (host $h) whitelists ${host_addr[$h]}, no loopback" \
     bash -c "grep -A1 '<interfaceWhiteList>' '$(profile_for "$r")' | grep -q '>${host_addr[$h]}<' &&
@@ -99,12 +99,12 @@ t1=$(now_us)
 discovery_s=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.2f", (b - a) / 1e6 }')
 echo "FIGURE mode=$mode robots=$robots discovery_s=$discovery_s (services started -> plant: every peer matched; includes the plant's settle of one announcement period + 0.2 s after its creation)"
 
-# late_join NAME HOST: a new participant (nadc echo RobotState) on HOST; prints the time from its
+# late_join NAME HOST: a new participant (nadc echo RobotState, identity client-b) on HOST; prints the time from its
 # start to its first sample [s] (its discovery of the running system + one period at most).
-late_join() {
+late_join() { # (on B: its client identity client-b)
   local name=$1 h=$2 t code=0
   t=$(now_us)
-  host=$h service_profile=$(profile_for controller) start_client "$name" echo RobotState --count 20 --timeout 15
+  host=$h service_profile=$(profile_for client-b) start_client "$name" echo RobotState --count 20 --timeout 15
   wait_for_log "$name" "^robot_id:" 15 && join_s=$(awk -v a="$t" -v b="$(now_us)" 'BEGIN { printf "%.2f", (b - a) / 1e6 }')
   wait "${wrapper[$name]}" || code=$?
   join_lines=$(grep -c '^robot_id:' "$work/logs/$name.log" || true)
@@ -166,7 +166,7 @@ if [ "$mode" = ds ]; then
   # of the late join above: discovery really goes through the servers).
   kill -KILL "${pid[ds_backup]}"
   { wait "${wrapper[ds_backup]}"; } 2>/dev/null || true
-  host=B service_profile=$(profile_for controller) start_client orphan_echo echo RobotState --count 1 --timeout 6
+  host=B service_profile=$(profile_for client-b) start_client orphan_echo echo RobotState --count 1 --timeout 6
   code=0
   wait "${wrapper[orphan_echo]}" || code=$?
   check "with both servers killed a late nadc echo gets nothing (exit $code)" test "$code" -ne 0
