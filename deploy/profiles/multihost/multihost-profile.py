@@ -79,6 +79,29 @@ def remote_server(server_id: int, address: str) -> str:
             f"              </RemoteServer>\n")
 
 
+def participant_xml(profile: str, name: str, prefix: str, discovery: str, metatraffic: str,
+                    peers: str) -> str:
+    """A participant profile on the host transport: its discovery_config, its unicast
+    metatraffic locator, and what follows them in <builtin> (the initial peers)."""
+    return f"""    <participant profile_name="{profile}">
+      <rtps>
+        <name>{name}</name>
+{prefix}        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>nadc_udp_host</transport_id>
+        </userTransports>
+        <builtin>
+          <discovery_config>
+{discovery}          </discovery_config>
+          <metatrafficUnicastLocatorList>
+            {metatraffic}
+          </metatrafficUnicastLocatorList>
+{peers}        </builtin>
+      </rtps>
+    </participant>
+"""
+
+
 ROLE_TEXT = {
     "unicast-peer": "every service of a host; discovery: SPDP by unicast to the initial peers "
                     "(@PEERS@: every host's address), no multicast",
@@ -126,53 +149,23 @@ def template(role: str, localhost: str) -> str:
         sys.exit("multihost-profile: a comment of the template holds '--' (not XML)")
     if role in ("ds-primary", "ds-backup"):
         sid = 0 if role == "ds-primary" else 1
-        participant = f"""    <participant profile_name="nadc_discovery_server">
-      <rtps>
-        <name>nadc discovery server {sid}</name>
-        <prefix>{SERVER_PREFIX[sid]}</prefix>
-        <useBuiltinTransports>false</useBuiltinTransports>
-        <userTransports>
-          <transport_id>nadc_udp_host</transport_id>
-        </userTransports>
-        <builtin>
-          <discovery_config>
-            <discoveryProtocol>SERVER</discoveryProtocol>
-{timing}
-          </discovery_config>
-          <metatrafficUnicastLocatorList>
-            {locator('@HOST_ADDRESS@', '@DS_PORT@')}
-          </metatrafficUnicastLocatorList>
-        </builtin>
-      </rtps>
-    </participant>
-"""
+        participant = participant_xml(
+            "nadc_discovery_server", f"nadc discovery server {sid}",
+            f"        <prefix>{SERVER_PREFIX[sid]}</prefix>\n",
+            "            <discoveryProtocol>SERVER</discoveryProtocol>\n" + timing + "\n",
+            locator("@HOST_ADDRESS@", "@DS_PORT@"), "")
+    elif role == "unicast-peer":
+        participant = participant_xml(
+            "nadc_participant", "nadc", "", f"{timing}\n", locator("@HOST_ADDRESS@"),
+            "          <initialPeersList>\n@PEERS@\n          </initialPeersList>\n")
     else:
-        if role == "unicast-peer":
-            discovery = f"{timing}\n"
-            peers = "          <initialPeersList>\n@PEERS@\n          </initialPeersList>\n"
-        else:
-            discovery = ("            <discoveryProtocol>CLIENT</discoveryProtocol>\n"
-                         "            <discoveryServersList>\n"
-                         + remote_server(0, "@PRIMARY_ADDRESS@") + remote_server(1, "@BACKUP_ADDRESS@")
-                         + "            </discoveryServersList>\n" + timing + "\n")
-            peers = ""
-        participant = f"""    <participant profile_name="nadc_participant">
-      <rtps>
-        <name>nadc</name>
-        <useBuiltinTransports>false</useBuiltinTransports>
-        <userTransports>
-          <transport_id>nadc_udp_host</transport_id>
-        </userTransports>
-        <builtin>
-          <discovery_config>
-{discovery}          </discovery_config>
-          <metatrafficUnicastLocatorList>
-            {locator('@HOST_ADDRESS@')}
-          </metatrafficUnicastLocatorList>
-{peers}        </builtin>
-      </rtps>
-    </participant>
-"""
+        participant = participant_xml(
+            "nadc_participant", "nadc", "",
+            "            <discoveryProtocol>CLIENT</discoveryProtocol>\n"
+            "            <discoveryServersList>\n"
+            + remote_server(0, "@PRIMARY_ADDRESS@") + remote_server(1, "@BACKUP_ADDRESS@")
+            + "            </discoveryServersList>\n" + timing + "\n",
+            locator("@HOST_ADDRESS@"), "")
     return head + participant + qos_part(localhost)
 
 
