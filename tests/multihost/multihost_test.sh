@@ -20,7 +20,8 @@
 #       readable in it (the method works), in secure mode neither the type names nor a bare
 #       topic name nor the plant's run marker.
 # Prints FIGURE lines: discovery time (start of the services -> the plant's "every peer
-# matched"), the join time of a late `nadc echo` on B (start -> its first RobotState) and the
+# matched"; on the wire: the first RTPS datagram -> the last pair of hosts' first user-port
+# datagram, pcap_report.py user_start_s), the join time of a late `nadc echo` on B (start -> its first RobotState) and the
 # discovery traffic of the first 10 s (packets, bytes). NADC_MH_BENCH=1 NADC_MH_ROBOTS=N
 # (bench/multihost_bench.sh): plant and planner of robots 1-N, no recorder, network checks only.
 source "$(dirname "$0")/../support/lib.sh"
@@ -249,6 +250,7 @@ report=$(pcap_report "$work/logs/bridge.pcap" --domain "$domain" "${ds_ports[@]}
   --text "<topic>nadc/WheelTorque</topic>" || true)
 echo "$report" | sed 's/^/      /'
 echo "FIGURE mode=$mode robots=$robots first_10s $(grep -o 'discovery_packets=.*' <<<"$report")"
+echo "FIGURE mode=$mode robots=$robots wire_discovery_s=$(sed -n 's/^user_start_s=.* latest=//p' <<<"$report") (the capture: first RTPS datagram -> the last pair of hosts' first user datagram)"
 text_count() { awk -v k="text[$1]=" 'index($0, k) == 1 { print substr($0, length(k) + 1) }' <<<"$report"; }
 if [ "$mode" = secure ]; then
   check "secure: RTPS on the wire (the capture saw the system)" test "$(field rtps "$report")" -gt 100

@@ -21,6 +21,11 @@ Prints key=value lines:
                            when no window); bytes: the UDP payload
   user_packets/_bytes      RTPS datagrams to a user-traffic port of domain D (7400 + 250 D +
                            11 + 2 i) in the same window
+  user_start_s             per direction between two addresses SRC>DST, the time of its first
+                           user-port datagram after the first RTPS datagram [s]: the writers'
+                           heartbeats and the readers' acknacks begin as soon as an endpoint of
+                           SRC matched one of DST, so the latest of them is when the last pair of
+                           hosts had discovered each other (the system's discovery, on the wire)
   text[STRING]             occurrences of STRING in the frames' bytes (with --text)
 Exit 1 when --allowed is given and a foreign address, a multicast packet or another frame is
 there (the list is printed first), 2 on a malformed file.
@@ -111,13 +116,18 @@ def main():
         if payload[:4] == b"RTPS":
             rtps += 1
             first_rtps = t if first_rtps is None else first_rtps
-            datagrams.append((t, dport, len(payload)))
+            datagrams.append((t, dport, len(payload), f"{src}>{dst}"))
 
     disc = [0, 0]
     user = [0, 0]
     if a.domain is not None:
         base = 7400 + 250 * a.domain
-        for t, port, length in datagrams:
+        first_user = {}
+        for t, port, length, pair in datagrams:
+            off = port - base
+            if (off == 1 or (off >= 11 and off % 2 == 1 and off < 250)) and pair not in first_user:
+                first_user[pair] = t - first_rtps
+        for t, port, length, _ in datagrams:
             if a.window is not None and t - first_rtps > a.window:
                 continue
             off = port - base
@@ -138,6 +148,9 @@ def main():
         print(f"window_s={a.window if a.window is not None else 'all'} "
               f"discovery_packets={disc[0]} discovery_bytes={disc[1]} "
               f"user_packets={user[0]} user_bytes={user[1]}")
+    if a.domain is not None and first_user:
+        print("user_start_s=" + ",".join(f"{k}:{v:.3f}" for k, v in sorted(first_user.items()))
+              + f" latest={max(first_user.values()):.3f}")
     for s, c in texts.items():
         print(f"text[{s}]={c}")
     if allowed and (foreign or multicast or other):
