@@ -13,6 +13,11 @@
 #            for about that long, then the loop resumes and the robot tracks again
 #   secure   unicast with DDS-Security (deploy/security/make_pki.sh, each host's profile as
 #            the base of its identities' secure profiles)
+#   ds-secure  ds with DDS-Security (the servers with identities of their own). NOT in ctest:
+#            it cannot pass on Fast DDS 2.9.1 (docs/MULTIHOST.md "Not done"): authentication
+#            replaces the servers' GUID prefix (fc.b0.… instead of 44.53.00.…), so no client
+#            finds its servers, and the processes abort in SecurityManager::encode_rtps_message
+#            (receiving_list.size() > 0). Kept to reproduce that on a newer Fast DDS.
 # THEN  the robot tracks (error at the trace's start > 0.1 m: the positive control; max over
 #       [5 s, end] < 0.1 m, as tests/integration/realtime_tracking.sh), torques are applied (few stale
 #       intervals), the monitor on C has the robot, and the capture holds only the hosts'
@@ -27,7 +32,10 @@
 source "$(dirname "$0")/../support/lib.sh"
 source "$(dirname "$0")/lib_hosts.sh"
 mode=${1:-}
-case $mode in unicast | ds | secure | link) ;; *) echo "usage: $0 unicast|ds|secure|link" >&2; exit 2 ;; esac
+case $mode in unicast | ds | secure | link | ds-secure) ;; *) echo "usage: $0 unicast|ds|secure|link|ds-secure" >&2; exit 2 ;; esac
+uses_ds=false secure=false
+case $mode in ds | ds-secure) uses_ds=true ;; esac
+case $mode in secure | ds-secure) secure=true ;; esac
 shift
 ensure_packages tcpdump iproute2 iputils-ping util-linux curl fastdds-tools openssl
 enter_private_netns "$mode" "$@"
@@ -46,14 +54,14 @@ all="${host_addr[A]},${host_addr[B]},${host_addr[C]}"
 mkdir -p "$work/profiles"
 for h in A B C; do
   case $mode in
-    ds) render_profile ds-client "$work/profiles/$h.xml" --host "${host_addr[$h]}" \
+    ds | ds-secure) render_profile ds-client "$work/profiles/$h.xml" --host "${host_addr[$h]}" \
       --primary "${host_addr[C]}" --backup "${host_addr[A]}" ;;
     *) render_profile unicast-peer "$work/profiles/$h.xml" --host "${host_addr[$h]}" --peers "$all" ;;
   esac
 done
 declare -A role_profile=([plant]=A [controller]=B [planner]=C [monitor]=C [client]=C [client-b]=B)
 profile_for() { echo "$work/profiles/${role_profile[$1]}.xml"; } # ROLE: its host's profile
-if [ "$mode" = secure ]; then
+if $secure; then
   pki="$work/pki"
   make_pki_for() { # HOST IDENTITY...: that host's identities on its own base profile
     local h=$1 ids=() i
@@ -75,9 +83,19 @@ for r in plant controller planner monitor client client-b; do
 done
 
 start_capture bridge
-if [ "$mode" = ds ]; then
+if $uses_ds; then
   render_profile ds-primary "$work/profiles/ds-primary.xml" --host "${host_addr[C]}"
   render_profile ds-backup "$work/profiles/ds-backup.xml" --host "${host_addr[A]}"
+  if $secure; then
+    # The servers authenticate too: an identity each (client permissions: they publish no
+    # topic), its properties put into nadc_discovery_server by make_pki.sh (which adds them to
+    # a profile named nadc_participant: the name is swapped there and back).
+    for sv in ds-primary:C ds-backup:A; do
+      sed 's/"nadc_discovery_server"/"nadc_participant"/' "$work/profiles/${sv%%:*}.xml" >"$work/profiles/${sv%%:*}-base.xml"
+      "$make_pki" --out "$pki" --base-profile "$work/profiles/${sv%%:*}-base.xml" --identity "${sv%%:*}:client" >>"$work/logs/make_pki.log"
+      sed 's/"nadc_participant"/"nadc_discovery_server"/' "$pki/profiles/secure-${sv%%:*}.xml" >"$work/profiles/${sv%%:*}.xml"
+    done
+  fi
   host=C start_discovery_server ds_primary "$work/profiles/ds-primary.xml" 0
   host=A start_discovery_server ds_backup "$work/profiles/ds-backup.xml" 1
 fi
@@ -117,7 +135,7 @@ late_join join_B B
 echo "FIGURE mode=$mode robots=$robots join_s=$join_s (a late nadc echo on B: start -> first RobotState)"
 check "a late nadc echo on B gets 20 RobotState (exit $join_code)" test "$join_code" -eq 0 -a "$join_lines" -ge 20
 
-if [ "$mode" = ds ]; then
+if $uses_ds; then
   nap $((kill_at_s - 3))
   kill -KILL "${pid[ds_primary]}"
   t_kill=$(now_us)
@@ -162,7 +180,7 @@ robots = {r["robot"]: r for r in json.load(open(sys.argv[1]))["robots"]}
 print({k: robots[1][k] for k in ("state", "condition") if k in robots[1]})' "$work/logs/healthz.json"
 fi
 
-if [ "$mode" = ds ]; then
+if $uses_ds; then
   # The backup gone too: a new participant has nobody to introduce it (the negative control
   # of the late join above: discovery really goes through the servers).
   kill -KILL "${pid[ds_backup]}"
@@ -241,7 +259,7 @@ fi
 
 # The wire. Addresses: the three hosts only; no multicast, no frame but ARP and IPv4.
 ds_ports=()
-[ "$mode" = ds ] && ds_ports=(--ds-port 11811)
+! $uses_ds || ds_ports=(--ds-port 11811)
 check "capture: only the hosts' addresses, no multicast, nothing but ARP and IPv4" \
   pcap_report "$work/logs/bridge.pcap" --allowed "$all" --domain "$domain" "${ds_ports[@]}"
 report=$(pcap_report "$work/logs/bridge.pcap" --domain "$domain" "${ds_ports[@]}" --window 10 \
@@ -252,7 +270,7 @@ echo "$report" | sed 's/^/      /'
 echo "FIGURE mode=$mode robots=$robots first_10s $(grep -o 'discovery_packets=.*' <<<"$report")"
 echo "FIGURE mode=$mode robots=$robots wire_discovery_s=$(sed -n 's/^user_start_s=.* latest=//p' <<<"$report") (the capture: first RTPS datagram -> the last pair of hosts' first user datagram)"
 text_count() { awk -v k="text[$1]=" 'index($0, k) == 1 { print substr($0, length(k) + 1) }' <<<"$report"; }
-if [ "$mode" = secure ]; then
+if $secure; then
   check "secure: RTPS on the wire (the capture saw the system)" test "$(field rtps "$report")" -gt 100
   check "secure: no type name of the control topics on the wire" \
     test "$(text_count 'nadc::msg::RobotState')" -eq 0 -a "$(text_count 'nadc::msg::WheelTorque')" -eq 0
