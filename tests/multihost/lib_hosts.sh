@@ -7,10 +7,12 @@
 #   enter_private_netns "$@"; setup_work
 #   make_hosts A B C                 # A=10.250.0.11, B=.12, C=.13 on bridge nadcbr0
 #   on_host A ip -br addr            # any command "on host A" (foreground)
-#   host=B start_service controller nadc-controller …   # a lib.sh service, on host B
-#   host=C start_probe late match …                     # a lib.sh probe, on host C
+#   host=B service_profile=B.xml start_service controller nadc-controller …   # on host B
+#   host=C service_profile=C.xml start_probe late match …                     # on host C
+#     (service_profile: the host's own profile, e.g. rendered by render_profile; with the
+#     default localhost.xml a participant reaches only its own host's loopback)
 #   host_link B down; host_link B up                     # pull / plug B's cable
-#   start_capture NAME; stop_capture NAME                # tcpdump of the bridge → $work/NAME.pcap
+#   start_capture NAME; stop_capture NAME                # tcpdump of the bridge → $work/logs/NAME.pcap
 #
 # The network: the test's own private network namespace (lib.sh) holds a Linux bridge
 # ($host_bridge) and nothing else but loopback; each host is a network namespace with its own
@@ -45,7 +47,13 @@
 #   start_capture NAME [FILTER] tcpdump -i $host_bridge into $work/logs/NAME.pcap (every frame; kept with the logs)
 #   stop_capture NAME           ends it (what it buffered is written)
 #   pcap_report FILE [ARGS]     tests/multihost/pcap_report.py on a capture (addresses, bytes)
+#   start_client NAME ARGS...   a `nadc` command in the background like start_service
+#   start_discovery_server NAME FILE ID   fast-discovery-server -i ID from FILE's
+#                               nadc_discovery_server profile, like start_service
+#   render_profile ROLE OUT ARGS...       a host's profile from deploy/profiles/multihost/
 
+[ -z "${lib_hosts_loaded:-}" ] || return 0 # (sourced twice: weighted would call itself)
+lib_hosts_loaded=1
 host_subnet=${NADC_HOSTS_SUBNET:-10.250.0}
 host_bridge=nadcbr0
 hosts=()
