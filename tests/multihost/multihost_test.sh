@@ -11,6 +11,11 @@
 #   link     unicast; host B's link (its cable on the bridge, lib_hosts.sh host_link) is cut
 #            for cut_s seconds mid-run, then plugged back: the plant brakes on stale commands
 #            for about that long, then the loop resumes and the robot tracks again
+#   standby  link with a hot standby (nadc-controller --standby) on C beside the primary on B:
+#            while B is cut off the plant applies the standby's commands (ownership passes at
+#            the plant's 200 ms deadline: stale intervals <= lease / T = 20), the robot keeps
+#            tracking, the monitor on C logs the change to the standby and, once B is back,
+#            to the primary again: one owner at a time, never two (EXCLUSIVE ownership)
 #   secure   unicast with DDS-Security (deploy/security/make_pki.sh, each host's profile as
 #            the base of its identities' secure profiles)
 #   ds-secure  ds with DDS-Security (the servers with identities of their own). NOT in ctest:
@@ -32,7 +37,7 @@
 source "$(dirname "$0")/../support/lib.sh"
 source "$(dirname "$0")/lib_hosts.sh"
 mode=${1:-}
-case $mode in unicast | ds | secure | link | ds-secure) ;; *) echo "usage: $0 unicast|ds|secure|link|ds-secure" >&2; exit 2 ;; esac
+case $mode in unicast | ds | secure | link | standby | ds-secure) ;; *) echo "usage: $0 unicast|ds|secure|link|standby|ds-secure" >&2; exit 2 ;; esac
 uses_ds=false secure=false
 case $mode in ds | ds-secure) uses_ds=true ;; esac
 case $mode in secure | ds-secure) secure=true ;; esac
@@ -59,7 +64,7 @@ for h in A B C; do
     *) render_profile unicast-peer "$work/profiles/$h.xml" --host "${host_addr[$h]}" --peers "$all" ;;
   esac
 done
-declare -A role_profile=([plant]=A [controller]=B [planner]=C [monitor]=C [client]=C [client-b]=B)
+declare -A role_profile=([plant]=A [controller]=B [standby]=C [planner]=C [monitor]=C [client]=C [client-b]=B)
 profile_for() { echo "$work/profiles/${role_profile[$1]}.xml"; } # ROLE: its host's profile
 if $secure; then
   pki="$work/pki"
@@ -105,12 +110,16 @@ plant_robots=(--robot-id 1)
 $bench && plant_robots=(--robots "1-$robots")
 t0=$(now_us)
 host=B service_profile=$(profile_for controller) start_service controller nadc-controller
-host=C service_profile=$(profile_for planner) start_service planner nadc-planner "${plant_robots[@]}" --wait-readers 2
+readers=3 references=2
+if [ "$mode" = standby ]; then
+  host=C service_profile=$(profile_for standby) start_service standby nadc-controller --standby
+  readers=4 references=3
+fi
+host=C service_profile=$(profile_for planner) start_service planner nadc-planner "${plant_robots[@]}" --wait-readers $references
 host=C service_profile=$(profile_for monitor) start_service monitor nadc-monitor --http 127.0.0.1:9464 --publish-period 0.2
-readers=3
 if ! $bench; then
   host=C service_profile=$(profile_for client) start_client record record --out "$work/rec" --duration $((run_s + 15))
-  readers=4
+  readers=$((readers + 1))
 fi
 host=A service_profile=$(profile_for plant) start_service plant nadc-plant "${plant_robots[@]}" --wait-readers $readers
 wait_for_log plant "every peer matched" 60 || fail "the plant never matched its peers"
@@ -150,7 +159,7 @@ if $uses_ds; then
   echo "FIGURE mode=$mode robots=$robots join_after_primary_kill_s=$join_s"
 fi
 
-if [ "$mode" = link ]; then
+if [ "$mode" = link ] || [ "$mode" = standby ]; then
   nap 5
   host_link B down
   t_cut=$(now_us)
@@ -199,7 +208,18 @@ if ! $bench; then
   load=$(cut -d' ' -f1 /proc/loadavg)
   allowed=0
   awk -v l="$load" -v c="$(nproc)" 'BEGIN { exit !(l >= c) }' && allowed=$((run_s * 20 / 50))
-  if [ "$mode" = link ]; then
+  if [ "$mode" = standby ]; then
+    # The standby's commands own the robot from the plant's deadline (200 ms) after the cut on;
+    # back from the cut, the primary's next command takes it back at once.
+    check "link cut with a standby: $stale stale intervals <= lease / T = 20 (+ $allowed at load $load) of $steps steps" \
+      test "${stale:-999999}" -le $((20 + allowed)) -a "${steps:-0}" -ge $((run_s * 20))
+    changes=$(grep 'robot 1: its commands come from another controller' "$work/logs/monitor.log" || true)
+    echo "$changes" | sed 's/^/      /'
+    check "the monitor on C logged the change to the standby (strength 50) during the cut" \
+      grep -q 'strength=50 ' <<<"$changes"
+    check "and back to the primary (strength 100) after it: one owner at a time" \
+      grep -q 'strength=100 ' <<<"$(tail -1 <<<"$changes")"
+  elif [ "$mode" = link ]; then
     # Every interval of the cut but the first deadline (100 ms = 2 intervals) is stale; the
     # plant resumes once B's commands reach it again (within a heartbeat of the repair).
     lo=$((cut_s * 20 - 2 - 4)) hi=$((cut_s * 20 + 10 + allowed))
@@ -218,7 +238,7 @@ stop_capture bridge
 if ! $bench; then
   trace="$work/rec/trace_robot1.csv"
   check "tracking across the hosts: error at the start > 0.1 m, max over [5 s, end] < 0.1 m, |tau| > 0" \
-    python3 - "$trace" "$run_s" "${kill_after_s:-}" "${cut_after_s:-}" "$cut_s" <<'PY'
+    python3 - "$trace" "$run_s" "${kill_after_s:-}" "$([ "$mode" = link ] && echo "${cut_after_s:-}")" "$cut_s" <<'PY'
 import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
 run_s = float(sys.argv[2])
