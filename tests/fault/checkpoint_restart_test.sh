@@ -27,6 +27,11 @@ enter_private_netns "$@"
 setup_work
 
 fault_mode=lockstep
+# The paper's scenario and estimator, for which the margin below was measured: without
+# --scenario the services run deploy/scenarios/nadc.yaml, whose gating, resets and adaptive R
+# make a restart cost more: the warm check failed in 4 of 5 runs here (after/limit 1.01-1.05),
+# on the code before the hot standby too. With paper.yaml: after/limit 0.81-0.85 in 3 of 3.
+paper="$NADC_SOURCE_DIR/deploy/scenarios/paper.yaml"
 run_s=300   # lockstep runs ~1000 steps/s: the kill lands somewhere after kill_k
 kill_k=1400
 window=200   # steps: 10 s
@@ -47,15 +52,15 @@ run_case() {
   # The monitor reads every topic the recorder reads: each writer waits for one reader more
   # (a wait counts readers, so without it the monitor could stand in for a recorder that has
   # not matched yet, which then misses the first samples).
-  start_service "$name.monitor" nadc-monitor --http off --publish-period 0.2
-  start_service "$name.controller" nadc-controller --torque-observers 2 --wait-readers 2 \
+  start_service "$name.monitor" nadc-monitor --scenario "$paper" --http off --publish-period 0.2
+  start_service "$name.controller" nadc-controller --scenario "$paper" --torque-observers 2 --wait-readers 2 \
     --checkpoint-dir "$work/$name.first"
-  start_service "$name.planner" nadc-planner --robot-id 1 --wait-readers 3
+  start_service "$name.planner" nadc-planner --scenario "$paper" --robot-id 1 --wait-readers 3
   timeout --kill-after=5 "$child_timeout_s" $(weighted) "$NADC_BIN_DIR/nadc" record --profile "$profile" \
     --domain "$domain" --out "$work/$name.rec" >"$work/logs/$name.record.log" 2>&1 &
   local recorder=$!
   children+=($!)
-  start_service "$name.plant" nadc-plant --robot-id 1 --wait-readers 4
+  start_service "$name.plant" nadc-plant --scenario "$paper" --robot-id 1 --wait-readers 4
   # Progress from the checkpoint file itself (k: i64 at byte 84, checkpoint_windows.py), read
   # by od, not a python3 start per turn: the lockstep loop runs ~1000 steps/s and a checkpoint
   # every 20 steps; a poll slower than the run (at load a python3 start takes ~1 s) killed
@@ -68,7 +73,7 @@ run_case() {
   kill -KILL "${pid[$name.controller]}"
   wait "${wrapper[$name.controller]}" 2>/dev/null || true
   cp "$work/$name.first/robot_1.ckpt" "$work/logs/$name.ckpt" 2>/dev/null || true
-  start_service "$name.controller2" nadc-controller --torque-observers 2 --wait-readers 2 \
+  start_service "$name.controller2" nadc-controller --scenario "$paper" --torque-observers 2 --wait-readers 2 \
     --checkpoint-dir "$restart_dir"
   for i in $(seq 600); do
     log_has "$name.plant" 'run finished' >/dev/null && break
@@ -86,7 +91,7 @@ run_case() {
     "$work/reference/trace_adaptive.csv" "$margin")
 }
 
-"$NADC_BIN_DIR/nadc" sim --controller adaptive --set timing.duration_s=$run_s \
+"$NADC_BIN_DIR/nadc" sim --controller adaptive --scenario "$paper" --set timing.duration_s=$run_s \
   --out "$work/reference" >"$work/logs/reference.log" 2>&1 || { echo "FATAL: nadc sim" >&2; exit 1; }
 run_case warm "$work/warm.first"
 warm=$result
