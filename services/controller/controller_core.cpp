@@ -96,6 +96,11 @@ bool ControllerCore::stepOnce(std::uint32_t id, Robot& r, const Publish& publish
     r.resume.reset();
   } else if (r.last_k < 0) {
     spdlog::info("robot {}: first step k = {}", id, k);
+  } else if (k != r.last_k + 1) {
+    // States lost on the way (realtime keeps the newest) or a stall: ν_{k−1}, τ_{k−1} of (25)
+    // are not those of the sample before this one, so no regressor is formed from them.
+    forgetHistory(*r.state);
+    ++r.state_gaps;
   }
   ControllerInput in;
   in.pose = s.pose;
@@ -114,8 +119,10 @@ bool ControllerCore::stepOnce(std::uint32_t id, Robot& r, const Publish& publish
 
 void ControllerCore::finish() {
   for (const auto& [id, r] : robots_) {
-    spdlog::info("robot {}: {} steps, {} rejected inputs, {} without their reference", id,
-                 r.last_k + 1, r.state->rejected, r.missing_reference);
+    spdlog::info(
+        "robot {}: {} steps, {} rejected inputs, {} without their reference, {} gaps in its "
+        "states (history restarted)",
+        id, r.last_k + 1, r.state->rejected, r.missing_reference, r.state_gaps);
     // A robot never stepped keeps its loaded checkpoint (or has none worth writing).
     if (checkpoints_ && !r.resume && r.last_k >= 0) checkpoints_->save(id, r.last_k, *r.state);
   }

@@ -83,6 +83,7 @@ class ControllerCore {
     std::map<long, StateSample> pending;
     long last_k{-1};
     std::uint64_t missing_reference{0};
+    std::uint64_t state_gaps{0};  ///< steps whose previous state never came (history restarted)
   };
 
   Robot& robot(std::uint32_t id);

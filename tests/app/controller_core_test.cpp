@@ -82,6 +82,30 @@ TEST(ControllerCore, answers_each_state_once_and_drops_a_duplicate) {
   EXPECT_TRUE(sameEstimator(before, *core.estimator(1)));
 }
 
+TEST(ControllerCore, a_gap_in_the_states_restarts_the_history_without_a_kalman_update) {
+  const Scenario scenario = lockstepScenario();
+  ControllerCore core(scenario, ControllerKind::kAdaptive, nullptr, 1.0);
+  Loop loop(scenario, 1);
+  loop.run(core, 5);  // k = 0..4: an update on every step after the first
+  const std::uint32_t updates = core.estimator(1)->kalman.updates;
+  ASSERT_EQ(updates, 4u);
+  // GIVEN states 5 and 6 lost (realtime keeps the newest; a stalled controller)  WHEN state 7
+  // comes  THEN it is answered, but ν_6, τ_6 are unknown: no regressor, no Kalman update
+  StateSample s = stateOf(loop.plant.sample(0.0, 100));
+  s.k = 7;
+  core.onReference(referenceOf(scenario, 1, 7));
+  core.onState(s);
+  EXPECT_EQ(core.stepReady([](const StepResult&) {}), 1u);
+  EXPECT_EQ(core.estimator(1)->kalman.updates, updates);
+  // …and state 8, right after 7, updates again
+  s.k = 8;
+  s.sent_ns = 101;
+  core.onReference(referenceOf(scenario, 1, 8));
+  core.onState(s);
+  EXPECT_EQ(core.stepReady([](const StepResult&) {}), 1u);
+  EXPECT_EQ(core.estimator(1)->kalman.updates, updates + 1);
+}
+
 TEST(ControllerCore, lockstep_waits_for_the_reference_of_the_state) {
   const Scenario scenario = lockstepScenario();
   ControllerCore core(scenario, ControllerKind::kAdaptive, nullptr, 1.0);

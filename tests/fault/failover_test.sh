@@ -26,8 +26,10 @@
 #     writing robot 1's state there: it resumes from a checkpoint the standby wrote after the
 #     kill, and its tracking over the 10 s after its return is within 25 % of the
 #     uninterrupted run's. stop: SIGCONT at t = 84 s; the resumed primary takes the robot back
-#     at once with an estimator that missed its stop and answers its queued old states first:
-#     its tracking after the return is measured and printed, not asserted (README).
+#     at once with an estimator that missed its stop (it learns from its queued states, then
+#     restarts its history at the gap): its tracking after the return is measured and printed
+#     (1.20x measured; 2.76x before the controller restarted its history at a gap), not
+#     asserted: README "Hot standby".
 # Usage: failover_test.sh kill|stop
 source "$(dirname "$0")/../support/lib.sh"
 enter_private_netns "$@"
