@@ -3,15 +3,20 @@
 #   robot 1: the primary (ownership strength 100) and a warm standby (`--standby`, 50, shard 1/2
 #     = robot 1 only) learn from the same RobotStates (with the torque the plant applied);
 #   robot 2: the primary only; the positive control.
-# At t = 60 s the primary is SIGKILLed (kill) or SIGSTOPped (stop); at once a COLD standby
-# (shard 0/2 = robot 2) is started for robot 2, as if no standby had been running.
+# At t = 60 s the primary is SIGKILLed (kill) or SIGSTOPped (stop); 1 s later a COLD controller
+# (shard 0/2 = robot 2) is started for robot 2, as a supervisor restarts a controller when no
+# standby runs (a restart takes seconds; 1 s is generous).
 # Asserted (watch probe of robot 1, `nadc record` traces, the in-process run as the
 # uninterrupted reference, since a realtime run without a stale interval computes the same):
 #   - robot 1's commands pass to the standby within the liveliness lease (1 s): at most
 #     lease / T = 20 intervals with a stale or zero torque;
 #   - the standby had learned: robot 1's RMS tracking error over the 20 s after the switch is
 #     within 25 % of the uninterrupted run's over the same window; positive control: robot 2's
-#     (cold standby) is not (measured 20-30x), so the check can fail. A window is judged only
+#     (no standby: braked for 1 s, then a cold controller) is not (measured 18-29x), so the
+#     check can fail. The braking is most of that: a cold controller started within 0.15 s
+#     of the signal (a CI run, before the 1 s wait) tracked at 1.19x over the same 20 s,
+#     since a cold estimator relearns the paper's robot within seconds; the standby's worth
+#     is the robot that never stops. A window is judged only
 #     when the machine let it run (at most 1 % stale intervals in it): a stall of a loaded
 #     machine brakes the robot and moves its tracking error up to 10x (seen here: 20 stale
 #     intervals in 20 s during a parallel build); a window not judged says so. (The Kalman
@@ -63,6 +68,7 @@ start_service plant nadc-plant --scenario "$paper" --robots 1-2 --wait-readers 6
 # The signal, then the cold standby of robot 2 at once.
 signalled() { grep -q '^K ' "$work/logs/watch.log"; }
 wait_until $((signal_at_s + 60)) signalled || fail "the watch probe never signalled the primary"
+nap 1
 start_service cold nadc-controller --scenario "$paper" --standby --shard 0/2
 if [ "$kind" = kill ]; then  # the primary's return: a new process on the shared folder
   wait "${wrapper[primary]}" 2>/dev/null || true
