@@ -20,7 +20,8 @@ Prints NAME=VALUE fields:
               in-process one, a control of the comparison itself)
   inn_ratio, inn_before_ratio, inn_after   the same for the RMS of |innovation| (innov_r,
               innov_l): the estimator's own error, which stalls of the machine barely move
-  stale_before, stale_after   stale intervals the plant counted in those windows (robot 1)
+  stale_before, stale_after   intervals the plant counted stale or late in those windows
+              (robot 1)
   limit       1 + MARGIN
 With --cold the gap is not computed (another robot than the watch's). Exit 2 on bad input.
 """
@@ -46,8 +47,9 @@ def innovations(path):
 
 
 def stale_between(states, lo, hi):
-    """Stale intervals the plant counted in [lo, hi) (its cumulative counter)."""
-    span = [s["stale"] for s in states if lo <= s["t"] < hi]
+    """Intervals the plant counted stale or late in [lo, hi) (its cumulative counters): a
+    command that came late or not at all, which a realtime run shares with no other run."""
+    span = [s["stale"] + s["late"] for s in states if lo <= s["t"] < hi]
     return span[-1] - span[0] if span else 0
 
 

@@ -17,9 +17,10 @@
 #     of the signal (a CI run, before the 1 s wait) tracked at 1.19x over the same 20 s,
 #     since a cold estimator relearns the paper's robot within seconds; the standby's worth
 #     is the robot that never stops. A window is judged only
-#     when the machine let it run (at most 1 % stale intervals in it): a stall of a loaded
-#     machine brakes the robot and moves its tracking error up to 10x (seen here: 20 stale
-#     intervals in 20 s during a parallel build); a window not judged says so. (The Kalman
+#     when the machine let it run: no command late or missing in it. A stall of a loaded
+#     machine brakes the robot and moves its tracking error: 20 stale intervals in 20 s during
+#     a parallel build, 10x; a few late commands while images built, 1.37x. A window not judged
+#     says so, with its count. (The Kalman
 #     innovation does not tell a cold estimator from a warm one: a cold one's large P fits
 #     each sample, its innovation was 0.5-0.8x the uninterrupted run's.)
 #   - the monitor names the owner: robot 1's last owner change goes to the strength-50 standby,
@@ -108,18 +109,18 @@ both_below() { below "$1" "$3" && below "$2" "$3"; }
 
 check "robot 1: the standby owns its commands within the lease: $(field gap "$warm") intervals stale or braked <= $(field gap_limit "$warm") (lease / T)" \
   test "$(field gap "$warm")" -le "$(field gap_limit "$warm")"
-if [ "$(field stale_before "$warm")" -le 4 ]; then
+steps=0  # late or stale intervals a judged window may hold
+if [ "$(field stale_before "$warm")" -le "$steps" ]; then
 check "control: before the signal both robots track as the uninterrupted run (RMS ratio $(field before_ratio "$warm"), $(field before_ratio "$cold") <= $(field limit "$warm"); $(field stale_before "$warm") stale intervals)" \
   both_below "$(field before_ratio "$warm")" "$(field before_ratio "$cold")" "$(field limit "$warm")"
 else
-  echo "NOT JUDGED  the control before the signal: $(field stale_before "$warm") stale intervals in its window (the machine stalled the loop)"
+  echo "NOT JUDGED  the control before the signal: $(field stale_before "$warm") late or stale intervals in its window (the machine stalled the loop)"
 fi
-steps=$(awk -v w=$window_s -v T=$period_s 'BEGIN { printf "%d", w / T / 100 }')
 if [ "$(field stale_after "$warm")" -le "$steps" ]; then
   check "robot 1 (warm standby): RMS tracking error $(field after "$warm") m over the $window_s s after the switch, $(field ratio "$warm") x the uninterrupted run's $(field ref_after "$warm") m <= $(field limit "$warm")" \
     below "$(field ratio "$warm")" "$(field limit "$warm")"
 else
-  echo "NOT JUDGED  robot 1's tracking error after the switch: $(field stale_after "$warm") stale intervals in the window (> $steps: the machine stalled the loop), ratio $(field ratio "$warm")"
+  echo "NOT JUDGED  robot 1's tracking error after the switch: $(field stale_after "$warm") late or stale intervals in the window (the machine stalled the loop), ratio $(field ratio "$warm")"
 fi
 check "positive control: robot 2 (cold standby) RMS tracking error $(field after "$cold") m, $(field ratio "$cold") x the uninterrupted run's > $(field limit "$cold")" \
   fails below "$(field ratio "$cold")" "$(field limit "$cold")"
@@ -135,7 +136,7 @@ check "/metrics: robot 1 is owned by the primary (strength $(metric nadc_control
 check "/metrics: nadc_controller_owner names robot 1's owner" \
   grep -q '^nadc_controller_owner{robot="1",writer="[0-9a-f]*",controller="strength=100 host=.* pid=[0-9]*"} 1$' <<<"$metrics"
 echo "robot 1 after the primary's return: $back"
-if [ "$kind" = kill ] && [ "$(field stale_after "$back")" -le 2 ]; then
+if [ "$kind" = kill ] && [ "$(field stale_after "$back")" -le "$steps" ]; then
   check "robot 1: RMS tracking error over the 10 s after the new primary's return $(field ratio "$back") x the uninterrupted run's <= $(field limit "$back")" \
     below "$(field ratio "$back")" "$(field limit "$back")"
 else  # stop: measured, not asserted (README "Hot standby": the resumed primary missed its stop)
