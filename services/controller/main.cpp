@@ -33,8 +33,8 @@ int main(int argc, char** argv) {
   cli.add_flag("--standby", standby,
                "hot standby: ownership strength " +
                    std::to_string(nadc::controller::kStandbyStrength) +
-                   "; it learns in shadow from the same states and takes the robots over when "
-                   "the primary's liveliness lapses")
+                   "; it learns in shadow from the same states and takes a robot over when the "
+                   "primary's commands miss the readers' deadline (killed, stopped, cut off)")
       ->excludes(strength_option);
   std::string shard_text;
   cli.add_option("--shard", shard_text,

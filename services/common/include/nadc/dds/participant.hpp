@@ -130,8 +130,8 @@ bool waitForWriters(fdds::DataReader* reader, int count, std::chrono::millisecon
                     const std::function<bool()>& keep_waiting);
 
 /// The QoS profile names of a timing mode: control topics (RobotState; WheelTorque the same,
-/// with EXCLUSIVE ownership in realtime), references (late readers get the last few, realtime too), other
-/// streaming topics, and commands.
+/// with EXCLUSIVE ownership in realtime), references (late readers get the last few, realtime
+/// too), other streaming topics, and commands.
 struct QosProfiles {
   std::string control_writer, control_reader, torque_writer, torque_reader, reference_writer,
       reference_reader, stream_writer, stream_reader;
