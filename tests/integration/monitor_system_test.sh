@@ -14,8 +14,13 @@ service_nice=0
 PORT=9464
 # Rules of this test: the innovation rule alone decides DEGRADED/OK (the NIS-rate rule needs
 # ~10 simulated minutes to clear on the paper's scenario; health_rules_test covers that).
+# The hold times are long: with nadc's estimator the innovation clears ~6 simulated seconds
+# after the disturbance, which a lockstep run passes in ~0.1 s of wall time, shorter than a
+# poll of /healthz can be sure to catch (CI missed it once). Held 90 s, DEGRADED spans ~10 to
+# ~100 s: over a second of wall time, and OK again well before the end at 150 s.
 service_mode=lockstep run_s=150
 RULES="--set health.nis_rate_degraded=1 --set health.nis_rate_clear=0.9"
+RULES+=" --set health.clear_hold_s=90 --set health.event_hold_s=90"
 
 start_service monitor nadc-monitor $RULES --http 127.0.0.1:$PORT --publish-period 0.2
 # HTTP is up before any robot: /healthz must say 503 "no robot seen yet".

@@ -161,12 +161,19 @@ fi
 
 if [ "$mode" = link ] || [ "$mode" = standby ]; then
   nap 5
+  t_down0=$(now_us)
   host_link B down
   t_cut=$(now_us)
   nap "$cut_s"
+  t_up0=$(now_us)
   host_link B up
+  t_up=$(now_us)
   cut_after_s=$(awk -v a="$t1" -v b="$t_cut" 'BEGIN { printf "%.2f", (b - a) / 1e6 }')
-  echo "host B's link down for $cut_s s from $cut_after_s s after the plant started"
+  # The cut as it really was (a loaded script may sleep longer than cut_s): at least from the
+  # end of `down` to the start of `up`, at most from the start of one to the end of the other.
+  cut_min_s=$(awk -v a="$t_cut" -v b="$t_up0" 'BEGIN { printf "%.3f", (b - a) / 1e6 }')
+  cut_max_s=$(awk -v a="$t_down0" -v b="$t_up" 'BEGIN { printf "%.3f", (b - a) / 1e6 }')
+  echo "host B's link down for $cut_min_s..$cut_max_s s (asked $cut_s s) from $cut_after_s s after the plant started"
 fi
 
 if ! $bench; then
@@ -221,9 +228,12 @@ if ! $bench; then
       grep -q 'strength=100 ' <<<"$(tail -1 <<<"$changes")"
   elif [ "$mode" = link ]; then
     # Every interval of the cut but the first deadline (100 ms = 2 intervals) is stale; the
-    # plant resumes once B's commands reach it again (within a heartbeat of the repair).
-    lo=$((cut_s * 20 - 2 - 4)) hi=$((cut_s * 20 + 10 + allowed))
-    check "link cut: $stale stale intervals (the cut is $((cut_s * 20)) intervals: $lo..$hi) of $steps steps" \
+    # plant resumes once B's commands reach it again: within 1 s of the repair (20 intervals;
+    # measured 0.3 s, 64 stale intervals for a 3.0 s cut on an idle machine). The bounds come
+    # from the cut as measured (a loaded script sleeps longer than cut_s; CI failed once here).
+    lo=$(awk -v c="$cut_min_s" 'BEGIN { printf "%d", int(c * 20) - 2 - 4 }')
+    hi=$(awk -v c="$cut_max_s" -v a="$allowed" 'BEGIN { printf "%d", int(c * 20 + 0.999) + 20 + a }')
+    check "link cut: $stale stale intervals (the cut is $cut_min_s..$cut_max_s s: $lo..$hi intervals) of $steps steps" \
       test "${stale:-0}" -ge "$lo" -a "${stale:-999999}" -le "$hi" -a "${steps:-0}" -ge $((run_s * 20))
   else
     check "torques applied: $stale stale intervals of $steps steps (allowed $allowed at load $load)" \
@@ -238,7 +248,7 @@ stop_capture bridge
 if ! $bench; then
   trace="$work/rec/trace_robot1.csv"
   check "tracking across the hosts: error at the start > 0.1 m, max over [5 s, end] < 0.1 m, |tau| > 0" \
-    python3 - "$trace" "$run_s" "${kill_after_s:-}" "$([ "$mode" = link ] && echo "${cut_after_s:-}")" "$cut_s" <<'PY'
+    python3 - "$trace" "$run_s" "${kill_after_s:-}" "$([ "$mode" = link ] && echo "${cut_after_s:-}")" "${cut_max_s:-$cut_s}" <<'PY'
 import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
 run_s = float(sys.argv[2])
