@@ -8,6 +8,7 @@
 
 #include "nadc/common/scenario_file.hpp"
 #include "nadc/dds/conversions.hpp"
+#include "nadc/dds/writer_id.hpp"
 #include "nadc/scenario/robot_set.hpp"
 
 namespace nadc::plant {
@@ -20,9 +21,9 @@ Clock::duration seconds(double s) {
   return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
 }
 
-TorqueSample toSample(const msg::WheelTorque& w) {
+TorqueSample toSample(const msg::WheelTorque& w, const dds::fdds::SampleInfo& info) {
   return TorqueSample{w.robot_id(), static_cast<std::int64_t>(w.k()), w.state_sent_ns(),
-                      Vec2{w.tau_Nm()[0], w.tau_Nm()[1]}};
+                      Vec2{w.tau_Nm()[0], w.tau_Nm()[1]}, dds::writerId(info.publication_handle)};
 }
 
 /// How long a lockstep state waits for its answer before it is sent again.
@@ -87,10 +88,10 @@ PlantApp::PlantApp(const dds::ServiceOptions& options)
                           std::chrono::system_clock::now().time_since_epoch())
                           .count();
   torque_listener_ = std::make_unique<dds::TakeListener<msg::WheelTorque>>(
-      [this](const msg::WheelTorque& w, const dds::fdds::SampleInfo&) {
+      [this](const msg::WheelTorque& w, const dds::fdds::SampleInfo& info) {
         Robot* r = find(w.robot_id());
         if (r == nullptr) return;  // another plant's robot
-        const TorqueSample sample = toSample(w);
+        const TorqueSample sample = toSample(w, info);
         if (r->loop.admit(sample) != Admission::kAccepted || !dds::isValid(w)) {
           refused_.fetch_add(1);
           return;
@@ -225,6 +226,12 @@ void PlantApp::takeTorques(Clock::time_point deadline) {
   torques_.drain(received_, deadline);
   for (const TorqueSample& w : received_) {
     Robot* r = find(w.robot_id);
+    const bool first = !r->loop.received().writers.seen();
+    if (r->loop.noteReceived(w) || first) {
+      spdlog::info("robot {}: commands from writer {} at t = {:.2f} s (changes of writer {})",
+                   w.robot_id, dds::writerName(w.writer), r->loop.time_s(),
+                   r->loop.received().writers.changes());
+    }
     const bool answers = r->loop.isAnswer(w);
     if (r->answered && !answers) continue;  // keep the answer to the newest state
     r->newest = w;
@@ -293,6 +300,10 @@ void PlantApp::logFinished(const Robot& r) const {
       r.loop.robotId(), r.loop.step(), gate.stale_intervals, gate.late_commands, refused_.load(),
       dds::malformedSampleCount().load(), gateLevelName(r.loop.gate().level()),
       gate.braked_intervals, gate.estops);
+  const PlantLoop::Received& received = r.loop.received();
+  spdlog::info(
+      "robot {}: commands received {}, for a step already commanded {}, changes of writer {}",
+      r.loop.robotId(), received.commands, received.duplicates, received.writers.changes());
   if (!realtime_) return;
   const PlantLoop::Ages& applied = r.loop.appliedAges();
   spdlog::info(

@@ -1,5 +1,6 @@
 #include "plant_loop.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "nadc/mujoco/plant_engine_factory.hpp"
@@ -19,6 +20,13 @@ Admission PlantLoop::admit(const TorqueSample& w) const {
   if (w.k < 0 || !std::isfinite(w.tau_Nm(0)) || !std::isfinite(w.tau_Nm(1)))
     return Admission::kRefused;
   return Admission::kAccepted;
+}
+
+bool PlantLoop::noteReceived(const TorqueSample& w) {
+  ++received_.commands;
+  if (w.k <= newest_commanded_k_) ++received_.duplicates;
+  newest_commanded_k_ = std::max(newest_commanded_k_, w.k);
+  return received_.writers.update(w.writer);
 }
 
 bool PlantLoop::inject(const DisturbanceEvent& event) {

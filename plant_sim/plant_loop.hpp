@@ -9,6 +9,7 @@
 #include <cstdint>
 
 #include "nadc/health/command_gate.hpp"
+#include "nadc/health/health_rules.hpp"
 #include "nadc/robot/robot_simulator.hpp"
 #include "nadc/scenario/scenario.hpp"
 
@@ -17,9 +18,10 @@ namespace nadc::plant {
 /// A torque command as the plant receives it (WheelTorque without DDS).
 struct TorqueSample {
   std::uint32_t robot_id{0};
-  std::int64_t k{-1};             ///< step of the state it answers
-  std::int64_t state_sent_ns{0};  ///< the sent_ns of that state, echoed
-  Vec2 tau_Nm{0, 0};              ///< [N m] (right, left) for [t_k, t_{k+1})
+  std::int64_t k{-1};               ///< step of the state it answers
+  std::int64_t state_sent_ns{0};    ///< the sent_ns of that state, echoed
+  Vec2 tau_Nm{0, 0};                ///< [N m] (right, left) for [t_k, t_{k+1})
+  OwnerChanges::WriterId writer{};  ///< the DDS writer (GUID) that sent it
 };
 
 /// What the plant publishes for step k (RobotState without DDS).
@@ -51,6 +53,16 @@ class PlantLoop {
   /// Whether a received command is for this robot and well-formed (k ≥ 0, finite torque).
   /// Const and reads only what the constructor set: callable from a listener thread.
   Admission admit(const TorqueSample& w) const;
+  /// What the plant received for this robot: every admitted command, by writer and step.
+  struct Received {
+    std::uint64_t commands{0};
+    std::uint64_t duplicates{0};  ///< for a step that an earlier command already answered
+    OwnerChanges writers{};       ///< each command's writer: changes() = changes of owner
+  };
+  /// Counts a received command; true when its writer is not the previous command's (with
+  /// EXCLUSIVE ownership, the robot's owner changed).
+  bool noteReceived(const TorqueSample& w);
+  const Received& received() const { return received_; }
   /// Queues a disturbance (applied by the simulator at its time); false when the queue is full.
   bool inject(const DisturbanceEvent& event);
 
@@ -108,6 +120,8 @@ class PlantLoop {
   bool done_{false};
   std::uint64_t disturbances_applied_{0};
   Ages applied_;
+  Received received_;
+  std::int64_t newest_commanded_k_{-1};  ///< the highest step a received command answered
 };
 
 }  // namespace nadc::plant

@@ -6,7 +6,7 @@ find_package(CLI11 REQUIRED)
 
 add_library(nadc_dds STATIC common/src/dds/participant.cpp common/src/dds/conversions.cpp
                             common/src/dds/shard_filter.cpp
-                            common/src/dds/service.cpp)
+                            common/src/dds/service.cpp common/src/dds/writer_id.cpp)
 target_include_directories(nadc_dds PUBLIC common/include)
 target_link_libraries(nadc_dds PUBLIC nadc_idl nadc_config nadc_core fastrtps fastcdr
                       spdlog::spdlog CLI11::CLI11 PRIVATE nadc_warnings)

@@ -10,6 +10,7 @@
 #include "nadc/common/scenario_file.hpp"
 #include "nadc/dds/conversions.hpp"
 #include "nadc/dds/shard_filter.hpp"
+#include "nadc/dds/writer_id.hpp"
 
 namespace nadc::controller {
 
@@ -116,6 +117,9 @@ ControllerApp::ControllerApp(const dds::ServiceOptions& options, ControllerKind 
                checkpoints_ ? fmt::format(", checkpoints every {} steps in {}",
                                           core_->checkpointEverySteps(), checkpoints.dir)
                             : std::string());
+  // Equal strengths: every reader keeps the writer with the lower GUID (DDS's tie-break).
+  spdlog::info("WheelTorque writer {} (ownership strength {})",
+               dds::writerName(dds::writerId(*torque_writer_)), ownership_strength);
 }
 
 ControllerApp::~ControllerApp() { participant_.reset(); }
@@ -150,10 +154,14 @@ void ControllerApp::accept(const Event& event) {
 }
 
 void ControllerApp::publish(const StepResult& step) {
-  msg::WheelTorque torque = dds::makeWheelTorque(step.robot_id, step.k, *step.out);
-  torque.state_sent_ns(step.state_sent_ns);
-  torque.sent_ns(dds::steadyNowNs());
-  torque_writer_->write(&torque);
+  if (step.superseded) {
+    ++superseded_;
+  } else {
+    msg::WheelTorque torque = dds::makeWheelTorque(step.robot_id, step.k, *step.out);
+    torque.state_sent_ns(step.state_sent_ns);
+    torque.sent_ns(dds::steadyNowNs());
+    torque_writer_->write(&torque);
+  }
   msg::EstimatorDiagnostics diag =
       dds::makeDiagnostics(step.robot_id, step.k, *step.out, *step.state);
   diag.dropped_samples(refused_.load() + dds::malformedSampleCount().load());
@@ -172,8 +180,10 @@ void ControllerApp::run() {
   if (history_skipped_.load() > 0)
     spdlog::info("{} RobotState samples from before this controller started skipped",
                  history_skipped_.load());
-  spdlog::info("refused samples {}, malformed samples {}, inbox overflows {}", refused_.load(),
-               dds::malformedSampleCount().load(), inbox_.overflowed());
+  spdlog::info(
+      "refused samples {}, malformed samples {}, inbox overflows {}, torques not sent for a "
+      "state already superseded by a newer one {}",
+      refused_.load(), dds::malformedSampleCount().load(), inbox_.overflowed(), superseded_);
 }
 
 }  // namespace nadc::controller

@@ -64,6 +64,7 @@ class ControllerApp : public dds::Service {
   std::atomic<bool> stopping_{false};
   dds::Mailbox<Event> inbox_{16384};
   std::atomic<std::uint64_t> refused_{0};
+  std::uint64_t superseded_{0};  ///< realtime steps whose torque was not sent (run thread)
   dds::PlantRuns runs_;
 
   std::unique_ptr<dds::TakeListener<msg::RobotState>> state_listener_;

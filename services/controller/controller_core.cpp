@@ -109,7 +109,8 @@ bool ControllerCore::stepOnce(std::uint32_t id, Robot& r, const Publish& publish
   in.ref_now = ref->ref_now;
   in.ref_next = ref->ref_next;
   last_out_ = controller_.step(*r.state, in);
-  publish(StepResult{id, k, s.sent_ns, &last_out_, r.state.get(), r.missing_reference});
+  publish(StepResult{id, k, s.sent_ns, &last_out_, r.state.get(), r.missing_reference,
+                     realtime_ && r.pending.size() > 1});
   r.last_k = k;
   if (checkpoints_ && (k + 1) % checkpoint_every_steps_ == 0) checkpoints_->offer(id, k, *r.state);
   r.references.erase(r.references.begin(), r.references.upper_bound(k));

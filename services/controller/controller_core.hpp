@@ -41,6 +41,10 @@ struct StepResult {
   const ControllerOutput* out{nullptr};
   const ControllerState* state{nullptr};  ///< after the step
   std::uint64_t missing_reference{0};     ///< realtime: steps run on the newest reference
+  /// Realtime: a newer state of the robot is already here, so this step trains the estimator
+  /// but its torque is not sent (it would answer an old state: a backlog after a link cut
+  /// would reach the plant as commands for steps another controller already answered).
+  bool superseded{false};
 };
 
 class ControllerCore {

@@ -10,6 +10,7 @@
 
 #include "http_endpoint.hpp"
 #include "nadc/dds/conversions.hpp"
+#include "nadc/dds/writer_id.hpp"
 
 namespace nadc::monitor {
 
@@ -51,17 +52,6 @@ std::string changeKey(const HealthReport& r) {
   std::string key = healthLevelName(r.level);
   for (const HealthReason& reason : r.reasons) key += " " + reason.code;
   return key;
-}
-
-/// A writer's GUID (prefix, then entity id) in hex.
-std::string writerName(const OwnerChanges::WriterId& id) {
-  std::string text;
-  char byte[3];
-  for (std::size_t i = 0; i < id.size(); ++i) {
-    std::snprintf(byte, sizeof byte, "%02x", id[i]);
-    text += byte;
-  }
-  return text;
 }
 
 std::string reasonList(const HealthReport& r) {
@@ -108,9 +98,7 @@ MonitorApp::MonitorApp(const MonitorOptions& options)
       refused_.fetch_add(1, std::memory_order_relaxed);
       return;
     }
-    OwnerChanges::WriterId id{};
-    for (std::size_t i = 0; i < id.size(); ++i) id[i] = writer.value[i];
-    inbox_.push(Arrival{sample, nowS(), id});
+    inbox_.push(Arrival{sample, nowS(), dds::writerId(writer)});
   };
   state_listener_ = std::make_unique<WatchListener<msg::RobotState>>(box);
   reference_listener_ = std::make_unique<WatchListener<msg::Reference>>(box);
@@ -192,12 +180,12 @@ void MonitorApp::handle(const Arrival& a) {
           r.owner_identity.empty() ? std::string("unknown controller") : r.owner_identity;
       if (first) {
         spdlog::info("robot {}: commands from controller writer {} ({})", w->robot_id(),
-                     writerName(a.writer), who);
+                     dds::writerName(a.writer), who);
       } else {
         spdlog::warn(
             "robot {}: its commands come from another controller (writer {}, {}) at t = {:.2f} "
             "s: owner change {}",
-            w->robot_id(), writerName(a.writer), who, r.t_s, r.owner.changes());
+            w->robot_id(), dds::writerName(a.writer), who, r.t_s, r.owner.changes());
       }
     }
   } else if (const auto* d = std::get_if<msg::EstimatorDiagnostics>(&a.sample)) {
@@ -248,7 +236,7 @@ RobotSnapshot MonitorApp::snapshotOf(std::uint32_t id, const Robot& r) const {
   const double newest = std::max({r.last_state_s, r.last_reference_s, r.last_control_s});
   s.owner_changes = r.owner.changes();
   if (r.owner.seen()) {
-    s.owner_writer = writerName(r.owner.owner());
+    s.owner_writer = dds::writerName(r.owner.owner());
     s.owner_controller =
         r.owner_identity.empty() ? controllers_.identityOf(r.owner.owner()) : r.owner_identity;
     s.owner_strength = identityStrength(s.owner_controller);

@@ -106,6 +106,32 @@ TEST(ControllerCore, a_gap_in_the_states_restarts_the_history_without_a_kalman_u
   EXPECT_EQ(core.estimator(1)->kalman.updates, updates + 1);
 }
 
+TEST(ControllerCore, realtime_sends_only_the_answer_to_the_newest_state_and_learns_from_all) {
+  // GIVEN a realtime controller that answered states 0..4
+  Scenario scenario = lockstepScenario();
+  scenario.timing.mode = TimingMode::kRealtime;
+  ControllerCore core(scenario, ControllerKind::kAdaptive, nullptr, 1.0);
+  Loop loop(scenario, 1);
+  loop.run(core, 5);
+  const std::uint32_t updates = core.estimator(1)->kalman.updates;
+  // WHEN states 5, 6 and 7 arrive at once (a backlog: a stall, a link back from a cut)
+  StateSample s = stateOf(loop.plant.sample(0.0, 100));
+  std::vector<StepResult> out;
+  for (long k = 5; k <= 7; ++k) {
+    s.k = k;
+    core.onReference(referenceOf(scenario, 1, k));
+    core.onState(s);
+  }
+  EXPECT_EQ(core.stepReady([&](const StepResult& r) { out.push_back(r); }), 3u);
+  // THEN each is stepped in order (three Kalman updates), and only 7's torque is to be sent
+  ASSERT_EQ(out.size(), 3u);
+  EXPECT_TRUE(out[0].superseded);
+  EXPECT_TRUE(out[1].superseded);
+  EXPECT_FALSE(out[2].superseded);
+  EXPECT_EQ(out[2].k, 7);
+  EXPECT_EQ(core.estimator(1)->kalman.updates, updates + 3);
+}
+
 TEST(ControllerCore, lockstep_waits_for_the_reference_of_the_state) {
   const Scenario scenario = lockstepScenario();
   ControllerCore core(scenario, ControllerKind::kAdaptive, nullptr, 1.0);

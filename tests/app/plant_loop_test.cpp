@@ -100,6 +100,32 @@ TEST(PlantLoopLockstep, applies_a_disturbance_at_its_time) {
   }
 }
 
+TEST(PlantLoop, counts_each_received_command_by_its_writer_and_its_step) {
+  // GIVEN a plant and two controllers' writers A and B (a primary and its standby)
+  PlantLoop loop(shortScenario(TimingMode::kRealtime), kRobot);
+  OwnerChanges::WriterId a{}, b{};
+  a[0] = 1;
+  b[0] = 2;
+  const auto from = [](const OwnerChanges::WriterId& w, std::int64_t k) {
+    TorqueSample t{kRobot, k, 0, {}};
+    t.writer = w;
+    return t;
+  };
+  // WHEN A answers 0 and 1, B takes over at 1 (a step A answered) and answers 2 twice, then
+  // A answers 3
+  const bool changed[] = {loop.noteReceived(from(a, 0)), loop.noteReceived(from(a, 1)),
+                          loop.noteReceived(from(b, 1)), loop.noteReceived(from(b, 2)),
+                          loop.noteReceived(from(b, 2)), loop.noteReceived(from(a, 3))};
+  // THEN the owner changed at B's first command and at A's return only; two commands were for
+  // a step already commanded
+  const bool expected[] = {false, false, true, false, false, true};
+  for (std::size_t i = 0; i < std::size(changed); ++i) EXPECT_EQ(changed[i], expected[i]) << i;
+  EXPECT_EQ(loop.received().commands, 6u);
+  EXPECT_EQ(loop.received().duplicates, 2u);
+  EXPECT_EQ(loop.received().writers.changes(), 2u);
+  EXPECT_EQ(loop.received().writers.owner(), a);
+}
+
 TEST(PlantLoop, refuses_a_non_finite_command_and_ignores_other_robots) {
   PlantLoop loop(shortScenario(TimingMode::kLockstep), kRobot);
   const StateSample s0 = loop.sample(0.0, 10);

@@ -23,6 +23,8 @@ nadc_multihost_test(multihost_secure secure 240)
 # lib_hosts.sh host_link: B's cable cut for 3 s mid-run (the plant brakes that long), then back
 nadc_multihost_test(multihost_link_cut link 150)
 nadc_multihost_test(multihost_standby standby 150)
+# A late controller with the primary's strength: one owner, the writer with the lower GUID
+nadc_multihost_test(multihost_ownership_tie tie 150)
 
 # The profiles of deploy/profiles/multihost/ are those multihost-profile.py generates from
 # localhost.xml (fails while a template is stale: run the script), and render refuses bad

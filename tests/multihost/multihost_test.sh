@@ -15,7 +15,12 @@
 #            while B is cut off the plant applies the standby's commands (ownership passes at
 #            the plant's 200 ms deadline: stale intervals <= lease / T = 20), the robot keeps
 #            tracking, the monitor on C logs the change to the standby and, once B is back,
-#            to the primary again: one owner at a time, never two (EXCLUSIVE ownership)
+#            to the primary again: one owner at a time, never two (EXCLUSIVE ownership); no
+#            duplicated command at the plant but at a change of owner (at most one each)
+#   tie      unicast; a late controller on C with the primary's strength (100) joins mid-run:
+#            DDS breaks the tie by writer GUID, so the plant and the monitor keep ONE owner,
+#            the writer with the lower GUID (the late one takes over only if its GUID is the
+#            lower: a change of writer at the plant iff so, never back and forth)
 #   secure   unicast with DDS-Security (deploy/security/make_pki.sh, each host's profile as
 #            the base of its identities' secure profiles)
 #   ds-secure  ds with DDS-Security (the servers with identities of their own). NOT in ctest:
@@ -37,7 +42,7 @@
 source "$(dirname "$0")/../support/lib.sh"
 source "$(dirname "$0")/lib_hosts.sh"
 mode=${1:-}
-case $mode in unicast | ds | secure | link | standby | ds-secure) ;; *) echo "usage: $0 unicast|ds|secure|link|standby|ds-secure" >&2; exit 2 ;; esac
+case $mode in unicast | ds | secure | link | standby | tie | ds-secure) ;; *) echo "usage: $0 unicast|ds|secure|link|standby|tie|ds-secure" >&2; exit 2 ;; esac
 uses_ds=false secure=false
 case $mode in ds | ds-secure) uses_ds=true ;; esac
 case $mode in secure | ds-secure) secure=true ;; esac
@@ -64,7 +69,7 @@ for h in A B C; do
     *) render_profile unicast-peer "$work/profiles/$h.xml" --host "${host_addr[$h]}" --peers "$all" ;;
   esac
 done
-declare -A role_profile=([plant]=A [controller]=B [standby]=C [planner]=C [monitor]=C [client]=C [client-b]=B)
+declare -A role_profile=([plant]=A [controller]=B [standby]=C [late]=C [planner]=C [monitor]=C [client]=C [client-b]=B)
 profile_for() { echo "$work/profiles/${role_profile[$1]}.xml"; } # ROLE: its host's profile
 if $secure; then
   pki="$work/pki"
@@ -143,6 +148,12 @@ join_s=none
 late_join join_B B
 echo "FIGURE mode=$mode robots=$robots join_s=$join_s (a late nadc echo on B: start -> first RobotState)"
 check "a late nadc echo on B gets 20 RobotState (exit $join_code)" test "$join_code" -eq 0 -a "$join_lines" -ge 20
+if [ "$mode" = tie ]; then
+  host=C service_profile=$(profile_for late) start_service late nadc-controller --ownership-strength 100
+  wait_for_log late "WheelTorque writer" 30 || fail "the late controller did not start"
+  late_after_s=$(awk -v a="$t1" -v b="$(now_us)" 'BEGIN { printf "%.2f", (b - a) / 1e6 }')
+  echo "a late controller with the primary's strength (100) on C, $late_after_s s after the plant started"
+fi
 
 if $uses_ds; then
   nap $((kill_at_s - 3))
@@ -215,7 +226,23 @@ if ! $bench; then
   load=$(cut -d' ' -f1 /proc/loadavg)
   allowed=0
   awk -v l="$load" -v c="$(nproc)" 'BEGIN { exit !(l >= c) }' && allowed=$((run_s * 20 / 50))
+  wait_for_log plant "commands received" 10 || fail "the plant did not log what it received"
+  read -r plant_dups plant_changes < <(sed -n \
+    's/.*commands received [0-9]*, for a step already commanded \([0-9]*\), changes of writer \([0-9]*\)$/\1 \2/p' \
+    "$work/logs/plant.log" | head -1)
+  # A command for a step already commanded comes at a change of owner only: the old owner's
+  # and the new one's for the same step, at most one per change (EXCLUSIVE ownership).
+  check "no duplicated command: $plant_dups for a step already commanded, <= $plant_changes change(s) of writer at the plant" \
+    test "${plant_dups:-x}" -le "${plant_changes:-0}"
+  guid_of() { sed -n 's/.*WheelTorque writer \([0-9a-f]*\) .*/\1/p' "$work/logs/$1.log" | head -1; }
   if [ "$mode" = standby ]; then
+    # (At the start the standby's first command may come before the primary matched the plant:
+    # a change at t = 0.05 s. From t = 1 s on, the cut alone changes the writer.)
+    after_start=$(sed -n 's/.*commands from writer \([0-9a-f]*\) at t = \([0-9.]*\) s.*/\2 \1/p' \
+      "$work/logs/plant.log" | awk '$1 >= 1.0 { printf "%s ", $2 }')
+    echo "      the plant's writers from t = 1 s on: $after_start"
+    check "standby: from t = 1 s on the plant's writer changed twice: to the standby, back to the primary" \
+      test "$after_start" = "$(guid_of standby) $(guid_of controller) "
     # The standby's commands own the robot from the plant's deadline (200 ms) after the cut on;
     # back from the cut, the primary's next command takes it back at once.
     check "link cut with a standby: $stale stale intervals <= lease / T = 20 (+ $allowed at load $load) of $steps steps" \
@@ -226,6 +253,22 @@ if ! $bench; then
       grep -q 'strength=50 ' <<<"$changes"
     check "and back to the primary (strength 100) after it: one owner at a time" \
       grep -q 'strength=100 ' <<<"$(tail -1 <<<"$changes")"
+  elif [ "$mode" = tie ]; then
+    g_primary=$(guid_of controller) g_late=$(guid_of late)
+    # Both writers have the same entity id (same creation order): the prefixes decide, and
+    # Fast DDS compares them byte by byte (memcmp), as a comparison of the hex strings does.
+    if [[ "$g_late" < "$g_primary" ]]; then winner=$g_late want_changes=1; else winner=$g_primary want_changes=0; fi
+    echo "      writers: primary $g_primary, late $g_late: the lower is the $([ "$winner" = "$g_late" ] && echo late || echo primary) controller's"
+    writers=$(sed -n 's/.*commands from writer \([0-9a-f]*\) .*/\1/p' "$work/logs/plant.log" | tr '\n' ' ')
+    echo "      the plant's writers in order: $writers"
+    check "tie: the plant applies the lower GUID's commands at the end ($winner)" \
+      test "$(awk '{ print $NF }' <<<"$writers")" = "$winner"
+    check "tie: $plant_changes change(s) of writer at the plant, $want_changes expected (never back and forth)" \
+      test "${plant_changes:-x}" = "$want_changes"
+    check "tie: the monitor on C names the same owner" \
+      grep -q "\"writer\":\"$winner\"" "$work/logs/healthz.json"
+    check "tie: stale intervals $stale (allowed $allowed at load $load) of $steps steps" \
+      test "${stale:-999999}" -le "$allowed" -a "${steps:-0}" -ge $((run_s * 20))
   elif [ "$mode" = link ]; then
     # Every interval of the cut but the first deadline (100 ms = 2 intervals) is stale; the
     # plant resumes once B's commands reach it again: within 1 s of the repair (20 intervals;
