@@ -64,4 +64,5 @@ set_tests_properties(dds_clients_stop PROPERTIES LABELS dds TIMEOUT 300 ENVIRONM
 nadc_dds_test(fleet_lockstep fleet_lockstep_test.sh 900)
 nadc_dds_test(fleet_mixed fleet_mixed_test.sh 300)
 nadc_dds_test(fleet_shards fleet_shards_test.sh 300)
-set_tests_properties(fleet_lockstep fleet_mixed fleet_shards PROPERTIES LABELS "dds;fleet")
+nadc_dds_test(fleet_realtime fleet_realtime_test.sh 600)
+set_tests_properties(fleet_lockstep fleet_mixed fleet_shards fleet_realtime PROPERTIES LABELS "dds;fleet")
