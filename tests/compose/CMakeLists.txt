@@ -29,3 +29,17 @@ set_tests_properties(
              TIMEOUT 2460
              RUN_SERIAL TRUE
              ENVIRONMENT "NADC_BIN_DIR=${CMAKE_BINARY_DIR}/bin;NADC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+# The fleet (deploy/docker-compose.fleet.yml: several robots, primary and standby controllers,
+# a discovery server) with its failover steps: after the compose test (it loads that test's
+# images and builds only its discovery image) about 3 minutes; from nothing as long as the
+# compose test.
+add_test(NAME compose_fleet_deployment
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/compose_fleet_test.sh ${CMAKE_BINARY_DIR}/bin)
+# TIMEOUT above the script's budget (2400 s; its fleet steps: 600 s once the images are ready).
+set_tests_properties(
+  compose_fleet_deployment
+  PROPERTIES LABELS compose
+             TIMEOUT 2460
+             RUN_SERIAL TRUE
+             DEPENDS compose_deployment
+             ENVIRONMENT "NADC_BIN_DIR=${CMAKE_BINARY_DIR}/bin;NADC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

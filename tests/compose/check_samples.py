@@ -10,6 +10,19 @@
                                                  intervals counting up (no controller)
   check_samples.py applied FILE --min N          RobotState: a non-zero torque applied in at
                                                  least 90 % of the samples (a controller)
+  check_samples.py fleet FILE --robots SET --min N [--max-stale S] [--from-k A] [--to-k B]
+                         [--last-k N]            RobotState of every robot of SET (e.g. 1-10)
+                                                 of the steps A..B (or of each robot's last N
+                                                 steps): at least N samples each, a torque
+                                                 applied in 90 % of them; its stale intervals
+                                                 grew by at most S over them (if given)
+  check_samples.py owners FILE --robots SET --strength S [--more-changes-than EARLIER]
+                         [--level L] [--no-fault] /healthz (FILE: its JSON body): every robot
+                                                 of SET listed, its commands owned by a
+                                                 controller of ownership strength S, more owner
+                                                 changes than in the /healthz body EARLIER (if
+                                                 given), at health level L (if given), none
+                                                 FAULT (--no-fault); prints the reasons
 
 Exit 0 when the check holds; otherwise 1 with one line saying what does not hold.
 """
@@ -135,14 +148,117 @@ def check_applied(samples, minimum):
           f"stale intervals {stale[0]} -> {stale[-1]}")
 
 
+def robot_set(text):
+    """'1-10' or '1,3,5-7': the robot ids, sorted."""
+    ids = set()
+    try:
+        for part in text.split(","):
+            first, _, last = part.partition("-")
+            ids.update(range(int(first), int(last or first) + 1))
+    except ValueError:
+        fail(f"--robots {text!r}: expected ids and ranges like 1-10 or 1,3,5-7")
+    if not ids or min(ids) < 1:
+        fail(f"--robots {text!r}: expected robot ids from 1")
+    return sorted(ids)
+
+
+def check_fleet(samples, robots, minimum, max_stale, from_k, to_k, last_k):
+    """Per robot, over the steps from_k..to_k (or its last last_k steps): enough samples, nearly
+    all applying a torque (as check_applied), and the growth of its stale-interval counter."""
+    growth = {}
+    for robot in robots:
+        mine = [s for s in samples if field(s, "robot_id") == robot]
+        if last_k is not None and mine:
+            from_k = max(field(s, "k") for s in mine) - last_k + 1
+        mine = [s for s in mine if (from_k is None or field(s, "k") >= from_k)
+                and (to_k is None or field(s, "k") <= to_k)]
+        if len(mine) < minimum:
+            fail(f"robot {robot}: {len(mine)} RobotState samples, expected at least {minimum}")
+        idle = [s for s in mine if not any(abs(x) > 0.0 for x in field(s, "tau_applied_Nm"))]
+        if len(idle) > len(mine) // 10:
+            fail(f"robot {robot}: {len(idle)} of {len(mine)} samples apply no torque: "
+                 f"k = {[s['k'] for s in idle][:10]}")
+        stale = [field(s, "stale_intervals") for s in mine]
+        growth[robot] = stale[-1] - stale[0]
+    worst = max(growth.values())
+    steps = (f" of each robot's last {last_k} steps" if last_k is not None else
+             "" if from_k is None and to_k is None else f" of k = {from_k}..{to_k}")
+    print(f"{len(robots)} robots, RobotState{steps}: a torque applied in >= 90 % "
+          f"of each robot's samples; stale intervals grew by {worst} at most "
+          f"(per robot: {' '.join(f'{r}:{g}' for r, g in growth.items())})")
+    if max_stale is not None and worst > max_stale:
+        fail(f"stale intervals grew by {worst}{steps}, more than {max_stale}")
+
+
+def healthz_robots(path):
+    """The robots of a /healthz body, by id."""
+    try:
+        with open(path, encoding="utf-8") as f:
+            body = json.load(f)
+    except (OSError, json.JSONDecodeError) as e:
+        fail(f"{path}: not the JSON of /healthz ({e})")
+    return {r.get("robot"): r for r in body.get("robots", [])}
+
+
+def check_owners(path, robots, strength, earlier, level, no_fault):
+    """The monitor's /healthz body: who owns each robot's commands."""
+    listed = healthz_robots(path)
+    missing = [r for r in robots if r not in listed]
+    if missing:
+        fail(f"/healthz lists no robot {missing} (it lists {sorted(listed)})")
+    wrong = {r: listed[r].get("owner", {}).get("strength") for r in robots
+             if listed[r].get("owner", {}).get("strength") != strength}
+    if wrong:
+        fail(f"owner strength is not {strength} for robots {wrong}")
+    if earlier:
+        before = healthz_robots(earlier)
+        same = {r: listed[r].get("owner_changes") for r in robots
+                if not listed[r].get("owner_changes", 0) > before.get(r, {}).get("owner_changes", 0)}
+        if same:
+            fail(f"no owner change counted since {earlier} for robots {same}")
+    if level:
+        off = {r: listed[r].get("state") for r in robots if listed[r].get("state") != level}
+        if off:
+            fail(f"robots not {level}: {off}")
+    if no_fault:
+        faulty = {r: listed[r].get("state") for r in robots if listed[r].get("state") == "FAULT"}
+        if faulty:
+            fail(f"robots FAULT: {faulty}")
+    reasons = {}
+    for r in robots:
+        for reason in listed[r].get("reasons", []):
+            reasons[reason.get("code", "?")] = reasons.get(reason.get("code", "?"), 0) + 1
+    controllers = sorted({listed[r]["owner"].get("controller", "") for r in robots})
+    errors = [listed[r].get("tracking_error_norm", math.nan) for r in robots]
+    changes = [listed[r].get("owner_changes", 0) for r in robots]
+    print(f"{len(robots)} robots owned by strength {strength} ({'; '.join(controllers)}); "
+          f"owner changes {min(changes)}..{max(changes)}; tracking error norm "
+          f"mean {sum(errors) / len(errors):.4f} max {max(errors):.4f}; reasons (robots): "
+          f"{reasons or 'none'}")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("check", choices=["diagnostics", "health", "stopped", "applied"])
+    parser.add_argument("check",
+                        choices=["diagnostics", "health", "stopped", "applied", "fleet", "owners"])
     parser.add_argument("file")
     parser.add_argument("--min", type=int, default=1)
     parser.add_argument("--level", default="OK")
     parser.add_argument("--robot", type=int, default=1)
+    parser.add_argument("--robots", default="1")
+    parser.add_argument("--max-stale", type=int)
+    parser.add_argument("--strength", type=int, default=100)
+    parser.add_argument("--more-changes-than", default="")
+    parser.add_argument("--from-k", type=int)
+    parser.add_argument("--to-k", type=int)
+    parser.add_argument("--last-k", type=int)
+    parser.add_argument("--no-fault", action="store_true")
     args = parser.parse_args()
+    if args.check == "owners":
+        level = args.level.upper() if "--level" in sys.argv else ""
+        check_owners(args.file, robot_set(args.robots), args.strength, args.more_changes_than,
+                     level, args.no_fault)
+        return
     samples = load(args.file)
     if args.check == "diagnostics":
         check_diagnostics(samples, args.min)
@@ -150,6 +266,9 @@ def main():
         check_health(samples, args.level.upper(), args.robot)
     elif args.check == "stopped":
         check_stopped(samples, args.min)
+    elif args.check == "fleet":
+        check_fleet(samples, robot_set(args.robots), args.min, args.max_stale, args.from_k,
+                    args.to_k, args.last_k)
     else:
         check_applied(samples, args.min)
 

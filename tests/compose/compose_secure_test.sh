@@ -25,14 +25,8 @@
 # then `down`, engine stopped. Cleans up (PKI included) on every exit path.
 #
 # Usage: tests/compose/compose_secure_test.sh BIN_DIR   (environment: tests/support/lib_compose.sh)
-if [ $# -ne 1 ]; then
-  echo "usage: $0 BIN_DIR" >&2
-  exit 2
-fi
-export NADC_BIN_DIR=${NADC_BIN_DIR:-$1}
-export NADC_SOURCE_DIR=${NADC_SOURCE_DIR:-$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)}
-# shellcheck source=tests/support/lib.sh
-source "$NADC_SOURCE_DIR/tests/support/lib.sh"
+# shellcheck source=tests/compose/compose_entry.sh
+source "$(dirname "${BASH_SOURCE[0]}")/compose_entry.sh" "$@"
 compose_init "secure compose test" 2400
 reuse_images=true # the images are the compose test's: here only the secure mode is new
 compose_files+=(-f "$repo/deploy/docker-compose.secure.yml")

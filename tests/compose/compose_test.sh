@@ -26,14 +26,8 @@
 # a failure names the step that broke. Needs root. If docker cannot run here, it fails.
 #
 # Usage: tests/compose/compose_test.sh BIN_DIR   (environment: tests/support/lib_compose.sh)
-if [ $# -ne 1 ]; then
-  echo "usage: $0 BIN_DIR" >&2
-  exit 2
-fi
-export NADC_BIN_DIR=${NADC_BIN_DIR:-$1}
-export NADC_SOURCE_DIR=${NADC_SOURCE_DIR:-$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)}
-# shellcheck source=tests/support/lib.sh
-source "$NADC_SOURCE_DIR/tests/support/lib.sh"
+# shellcheck source=tests/compose/compose_entry.sh
+source "$(dirname "${BASH_SOURCE[0]}")/compose_entry.sh" "$@"
 compose_init "compose test" 2400
 
 up_profiles=(--profile observability) # Prometheus, scraping the monitor
