@@ -67,7 +67,8 @@ owner_watch() {
       code=$(http_get /healthz "$work/owner_watch.json")
       printf '%s %s %s %s\n' "$(now)" "$code" \
         "$(grep -o '"strength":100' "$work/owner_watch.json" 2>/dev/null | wc -l)" \
-        "$(grep -o '"strength":50' "$work/owner_watch.json" 2>/dev/null | wc -l)" >>"$work/owners.log"
+        "$(grep -o '"strength":50' "$work/owner_watch.json" 2>/dev/null | wc -l)" \
+        >>"$work/owners.log"
       sleep 0.2
     done
   ) &
@@ -138,7 +139,8 @@ step "fleet compose file: merged as the fleet needs"
 compose_files+=(-f "$fleet_file")
 docker-compose "${compose_files[@]}" "${all_profiles[@]}" config >"$work/fleet-config.yml" \
   || fail "docker-compose config rejects ${compose_files[*]}"
-python3 - "$work/fleet-config.yml" "$NADC_FLEET_ROBOTS" "$server_address" <<'EOF' || fail "the merged fleet configuration"
+python3 - "$work/fleet-config.yml" "$NADC_FLEET_ROBOTS" "$server_address" <<'EOF' \
+  || fail "the merged fleet configuration"
 import sys, yaml
 config, robots, server = yaml.safe_load(open(sys.argv[1])), sys.argv[2], sys.argv[3]
 s = config["services"]
@@ -149,10 +151,12 @@ def has(service, *words):
     command = s[service]["command"]
     return any(command[i:i + len(words)] == list(words) for i in range(len(command)))
 check(has("plant", "--robots", robots) and has("plant", "--wait-readers", "4"), "plant command")
-check(has("planner", "--robots", robots) and has("planner", "--wait-readers", "3"), "planner command")
+check(has("planner", "--robots", robots) and has("planner", "--wait-readers", "3"),
+      "planner command")
 check(has("standby", "--standby") and not has("controller", "--standby"), "--standby")
 for c in ("controller", "standby"):
-    check(any(v.startswith("checkpoints:/var/lib/nadc") for v in s[c]["volumes"]), f"{c} checkpoints")
+    check(any(v.startswith("checkpoints:/var/lib/nadc") for v in s[c]["volumes"]),
+          f"{c} checkpoints")
 for name in ("plant", "controller", "standby", "planner", "monitor", "recorder", "cli"):
     mounts = [v for v in s[name]["volumes"] if ":/etc/nadc/profiles/compose.xml" in v]
     check(len(mounts) == 1 and "compose-ds-client.xml" in mounts[0], f"{name} profile {mounts}")
@@ -199,7 +203,8 @@ fleet_ok() {
     && owners "$work/healthz.json" --strength 100 --level OK >/dev/null 2>&1
 }
 wait_until 120 fleet_ok \
-  || { owners "$work/healthz.json" --strength 100 --level OK || true; fail "the fleet is not OK under the primary"; }
+  || { owners "$work/healthz.json" --strength 100 --level OK || true
+       fail "the fleet is not OK under the primary"; }
 echo "  after $(since "$t_up") s of up"
 owners "$work/healthz.json" --strength 100 --level OK || fail "owners"
 owner_watch
@@ -259,7 +264,8 @@ failover() {
   # with no stale interval (a loaded machine stalls the 50 ms loop: stale intervals of its own).
   states_start "$work/states_$how.jsonl"
   wait_until 30 quiet "$work/states_$how.jsonl" \
-    || { quiet "$work/states_$how.jsonl" || true; fail "the fleet did not run 2 s without a stale interval (machine load) within 30 s"; }
+    || { quiet "$work/states_$how.jsonl" || true
+         fail "the fleet did not run 2 s without a stale interval (machine load) within 30 s"; }
   k_off=$(newest_k "$work/states_$how.jsonl")
   t_off=$(now)
   if [ "$how" = stop ]; then
@@ -285,7 +291,8 @@ failover() {
   "$check_samples" fleet "$work/states_$how.jsonl.snap" --robots "$NADC_FLEET_ROBOTS" \
     --min $((2 * rate_hz)) --from-k "$k_off" --to-k $((k_off + 2 * rate_hz)) \
     --max-stale "$stale_bound" >"$work/fleet_$how.txt" 2>&1 \
-    || { cat "$work/fleet_$how.txt"; fail "the robots lost more than $stale_bound intervals in the switch"; }
+    || { cat "$work/fleet_$how.txt"
+         fail "the robots lost more than $stale_bound intervals in the switch"; }
   "$check_samples" fleet "$work/states_$how.jsonl.snap" --robots "$NADC_FLEET_ROBOTS" \
     --min $((8 * rate_hz - 8)) --from-k "$k_off" --to-k $((k_off + 8 * rate_hz)) \
     >>"$work/fleet_$how.txt" 2>&1 \
@@ -294,7 +301,8 @@ failover() {
   http_get /healthz "$work/healthz_standby_$how.json" >/dev/null
   owners "$work/healthz_standby_$how.json" --strength 50 \
     --more-changes-than "$work/healthz_before_$how.json" >"$work/owners_standby_$how.txt" \
-    || { cat "$work/owners_standby_$how.txt"; fail "/healthz does not name the standby with an owner change"; }
+    || { cat "$work/owners_standby_$how.txt"
+         fail "/healthz does not name the standby with an owner change"; }
   sed 's/^/  standby: /' "$work/owners_standby_$how.txt"
 
   step "failover: the primary again ($how)"
@@ -331,18 +339,26 @@ EOF
     --more-changes-than "$work/healthz_standby_$how.json" >"$work/owners_back_$how.txt" \
     || { cat "$work/owners_back_$how.txt"; fail "/healthz does not name the primary again"; }
   sed 's/^/  back: /' "$work/owners_back_$how.txt"
-  figures+=("docker $how: standby owns every robot after $(since "$t_off" "$t_switch") s, primary again after $(since "$t_on" "$t_back") s; stale intervals per robot in the 2 s from it: $(sed -n '1s/.*grew by \([0-9]*\) at most.*/\1/p' "$work/fleet_$how.txt") at most; tracking error norm (mean) before $(sed -n 's/.*mean \([0-9.]*\) max.*/\1/p' "$work/owners_before_$how.txt"), under the standby $(sed -n 's/.*mean \([0-9.]*\) max.*/\1/p' "$work/owners_standby_$how.txt")")
+  local stale mean_before mean_standby
+  stale=$(sed -n '1s/.*grew by \([0-9]*\) at most.*/\1/p' "$work/fleet_$how.txt")
+  mean_before=$(sed -n 's/.*mean \([0-9.]*\) max.*/\1/p' "$work/owners_before_$how.txt")
+  mean_standby=$(sed -n 's/.*mean \([0-9.]*\) max.*/\1/p' "$work/owners_standby_$how.txt")
+  figures+=("docker $how: standby owns every robot after $(since "$t_off" "$t_switch") s, primary
+    again after $(since "$t_on" "$t_back") s; stale intervals per robot in the 2 s from the
+    signal: $stale at most; tracking error norm (mean of the robots) before $mean_before,
+    under the standby $mean_standby")
 }
 figures=()
 failover stop
 failover kill
 
 step "the fleet tracks under the primary again"
-# Owned by the primary, no robot FAULT. (Not "every robot OK": in 1 of 2 runs that asked it,
-# every robot stayed DEGRADED after the primary's return, reason reference_missing, its total
-# (3) constant for more than 60 s, past the 5 s event hold. Both controllers publish each
-# robot's EstimatorDiagnostics with counters of their own; the monitor may take the changes
-# between the two as increases. Not settled: the counters seen are printed below.)
+# Owned by the primary, no robot FAULT. Not "every robot OK": after the primary's return every
+# robot may stay DEGRADED (reason reference_missing, its total constant) past the 5 s event
+# hold (more than 60 s in one run). Both controllers publish each robot's EstimatorDiagnostics, with counters of
+# their own (missing_reference 0 from one and 1 from the other, seen at once in the same 2 s),
+# and the monitor takes each change from the lower to the higher as an increase: a finding for
+# the monitor (per-writer counters), printed below, not asserted.
 http_get /healthz "$work/healthz_after.json" >/dev/null
 owners "$work/healthz_after.json" --strength 100 --no-fault | sed 's/^/  /'
 [ "${PIPESTATUS[0]}" -eq 0 ] || fail "the fleet is not owned by the primary, or a robot is FAULT"
