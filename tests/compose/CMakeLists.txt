@@ -31,8 +31,8 @@ set_tests_properties(
              ENVIRONMENT "NADC_BIN_DIR=${CMAKE_BINARY_DIR}/bin;NADC_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 # The fleet (deploy/docker-compose.fleet.yml: several robots, primary and standby controllers,
 # a discovery server) with its failover steps: after the compose test (it loads that test's
-# images and builds only its discovery image) about 3 minutes; from nothing as long as the
-# compose test.
+# images and builds only its discovery image) about 2 minutes (101-115 s measured); from
+# nothing as long as the compose test.
 add_test(NAME compose_fleet_deployment
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/compose_fleet_test.sh ${CMAKE_BINARY_DIR}/bin)
 # TIMEOUT above the script's budget (2400 s; its fleet steps: 600 s once the images are ready).
