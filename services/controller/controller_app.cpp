@@ -162,11 +162,20 @@ void ControllerApp::publish(const StepResult& step) {
     torque.sent_ns(dds::steadyNowNs());
     torque_writer_->write(&torque);
   }
-  msg::EstimatorDiagnostics diag =
-      dds::makeDiagnostics(step.robot_id, step.k, *step.out, *step.state);
+  // The diagnostics wait until every torque of this pass is written (publishDiagnostics): the
+  // plant waits for the torques, and with 100 robots a diagnostics write after each torque
+  // delayed the last robots' answers past the plant's budget (late commands).
+  if (diagnostics_used_ == pending_diagnostics_.size()) pending_diagnostics_.emplace_back();
+  msg::EstimatorDiagnostics& diag = pending_diagnostics_[diagnostics_used_++];
+  diag = dds::makeDiagnostics(step.robot_id, step.k, *step.out, *step.state);
   diag.dropped_samples(refused_.load() + dds::malformedSampleCount().load());
   diag.missing_reference(step.missing_reference);
-  diagnostics_writer_->write(&diag);
+}
+
+void ControllerApp::publishDiagnostics() {
+  for (std::size_t i = 0; i < diagnostics_used_; ++i)
+    diagnostics_writer_->write(&pending_diagnostics_[i]);
+  diagnostics_used_ = 0;
 }
 
 void ControllerApp::run() {
@@ -175,6 +184,7 @@ void ControllerApp::run() {
     inbox_.drain(events, std::chrono::steady_clock::now() + std::chrono::milliseconds(200));
     for (const Event& e : events) accept(e);
     core_->stepReady([this](const StepResult& step) { publish(step); });
+    publishDiagnostics();
   }
   core_->finish();
   if (history_skipped_.load() > 0)

@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <variant>
+#include <vector>
 
 #include "checkpoint_store.hpp"
 #include "controller_core.hpp"
@@ -50,7 +51,10 @@ class ControllerApp : public dds::Service {
   using Event = std::variant<msg::RobotState, msg::Reference, dds::NewPlantRun>;
 
   void accept(const Event& event);
+  /// Writes a step's torque; keeps its diagnostics for publishDiagnostics.
   void publish(const StepResult& step);
+  /// Writes the diagnostics of the steps published since the last call.
+  void publishDiagnostics();
   void waitForReaders(std::uint32_t new_robot_id);
 
   Scenario scenario_;
@@ -65,6 +69,10 @@ class ControllerApp : public dds::Service {
   dds::Mailbox<Event> inbox_{16384};
   std::atomic<std::uint64_t> refused_{0};
   std::uint64_t superseded_{0};  ///< realtime steps whose torque was not sent (run thread)
+  /// Diagnostics of this pass; [0, diagnostics_used_) are to be written. Kept between passes,
+  /// so it stops allocating once it has held the largest pass.
+  std::vector<msg::EstimatorDiagnostics> pending_diagnostics_;
+  std::size_t diagnostics_used_{0};
   dds::PlantRuns runs_;
 
   std::unique_ptr<dds::TakeListener<msg::RobotState>> state_listener_;

@@ -190,6 +190,13 @@ void MonitorApp::handle(const Arrival& a) {
     }
   } else if (const auto* d = std::get_if<msg::EstimatorDiagnostics>(&a.sample)) {
     Robot& r = robot(d->robot_id());
+    // A primary and its standby both publish each robot's diagnostics, each with its own
+    // counters (missing references, rejected inputs): only the owner's describe the estimator
+    // that drives the robot. Mixed, every flip of a counter between the two was a new event.
+    if (r.owner.seen() && !dds::sameParticipant(a.writer, r.owner.owner())) {
+      ++r.shadow_diagnostics;
+      return;
+    }
     EstimatorSample e;
     e.k = static_cast<long>(d->k());
     e.t_s = static_cast<double>(d->k()) * T;
@@ -343,9 +350,11 @@ void MonitorApp::run() {
   }
   std::lock_guard lock(mutex_);
   for (const auto& [id, r] : robots_) {
-    spdlog::info("robot {}: {} RobotState, {} diagnostics, final state {}, NIS mean {:.3g}", id,
-                 r.state_samples, r.rules.figures().samples, healthLevelName(r.published_level),
-                 r.rules.figures().nis_mean);
+    spdlog::info(
+        "robot {}: {} RobotState, {} diagnostics (and {} of a controller that did not own it), "
+        "final state {}, NIS mean {:.3g}",
+        id, r.state_samples, r.rules.figures().samples, r.shadow_diagnostics,
+        healthLevelName(r.published_level), r.rules.figures().nis_mean);
   }
 }
 

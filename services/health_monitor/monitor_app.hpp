@@ -71,6 +71,7 @@ class MonitorApp : public dds::Service {
     PeriodFilter arrivals;
     OwnerChanges owner;          ///< the writer of its WheelTorque
     std::string owner_identity;  ///< ControllerDirectory::identityOf(owner)
+    std::uint64_t shadow_diagnostics{0};  ///< from a controller that does not own the robot
     double last_state_s{-1}, last_reference_s{-1}, last_control_s{-1};  ///< monitor clock
     double t_s{0};
     long k{-1};

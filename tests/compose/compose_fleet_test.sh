@@ -353,15 +353,16 @@ failover stop
 failover kill
 
 step "the fleet tracks under the primary again"
-# Owned by the primary, no robot FAULT. Not "every robot OK": after the primary's return every
-# robot may stay DEGRADED (reason reference_missing, its total constant) past the 5 s event
-# hold (more than 60 s in one run). Both controllers publish each robot's EstimatorDiagnostics, with counters of
-# their own (missing_reference 0 from one and 1 from the other, seen at once in the same 2 s),
-# and the monitor takes each change from the lower to the higher as an increase: a finding for
-# the monitor (per-writer counters), printed below, not asserted.
+# Owned by the primary, and every robot OK again. Both controllers publish each robot's
+# EstimatorDiagnostics, with counters of their own (missing_reference 0 from one and 1 from
+# the other); the monitor takes the owner's only. (Before it did, every flip of a counter
+# between the two was a new event, and robots stayed DEGRADED with reference_missing for
+# more than 60 s after the primary's return.)
 http_get /healthz "$work/healthz_after.json" >/dev/null
 owners "$work/healthz_after.json" --strength 100 --no-fault | sed 's/^/  /'
 [ "${PIPESTATUS[0]}" -eq 0 ] || fail "the fleet is not owned by the primary, or a robot is FAULT"
+# The event hold (health.event_hold_s, 5 s) after the last counter step, and a margin.
+wait_healthz 200 30 || fail "not every robot OK within 30 s of the primary's return"
 nadc_client 60 echo EstimatorDiagnostics --count $((2 * robots_n * rate_hz)) --json --timeout 30 \
   >"$work/diagnostics_after.jsonl" 2>"$work/diagnostics_after.err" \
   || { tail -20 "$work/diagnostics_after.err" >&2; fail "nadc echo EstimatorDiagnostics failed"; }
@@ -373,7 +374,8 @@ for line in open(sys.argv[1]):
         d = json.loads(line)
         seen.setdefault(d["robot_id"], set()).add(d["missing_reference"])
 two = {r: sorted(v) for r, v in seen.items() if len(v) > 1}
-print(f"  EstimatorDiagnostics' missing_reference over 2 s (primary and standby publish it): "
+print(f"  EstimatorDiagnostics' missing_reference over 2 s (primary and standby publish it; the "
+      f"monitor reads the owner's): "
       f"{len(two)} of {len(seen)} robots with more than one value {dict(list(two.items())[:3])}")
 EOF
 states_window "$work/states_after.jsonl" 10

@@ -20,6 +20,11 @@ WriterId writerId(const eprosima::fastdds::dds::DataWriter& writer) {
   return id;
 }
 
+bool sameParticipant(const WriterId& a, const WriterId& b) {
+  constexpr std::size_t kPrefixBytes = 12;
+  return std::equal(a.begin(), a.begin() + kPrefixBytes, b.begin());
+}
+
 std::string writerName(const WriterId& id) {
   std::string text;
   char byte[3];

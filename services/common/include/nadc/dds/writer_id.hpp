@@ -15,6 +15,8 @@ using WriterId = OwnerChanges::WriterId;
 WriterId writerId(const eprosima::fastdds::dds::InstanceHandle_t& publication);
 /// A writer of this process.
 WriterId writerId(const eprosima::fastdds::dds::DataWriter& writer);
+/// Whether two writers belong to one participant (the same GUID prefix): one process's.
+bool sameParticipant(const WriterId& a, const WriterId& b);
 /// The GUID in hex, prefix then entity id (32 digits), as the logs print it.
 std::string writerName(const WriterId& id);
 
