@@ -291,10 +291,13 @@ stop_capture bridge
 if ! $bench; then
   trace="$work/rec/trace_robot1.csv"
   check "tracking across the hosts: error at the start > 0.1 m, max over [5 s, end] < 0.1 m, |tau| > 0" \
-    python3 - "$trace" "$run_s" "${kill_after_s:-}" "$([ "$mode" = link ] && echo "${cut_after_s:-}")" "${cut_max_s:-$cut_s}" <<'PY'
+    python3 - "$trace" "$run_s" "${kill_after_s:-}" "$(case $mode in link) echo "${cut_after_s:-}" ;; tie) echo "${late_after_s:-}" ;; esac)" \
+    "$(case $mode in link) echo "${cut_max_s:-$cut_s}" ;; *) echo 0 ;; esac)" <<'PY'
 import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
 run_s = float(sys.argv[2])
+# link: B cut off from cut_at for argv[5] s; tie: a cold controller took the robot at cut_at
+# (its GUID the lower), relearning for seconds, as a restarted cold controller does.
 cut_at = float(sys.argv[4]) if sys.argv[4] else None
 expected = int(run_s / 0.05) + 1
 if cut_at is not None:  # no torque reached C during the cut: no trace row
@@ -307,7 +310,8 @@ late_from = 5.0 if cut_at is None else cut_at + float(sys.argv[5]) + 10
 late = [float(r["err_norm"]) for r in rows if float(r["t"]) >= late_from]
 if cut_at is not None:
     worst = max(float(r["err_norm"]) for r in rows if cut_at <= float(r["t"]) < late_from)
-    print(f"link cut at t = {cut_at:.2f} s: error up to {worst:.3f} m; back over [{late_from:.1f}, end]")
+    print(f"disturbed (link cut, or a cold controller's takeover) at t = {cut_at:.2f} s: error up to "
+          f"{worst:.3f} m; back over [{late_from:.1f}, end]")
 start = float(rows[0]["err_norm"])
 tau = max(abs(float(r["tau_r"])) + abs(float(r["tau_l"])) for r in rows if float(r["t"]) >= late_from)
 print(f"{len(rows)} rows from t = {t[0]:.2f} to {t[-1]:.2f} s; error at t = {t[0]:.2f} s {start:.3f} m, max over [{late_from:.1f}, end] {max(late):.4f} m; max |tau_r|+|tau_l| {tau:.3f} N m")
