@@ -12,12 +12,7 @@ WriterId writerId(const eprosima::fastdds::dds::InstanceHandle_t& publication) {
 }
 
 WriterId writerId(const eprosima::fastdds::dds::DataWriter& writer) {
-  const eprosima::fastrtps::rtps::GUID_t& guid = writer.guid();
-  WriterId id{};
-  const auto prefix_end =
-      std::copy(std::begin(guid.guidPrefix.value), std::end(guid.guidPrefix.value), id.begin());
-  std::copy(std::begin(guid.entityId.value), std::end(guid.entityId.value), prefix_end);
-  return id;
+  return writerId(eprosima::fastdds::dds::InstanceHandle_t(writer.guid()));
 }
 
 bool sameParticipant(const WriterId& a, const WriterId& b) {
