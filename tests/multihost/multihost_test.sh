@@ -231,15 +231,21 @@ if ! $bench; then
     's/.*commands received [0-9]*, for a step already commanded \([0-9]*\), changes of writer \([0-9]*\)$/\1 \2/p' \
     "$work/logs/plant.log" | head -1)
   # A command for a step already commanded comes at a change of owner only: the old owner's
-  # and the new one's for the same step, at most one per change (EXCLUSIVE ownership).
-  check "no duplicated command: $plant_dups for a step already commanded, <= $plant_changes change(s) of writer at the plant" \
-    test "${plant_dups:-x}" -le "${plant_changes:-0}"
+  # and the new one's for the same step (EXCLUSIVE ownership), and one more when the returning
+  # owner's backlog reaches it over two of its passes (a controller sends only its answer to
+  # the newest state it has, but cannot know of a state still on the way): at most 2 per
+  # change. Measured: 2 for 2 changes idle, 4 for 3 under stress-ng --cpu 2; 64 for 3 before
+  # the newest-state rule.
+  check "no duplicated command: $plant_dups for a step already commanded, <= 2 x $plant_changes change(s) of writer at the plant" \
+    test "${plant_dups:-x}" -le $((2 * ${plant_changes:-0}))
   guid_of() { sed -n 's/.*WheelTorque writer \([0-9a-f]*\) .*/\1/p' "$work/logs/$1.log" | head -1; }
+  # The plant's writers of robot 1 in order, a line "T GUID" each (T: when its first command came).
+  plant_writers=$(sed -n 's/.*commands from writer \([0-9a-f]*\) at t = \([0-9.]*\) s.*/\2 \1/p' \
+    "$work/logs/plant.log")
   if [ "$mode" = standby ]; then
     # (At the start the standby's first command may come before the primary matched the plant:
     # a change at t = 0.05 s. From t = 1 s on, the cut alone changes the writer.)
-    after_start=$(sed -n 's/.*commands from writer \([0-9a-f]*\) at t = \([0-9.]*\) s.*/\2 \1/p' \
-      "$work/logs/plant.log" | awk '$1 >= 1.0 { printf "%s ", $2 }')
+    after_start=$(awk '$1 >= 1.0 { printf "%s ", $2 }' <<<"$plant_writers")
     echo "      the plant's writers from t = 1 s on: $after_start"
     check "standby: from t = 1 s on the plant's writer changed twice: to the standby, back to the primary" \
       test "$after_start" = "$(guid_of standby) $(guid_of controller) "
@@ -259,7 +265,7 @@ if ! $bench; then
     # Fast DDS compares them byte by byte (memcmp), as a comparison of the hex strings does.
     if [[ "$g_late" < "$g_primary" ]]; then winner=$g_late want_changes=1; else winner=$g_primary want_changes=0; fi
     echo "      writers: primary $g_primary, late $g_late: the lower is the $([ "$winner" = "$g_late" ] && echo late || echo primary) controller's"
-    writers=$(sed -n 's/.*commands from writer \([0-9a-f]*\) .*/\1/p' "$work/logs/plant.log" | tr '\n' ' ')
+    writers=$(awk '{ printf "%s ", $2 }' <<<"$plant_writers")
     echo "      the plant's writers in order: $writers"
     check "tie: the plant applies the lower GUID's commands at the end ($winner)" \
       test "$(awk '{ print $NF }' <<<"$writers")" = "$winner"
