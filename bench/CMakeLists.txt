@@ -10,10 +10,16 @@ if(NADC_WITH_DDS)
             ${CMAKE_CURRENT_SOURCE_DIR}/dds_bench.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
     DEPENDS nadc nadc-plant nadc-controller nadc-planner nadc-monitor nadc_dds_pingpong
     USES_TERMINAL)
-  # Fleet benchmark (issue 10): lockstep robot-steps per second for N = 1, 10, 100.
+  # Fleet benchmarks (issue 10): lockstep robot-steps per second, discovery, CPU, bytes and
+  # memory for N = 1, 10, 100; realtime: what N = 100, 200 hold at 20 Hz for 60 s.
   add_custom_target(fleet_bench
     COMMAND ${PROJECT_SOURCE_DIR}/tests/support/netns_run.sh sh
             ${CMAKE_CURRENT_SOURCE_DIR}/fleet_bench.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+    DEPENDS nadc nadc-plant nadc-controller nadc-planner nadc-monitor
+    USES_TERMINAL)
+  add_custom_target(fleet_realtime_bench
+    COMMAND ${PROJECT_SOURCE_DIR}/tests/support/netns_run.sh sh
+            ${CMAKE_CURRENT_SOURCE_DIR}/fleet_realtime_bench.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
     DEPENDS nadc nadc-plant nadc-controller nadc-planner nadc-monitor
     USES_TERMINAL)
 endif()

@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -84,8 +85,11 @@ TraceFileInfo checkTraceCsv(const std::string& path) {
       if (!parseNumber(fields[i], v[i]))
         throw bad(number, "'" + fields[i] + "' in column " + header[i] + " is not a number");
     if (info.rows == 0) first_p_trace = v[p_trace];
-    info.adaptive =
-        info.adaptive || v[innov_r] != 0 || v[innov_l] != 0 || v[p_trace] != first_p_trace;
+    // NaN: a row without its diagnostics (decimated or lost) tells nothing either way.
+    const auto differs = [](double x, double from) { return std::isfinite(x) && x != from; };
+    if (!std::isfinite(first_p_trace)) first_p_trace = v[p_trace];
+    info.adaptive = info.adaptive || differs(v[innov_r], 0) || differs(v[innov_l], 0) ||
+                    differs(v[p_trace], first_p_trace);
     ++info.rows;
   }
   if (info.rows < 2)

@@ -1,11 +1,15 @@
 #include "fleet_outputs.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include "fig4_plot.hpp"
@@ -160,12 +164,61 @@ void printFleetSummary(std::ostream& out, const FleetTraces& fleet, const Scenar
   }
 }
 
-void writeFleetOutputs(const std::string& dir, const FleetTraces& fleet, const Scenario& scenario) {
+namespace {
+
+/// Every robot's own outputs, on one worker per hardware thread: each robot's figure is a
+/// gnuplot process of about 0.2 s, which for 100 robots took 3 times as long as the run. The
+/// first failure is rethrown once every worker stopped.
+void writeRobotOutputs(const std::string& dir, const FleetTraces& fleet, const Scenario& scenario,
+                       bool figures) {
+  std::vector<const FleetTraces::value_type*> robots;
+  for (const auto& robot : fleet) robots.push_back(&robot);
+  std::atomic<std::size_t> next{0};
+  std::mutex failure_mutex;
+  std::exception_ptr failure;
+  const auto work = [&] {
+    for (std::size_t i = next++; i < robots.size(); i = next++) {
+      try {
+        writeRunOutputs(robotDir(dir, robots[i]->first), robots[i]->second, scenario, figures);
+      } catch (...) {
+        std::lock_guard lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        next = robots.size();
+      }
+    }
+  };
+  const std::size_t workers =
+      std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1, robots.size());
+  {
+    std::vector<std::jthread> pool;
+    for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(work);
+    work();
+  }
+  if (failure) std::rethrow_exception(failure);
+}
+
+}  // namespace
+
+void writeFleetOutputs(const std::string& dir, const FleetTraces& fleet, const Scenario& scenario,
+                       bool robot_figures) {
   if (fleet.empty()) throw std::runtime_error("no robot in the fleet");
-  for (const auto& [id, runs] : fleet) writeRunOutputs(robotDir(dir, id), runs, scenario);
+  writeRobotOutputs(dir, fleet, scenario, robot_figures);
   writeFleetCsv((fs::path(dir) / "fleet.csv").string(), fleet, scenario);
   writeErrorDistribution((fs::path(dir) / "fleet_error.csv").string(), fleet);
   plotFleet(dir, fleet);
+}
+
+void writeOutputs(std::ostream& out, const std::string& dir, const FleetTraces& fleet,
+                  const Scenario& scenario, bool robot_figures) {
+  if (fleet.size() == 1) {
+    writeRunOutputs(dir, fleet.begin()->second, scenario, robot_figures);
+    out << "wrote traces, metrics.json" << (robot_figures ? " and fig4.png" : "") << " to " << dir
+        << '\n';
+    return;
+  }
+  writeFleetOutputs(dir, fleet, scenario, robot_figures);
+  out << "wrote robot_<id>/ (traces, metrics.json" << (robot_figures ? ", fig4.png" : "")
+      << "), fleet.csv and fleet.png to " << dir << '\n';
 }
 
 }  // namespace nadc::cli

@@ -125,7 +125,7 @@ void printHealthTimeline(std::ostream& out, const std::string& controller,
 }
 
 void writeRunOutputs(const std::string& dir, const TracesByController& traces,
-                     const Scenario& scenario) {
+                     const Scenario& scenario, bool figure) {
   std::filesystem::create_directories(dir);
   nlohmann::json json;
   json["scenario"] = nlohmann::json::object();
@@ -145,6 +145,7 @@ void writeRunOutputs(const std::string& dir, const TracesByController& traces,
     if (!out) throw std::runtime_error("cannot write metrics.json in " + dir);
   }
   mujoco::writePlantModel(scenario, dir);  // robot.xml, for MuJoCo's viewer
+  if (!figure) return;
   plotFig4(adaptive_csv, nonadaptive_csv, (std::filesystem::path(dir) / "fig4.png").string(),
            "nadc: neuro-adaptive vs non-adaptive dynamic control (Bugeja and Fabri 2006, Fig. 4)");
 }

@@ -24,9 +24,9 @@ void printResults(std::ostream& out, const TracesByController& traces,
 /// Prints a replayed health timeline: every change of level, its time and reasons.
 void printHealthTimeline(std::ostream& out, const std::string& controller,
                          const HealthTimeline& timeline, const Scenario& scenario);
-/// Writes traces, metrics.json (with the scenario), fig4.png and, with plant.engine = mujoco,
-/// the robot.xml it ran into dir; throws on failure.
+/// Writes traces, metrics.json (with the scenario), fig4.png (unless !figure) and, with
+/// plant.engine = mujoco, the robot.xml it ran into dir; throws on failure.
 void writeRunOutputs(const std::string& dir, const TracesByController& traces,
-                     const Scenario& scenario);
+                     const Scenario& scenario, bool figure = true);
 
 }  // namespace nadc::cli

@@ -10,7 +10,8 @@
 namespace nadc::cli {
 
 RunRecorder::RunRecorder(const std::string& profile_file, int domain, bool realtime,
-                         const std::vector<std::uint32_t>& robot_ids) {
+                         const std::vector<std::uint32_t>& robot_ids, long diagnostics_every_n)
+    : diagnostics_every_n_(diagnostics_every_n) {
   for (std::uint32_t id : robot_ids) robots_[id];
   state_listener_ = std::make_unique<dds::TakeListener<msg::RobotState>>(
       [this](const msg::RobotState& s, const dds::fdds::SampleInfo&) {
@@ -41,7 +42,12 @@ RunRecorder::RunRecorder(const std::string& profile_file, int domain, bool realt
         torque_samples_.fetch_add(1);
         std::lock_guard lock(mutex_);
         auto it = robots_.find(w.robot_id());
-        if (it == robots_.end() || w.state_sent_ns() <= 0) return;
+        if (it == robots_.end()) return;
+        if (diagnostics_every_n_ > 1 && static_cast<long>(w.k()) % diagnostics_every_n_ != 0) {
+          it->second.torques_Nm[static_cast<long>(w.k())] = Vec2{w.tau_Nm()[0], w.tau_Nm()[1]};
+          updateComplete(it->second);
+        }
+        if (w.state_sent_ns() <= 0) return;
         it->second.round_trip_us.push_back(static_cast<double>(w.sent_ns() - w.state_sent_ns()) *
                                            1e-3);
       });
@@ -67,9 +73,13 @@ RunRecorder::RunRecorder(const std::string& profile_file, int domain, bool realt
 
 RunRecorder::~RunRecorder() { participant_.reset(); }
 
+bool RunRecorder::controlled(const Robot& r, long k) const {
+  return r.diagnostics.count(k) || (k % diagnostics_every_n_ != 0 && r.torques_Nm.count(k));
+}
+
 void RunRecorder::updateComplete(Robot& r) {
   for (long k = r.contiguous_complete + 1;; ++k) {
-    if (!r.states.count(k) || !r.references.count(k) || !r.diagnostics.count(k)) break;
+    if (!r.states.count(k) || !r.references.count(k) || !controlled(r, k)) break;
     r.contiguous_complete = k;
   }
 }
@@ -126,24 +136,27 @@ std::vector<TraceRow> RunRecorder::trace(std::uint32_t id, const Scenario& scena
   for (long k = 0; k <= last_k; ++k) {
     const auto s = r.states.find(k);
     const auto ref = r.references.find(k);
-    const auto d = r.diagnostics.find(k);
-    if (s == r.states.end() || ref == r.references.end() || d == r.diagnostics.end()) {
+    if (s == r.states.end() || ref == r.references.end() || !controlled(r, k)) {
       ++missing;
       continue;
     }
     const auto& xs = s->second.true_state();
     PlantState x;
     for (int i = 0; i < 7; ++i) x(i) = xs[static_cast<std::size_t>(i)];
-    ControllerOutput out;
-    out.innovation_Nm = Vec2{d->second.innovation_Nm()[0], d->second.innovation_Nm()[1]};
-    out.nis = d->second.nis();
-    out.p_diag_mean = d->second.p_diag_mean();
-    out.p_trace = d->second.p_trace();
-    out.G_hat(0, 0) = d->second.g1();
-    out.G_hat(0, 1) = d->second.g2();
-    out.nu_c_now = Vec2{d->second.nu_c_now_radps()[0], d->second.nu_c_now_radps()[1]};
-    out.tau_cmd_Nm = Vec2{d->second.tau_cmd_Nm()[0], d->second.tau_cmd_Nm()[1]};
-    out.tau_Nm = Vec2{d->second.tau_Nm()[0], d->second.tau_Nm()[1]};
+    ControllerOutput out = withoutDiagnostics();
+    if (const auto d = r.diagnostics.find(k); d != r.diagnostics.end()) {
+      out.innovation_Nm = Vec2{d->second.innovation_Nm()[0], d->second.innovation_Nm()[1]};
+      out.nis = d->second.nis();
+      out.p_diag_mean = d->second.p_diag_mean();
+      out.p_trace = d->second.p_trace();
+      out.G_hat(0, 0) = d->second.g1();
+      out.G_hat(0, 1) = d->second.g2();
+      out.nu_c_now = Vec2{d->second.nu_c_now_radps()[0], d->second.nu_c_now_radps()[1]};
+      out.tau_cmd_Nm = Vec2{d->second.tau_cmd_Nm()[0], d->second.tau_cmd_Nm()[1]};
+      out.tau_Nm = Vec2{d->second.tau_Nm()[0], d->second.tau_Nm()[1]};
+    } else {
+      out.tau_Nm = r.torques_Nm.at(k);
+    }
     // The torque applied on [t_k, t_{k+1}) is what the plant reports at k+1; after the last
     // sample nothing is integrated and the in-process loop records the saturated command.
     Vec2 applied = saturateTorque(out.tau_Nm, scenario.torque_limit_Nm);

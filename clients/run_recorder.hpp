@@ -33,11 +33,15 @@ struct LatencyStats {
 
 class RunRecorder {
  public:
+  /// `diagnostics_every_n`: the scenario's diagnostics.every_n_steps (the controller publishes
+  /// the EstimatorDiagnostics of k mod n = 0 only; the other steps' torques come from
+  /// WheelTorque, and their estimator columns are NaN).
   RunRecorder(const std::string& profile_file, int domain, bool realtime,
-              const std::vector<std::uint32_t>& robot_ids);
+              const std::vector<std::uint32_t>& robot_ids, long diagnostics_every_n = 1);
   ~RunRecorder();
 
-  /// True once every robot has state, reference and diagnostics for k = 0 … last_k.
+  /// True once every robot has state, reference and diagnostics (or, on a step without
+  /// diagnostics, its torque) for k = 0 … last_k.
   bool complete(long last_k) const;
   /// True once every robot's RobotState last_k arrived (realtime: the plants are done).
   bool plantsDone(long last_k) const;
@@ -54,10 +58,15 @@ class RunRecorder {
     std::map<long, msg::RobotState> states;
     std::map<long, msg::Reference> references;
     std::map<long, msg::EstimatorDiagnostics> diagnostics;
+    std::map<long, Vec2> torques_Nm;  ///< WheelTorque k, kept when diagnostics are decimated
     std::vector<double> round_trip_us;
     long contiguous_complete{-1};
   };
   void updateComplete(Robot& r);
+  /// Step k has what its trace row needs besides state and reference.
+  bool controlled(const Robot& r, long k) const;
+
+  long diagnostics_every_n_;
 
   mutable std::mutex mutex_;
   std::map<std::uint32_t, Robot> robots_;

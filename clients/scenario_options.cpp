@@ -44,6 +44,8 @@ void ScenarioOptions::addTo(CLI::App& c) {
   c.add_flag("--deterministic", deterministic,
              "no noise, zero network weights, G_0 = I (regression runs)");
   c.add_option("--out", out_dir, "write traces, metrics.json and fig4.png here");
+  c.add_flag("--no-robot-figures{false}", robot_figures,
+             "with --out: no fig4.png per robot (traces, metrics and the fleet figure only)");
 }
 
 namespace {

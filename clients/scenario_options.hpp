@@ -23,6 +23,9 @@ struct ScenarioOptions {
   std::optional<double> duration_s;
   bool deterministic{false};
   std::string out_dir;
+  /// With --out: each robot's fig4.png too (--no-robot-figures: a fleet's figures, 0.2 s of
+  /// gnuplot each, take longer than its run; fleet.png is drawn either way).
+  bool robot_figures{true};
 
   void addTo(CLI::App& command);
   /// The scenario after file, --set, --seed, --duration, --deterministic, validated; and a

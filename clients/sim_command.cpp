@@ -60,17 +60,8 @@ void addSimCommand(CLI::App& app, Action& action) {
           printHealthTimeline(std::cout, controllerName(kind),
                               replayHealth(scenario, kind, 1, mujoco::makePlantEngine), scenario);
       }
-      if (!options->out_dir.empty()) {
-        if (*robots == 1) {
-          writeRunOutputs(options->out_dir, fleet.begin()->second, scenario);
-          std::cout << "wrote traces, metrics.json and fig4.png to " << options->out_dir << '\n';
-        } else {
-          writeFleetOutputs(options->out_dir, fleet, scenario);
-          std::cout << "wrote robot_<id>/ (traces, metrics.json, fig4.png), fleet.csv and "
-                       "fleet.png to "
-                    << options->out_dir << '\n';
-        }
-      }
+      if (!options->out_dir.empty())
+        writeOutputs(std::cout, options->out_dir, fleet, scenario, options->robot_figures);
       return 0;
     };
   });

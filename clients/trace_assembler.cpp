@@ -94,7 +94,7 @@ void TraceAssembler::write(long k, const Step& s, const Step* next) {
     ++incomplete_;
     return;
   }
-  ControllerOutput out = s.diagnostics.value_or(ControllerOutput{});
+  ControllerOutput out = s.diagnostics.value_or(withoutDiagnostics());
   out.tau_Nm = *s.tau_Nm;
   out.tau_cmd_Nm = *s.tau_cmd_Nm;
   // The torque applied on [t_k, t_{k+1}) is what the plant reports at k+1.

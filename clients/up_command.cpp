@@ -34,6 +34,7 @@ struct UpOptions {
   std::string mode{"lockstep"};
   int robots{1};
   int controllers{1};   ///< controller shards
+  int threads{1};       ///< each controller's --threads
   bool standby{false};  ///< a hot standby beside each controller (README "Hot standby")
   int domain{0};
   std::string profile;
@@ -75,7 +76,8 @@ RunResult runSystem(const UpOptions& o, const Scenario& scenario, ControllerKind
   std::vector<std::uint32_t> ids;
   for (int i = 1; i <= o.robots; ++i) ids.push_back(static_cast<std::uint32_t>(i));
   const std::string profile = dds::resolveProfileFile(o.profile);
-  RunRecorder recorder(profile, o.domain, realtime, ids);  // before the services: sees all
+  // Before the services: it sees all.
+  RunRecorder recorder(profile, o.domain, realtime, ids, scenario.diagnostics.every_n_steps);
 
   const std::string bin = executableDirectory();
   const std::vector<std::string> common = scenarioArgs(o);
@@ -104,7 +106,8 @@ RunResult runSystem(const UpOptions& o, const Scenario& scenario, ControllerKind
     const int shard = i % o.controllers;
     const bool standby = i >= o.controllers;
     std::vector<std::string> args{
-        "--controller", controllerName(kind), "--wait-readers", "2", "--torque-observers", "2"};
+        "--controller", controllerName(kind),     "--wait-readers", "2", "--torque-observers", "2",
+        "--threads",    std::to_string(o.threads)};
     std::string name = standby ? "nadc-controller-standby" : "nadc-controller";
     if (o.controllers > 1) {
       args.insert(args.end(),
@@ -200,6 +203,11 @@ void addUpCommand(CLI::App& app, Action& action) {
                 "controller shards: controller I serves the robots with robot_id mod K = I")
       ->check(CLI::Range(1, static_cast<int>(kMaxShards)))
       ->capture_default_str();
+  c->add_option("--threads", o->threads,
+                "each controller steps its robots on K threads (nadc-controller --threads)")
+      ->type_name("K")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
   c->add_flag("--standby", o->standby,
               "a hot standby beside each controller (nadc-controller --standby): the plant "
               "applies the primary's commands while it is alive, the standby's after")
@@ -266,17 +274,8 @@ void addUpCommand(CLI::App& app, Action& action) {
         }
         printFleetSummary(std::cout, by_robot, scenario);
       }
-      if (!o->scenario.out_dir.empty()) {
-        if (o->robots == 1) {
-          writeRunOutputs(o->scenario.out_dir, by_robot.begin()->second, scenario);
-          std::cout << "wrote traces, metrics.json and fig4.png to " << o->scenario.out_dir << '\n';
-        } else {
-          writeFleetOutputs(o->scenario.out_dir, by_robot, scenario);
-          std::cout << "wrote robot_<id>/ (traces, metrics.json, fig4.png), fleet.csv and "
-                       "fleet.png to "
-                    << o->scenario.out_dir << '\n';
-        }
-      }
+      if (!o->scenario.out_dir.empty())
+        writeOutputs(std::cout, o->scenario.out_dir, by_robot, scenario, o->scenario.robot_figures);
       return g_interrupted ? 130 : 0;
     };
   });

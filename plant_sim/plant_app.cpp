@@ -395,7 +395,13 @@ void PlantApp::runRealtime() {
     applyDisturbances();
     takeGateRequests();
     checkClaims();
-    for (auto& r : robots_) publish(*r, r->loop.sample(plant_now_s(), dds::steadyNowNs()));
+    // The first robot published moves on each period: the last ones' answers come last, and
+    // with a fixed order the highest ids were always the late ones of a loaded machine.
+    const std::size_t n = robots_.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      Robot& r = *robots_[(i + static_cast<std::size_t>(k)) % n];
+      publish(r, r.loop.sample(plant_now_s(), dds::steadyNowNs()));
+    }
     const auto budget_end = tick + answer_budget;
     for (std::size_t answered = 0; answered < robots_.size() && Clock::now() < budget_end;) {
       takeTorques(budget_end);

@@ -13,7 +13,7 @@ target_link_libraries(nadc_dds PUBLIC nadc_idl nadc_config nadc_core fastrtps fa
 target_compile_definitions(nadc_dds PRIVATE NADC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The controller's logic and checkpoints (no DDS: tests/app links it), and its DDS service.
-add_library(nadc_controller_core STATIC controller/controller_core.cpp
+add_library(nadc_controller_core STATIC controller/controller_core.cpp controller/worker_pool.cpp
                                         controller/checkpoint_store.cpp)
 target_include_directories(nadc_controller_core PUBLIC controller)
 target_link_libraries(nadc_controller_core PUBLIC nadc_core spdlog::spdlog PRIVATE nadc_warnings)

@@ -61,7 +61,7 @@ nadc_unit_test(monte_carlo_runner_test SOURCES unit/monte_carlo_runner_test.cpp
 target_include_directories(monte_carlo_runner_test PRIVATE ${PROJECT_SOURCE_DIR}/clients)
 # `nadc mc` end to end (in process, a few short runs; gnuplot for the box plots).
 add_test(NAME nadc_mc_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/unit/mc_cli_test.sh $<TARGET_FILE:nadc>)
-set_tests_properties(nadc_mc_cli PROPERTIES LABELS unit TIMEOUT 120)
+set_tests_properties(nadc_mc_cli PROPERTIES LABELS "unit;cli" TIMEOUT 120)
 nadc_unit_test(fig4_trace_check_test SOURCES unit/fig4_trace_check_test.cpp ${PROJECT_SOURCE_DIR}/clients/fig4_plot.cpp LIBS nadc_outputs)
 nadc_unit_test(run_outputs_test SOURCES unit/run_outputs_test.cpp ${PROJECT_SOURCE_DIR}/clients/run_outputs.cpp ${PROJECT_SOURCE_DIR}/clients/fig4_plot.cpp LIBS nadc_outputs nadc_config nadc_mujoco_plant)
 # The MuJoCo plant engine against the analytic plant (plant_sim/mujoco).
@@ -85,8 +85,8 @@ add_test(NAME estimator_nadc_scenario
                  --nadc $<TARGET_FILE:nadc> --scenario
                  ${PROJECT_SOURCE_DIR}/deploy/scenarios/nadc.yaml --seeds 1 --check
                  --rms-max-m 0.00135)
-set_tests_properties(estimator_figures_self_test estimator_nadc_scenario
-                     PROPERTIES LABELS unit TIMEOUT 120)
+set_tests_properties(estimator_figures_self_test PROPERTIES LABELS unit TIMEOUT 120)
+set_tests_properties(estimator_nadc_scenario PROPERTIES LABELS "unit;cli" TIMEOUT 120)
 # The middle tier: the services' logic with fake I/O (ctest label "app"; no DDS, no processes).
 add_subdirectory(app)
 # The tiers that start real services over DDS (each test in a private network namespace).
@@ -101,3 +101,27 @@ if(NADC_WITH_DDS)
 endif()
 add_subdirectory(compose)
 add_subdirectory(checks)  # repository checks: core includes, IDL extensibility (label unit)
+
+# sanitized_tests: every executable of the unit and app tests, what scripts/fuzz.sh builds in
+# the sanitizer build; not the DDS probe of the script tests nor the golden-trace writer. The
+# two unit tests that run the nadc command (label "cli") run in the main build only: building
+# nadc and the probe under ASan took 6 of the sanitizer build's 14 minutes on 2 cores.
+function(nadc_test_executables dir out)
+  get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+  get_property(subdirs DIRECTORY ${dir} PROPERTY SUBDIRECTORIES)
+  set(found)
+  foreach(target IN LISTS targets)
+    get_target_property(type ${target} TYPE)
+    if(type STREQUAL "EXECUTABLE" AND NOT target MATCHES "^(nadc-test-probe|nadc_write_golden_trace)$")
+      list(APPEND found ${target})
+    endif()
+  endforeach()
+  foreach(subdir IN LISTS subdirs)
+    nadc_test_executables(${subdir} below)
+    list(APPEND found ${below})
+  endforeach()
+  set(${out} ${found} PARENT_SCOPE)
+endfunction()
+nadc_test_executables(${CMAKE_CURRENT_SOURCE_DIR} sanitized)
+add_custom_target(sanitized_tests)
+add_dependencies(sanitized_tests ${sanitized})

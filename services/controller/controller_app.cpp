@@ -43,7 +43,8 @@ std::string controllerIdentity(std::int32_t ownership_strength) {
 
 ControllerApp::ControllerApp(const dds::ServiceOptions& options, ControllerKind kind,
                              int torque_observers, const CheckpointOptions& checkpoints,
-                             std::optional<Shard> shard, std::int32_t ownership_strength)
+                             std::optional<Shard> shard, std::int32_t ownership_strength,
+                             unsigned threads)
     : scenario_(options.loadScenario()),
       options_(options),
       realtime_(scenario_.timing.mode == TimingMode::kRealtime),
@@ -59,9 +60,9 @@ ControllerApp::ControllerApp(const dds::ServiceOptions& options, ControllerKind 
     checkpoints_ =
         std::make_unique<CheckpointStore>(checkpoints.dir, controllerConfig(scenario_, kind));
   }
-  core_ =
-      std::make_unique<ControllerCore>(scenario_, kind, checkpoints_.get(), checkpoints.period_s,
-                                       [this](std::uint32_t id) { waitForReaders(id); });
+  core_ = std::make_unique<ControllerCore>(
+      scenario_, kind, checkpoints_.get(), checkpoints.period_s,
+      [this](std::uint32_t id) { waitForReaders(id); }, threads);
   state_listener_ = std::make_unique<dds::TakeListener<msg::RobotState>>(
       [this](const msg::RobotState& s, const dds::fdds::SampleInfo& info) {
         if (!dds::isValid(s)) {
@@ -162,6 +163,7 @@ void ControllerApp::publish(const StepResult& step) {
     torque.sent_ns(dds::steadyNowNs());
     torque_writer_->write(&torque);
   }
+  if (!step.diagnostics) return;
   // The diagnostics wait until every torque of this pass is written (publishDiagnostics): the
   // plant waits for the torques, and with 100 robots a diagnostics write after each torque
   // delayed the last robots' answers past the plant's budget (late commands).

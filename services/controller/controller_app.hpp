@@ -42,7 +42,7 @@ class ControllerApp : public dds::Service {
   /// `ownership_strength`: of its WheelTorque writer; a standby's is below the primary's.
   ControllerApp(const dds::ServiceOptions& options, ControllerKind kind, int torque_observers,
                 const CheckpointOptions& checkpoints, std::optional<Shard> shard = std::nullopt,
-                std::int32_t ownership_strength = kPrimaryStrength);
+                std::int32_t ownership_strength = kPrimaryStrength, unsigned threads = 1);
   ~ControllerApp() override;
   void run() override;
   void stop() override;

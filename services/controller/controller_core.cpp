@@ -9,7 +9,7 @@ namespace nadc::controller {
 
 ControllerCore::ControllerCore(const Scenario& scenario, ControllerKind kind,
                                CheckpointStore* checkpoints, double checkpoint_period_s,
-                               NewRobotHook on_new_robot)
+                               NewRobotHook on_new_robot, unsigned threads)
     : scenario_(scenario),
       realtime_(scenario.timing.mode == TimingMode::kRealtime),
       controller_(controllerConfig(scenario, kind)),
@@ -17,12 +17,15 @@ ControllerCore::ControllerCore(const Scenario& scenario, ControllerKind kind,
       on_new_robot_(std::move(on_new_robot)) {
   if (checkpoints_)
     checkpoint_every_steps_ = std::max(1L, std::lround(checkpoint_period_s / scenario.timing.T_s));
+  if (threads > 1) pool_ = std::make_unique<WorkerPool>(threads);
 }
 
 ControllerCore::Robot& ControllerCore::robot(std::uint32_t id) {
   auto it = robots_.find(id);
   if (it != robots_.end()) return it->second;
+  const unsigned worker = pool_ ? static_cast<unsigned>(robots_.size() % pool_->size()) : 0;
   Robot& r = robots_[id];
+  r.worker = worker;
   r.state = std::make_unique<ControllerState>();
   controller_.initialise(*r.state, weightSeed(scenario_, id));
   spdlog::info("serving robot {}", id);
@@ -69,14 +72,67 @@ void ControllerCore::onReference(const ReferenceSample& ref) {
 }
 
 std::size_t ControllerCore::stepReady(const Publish& publish) {
+  // From a robot one further on each pass (round robin): the robots stepped last get their
+  // torques last, and a fixed order made the highest ids the late ones of a loaded machine.
+  const auto first = robots_.lower_bound(first_robot_);
   std::size_t steps = 0;
-  for (auto& [id, r] : robots_) {
-    while (!r.pending.empty() && stepOnce(id, r, publish)) ++steps;
+  if (pool_) {
+    order_.clear();  // keeps its capacity: no allocation once every robot was seen
+    for (auto it = first; it != robots_.end(); ++it) order_.emplace_back(it->first, &it->second);
+    for (auto it = robots_.begin(); it != first; ++it) order_.emplace_back(it->first, &it->second);
+    steps = stepThreaded(publish);
+  } else {
+    const auto serve = [&](auto it) {
+      while (!it->second.pending.empty() && stepOnce(it->first, it->second)) {
+        publish(result(it->first, it->second));
+        ++steps;
+      }
+    };
+    for (auto it = first; it != robots_.end(); ++it) serve(it);
+    for (auto it = robots_.begin(); it != first; ++it) serve(it);
+  }
+  if (first != robots_.end()) first_robot_ = first->first + 1;
+  if (robots_.lower_bound(first_robot_) == robots_.end()) first_robot_ = 0;
+  return steps;
+}
+
+// Rounds of one step per robot: its workers step their robots, then this thread publishes
+// every step of the round, in order, before the next round. A StepResult points into its
+// robot's state, so a robot with a backlog is published after each step, not after the last.
+std::size_t ControllerCore::stepThreaded(const Publish& publish) {
+  std::size_t steps = 0;
+  const auto round = [this](unsigned worker) {
+    for (auto& [id, r] : order_) {
+      if (r->worker == worker) r->stepped = !r->pending.empty() && stepOnce(id, *r);
+    }
+  };
+  for (bool any = true; any;) {
+    pool_->run(round);
+    any = false;
+    for (const auto& [id, r] : order_) {
+      if (!r->stepped) continue;
+      publish(result(id, *r));
+      ++steps;
+      any = true;
+    }
   }
   return steps;
 }
 
-bool ControllerCore::stepOnce(std::uint32_t id, Robot& r, const Publish& publish) {
+StepResult ControllerCore::result(std::uint32_t id, const Robot& r) const {
+  // The step's own state sample is gone from pending: `superseded` and `diagnostics` were
+  // decided at the step, from what was pending then (stepOnce).
+  return StepResult{id,
+                    r.last_k,
+                    r.last_sent_ns,
+                    &r.out,
+                    r.state.get(),
+                    r.missing_reference,
+                    r.last_superseded,
+                    r.last_k % scenario_.diagnostics.every_n_steps == 0};
+}
+
+bool ControllerCore::stepOnce(std::uint32_t id, Robot& r) {
   const StateSample& s = r.pending.begin()->second;
   const long k = s.k;
   const ReferenceSample* ref = nullptr;
@@ -108,9 +164,9 @@ bool ControllerCore::stepOnce(std::uint32_t id, Robot& r, const Publish& publish
   in.tau_applied_Nm = s.tau_applied_Nm;
   in.ref_now = ref->ref_now;
   in.ref_next = ref->ref_next;
-  last_out_ = controller_.step(*r.state, in);
-  publish(StepResult{id, k, s.sent_ns, &last_out_, r.state.get(), r.missing_reference,
-                     realtime_ && r.pending.size() > 1});
+  r.out = controller_.step(*r.state, in);
+  r.last_sent_ns = s.sent_ns;
+  r.last_superseded = realtime_ && r.pending.size() > 1;
   r.last_k = k;
   if (checkpoints_ && (k + 1) % checkpoint_every_steps_ == 0) checkpoints_->offer(id, k, *r.state);
   r.references.erase(r.references.begin(), r.references.upper_bound(k));

@@ -12,6 +12,7 @@
 #include "checkpoint_store.hpp"
 #include "nadc/control/dynamic_controller.hpp"
 #include "nadc/scenario/scenario.hpp"
+#include "worker_pool.hpp"
 
 namespace nadc::controller {
 
@@ -45,6 +46,8 @@ struct StepResult {
   /// but its torque is not sent (it would answer an old state: a backlog after a link cut
   /// would reach the plant as commands for steps another controller already answered).
   bool superseded{false};
+  /// Its EstimatorDiagnostics is published: k mod diagnostics.every_n_steps = 0.
+  bool diagnostics{true};
 };
 
 class ControllerCore {
@@ -55,15 +58,18 @@ class ControllerCore {
   using Publish = std::function<void(const StepResult&)>;
 
   /// `checkpoints` may be null (no checkpoints); `checkpoint_period_s`: [s] of sim time.
+  /// `threads` > 1: each pass steps the robots on that many threads, each robot always on the
+  /// same one (its estimator is touched by one thread only), and publishes on this one.
   ControllerCore(const Scenario& scenario, ControllerKind kind, CheckpointStore* checkpoints,
-                 double checkpoint_period_s, NewRobotHook on_new_robot = {});
+                 double checkpoint_period_s, NewRobotHook on_new_robot = {}, unsigned threads = 1);
 
   void onState(const StateSample& s);
   void onReference(const ReferenceSample& r);
   /// A restarted plant of `robot_id` (a new RobotState writer), from step k.
   void onNewRun(std::uint32_t robot_id, long k);
   /// Steps every robot while its oldest unanswered state has its reference (realtime: or a
-  /// newest one); `publish` is called once per step. Returns the steps taken.
+  /// newest one); `publish` is called once per step, on this thread, in each robot's k order.
+  /// Returns the steps taken.
   std::size_t stepReady(const Publish& publish);
   /// Clean stop: logs each robot's counts and checkpoints it.
   void finish();
@@ -86,12 +92,20 @@ class ControllerCore {
     /// Kalman update needs the sample right before it (ν_{k−1}, τ_{k−1} of (25)).
     std::map<long, StateSample> pending;
     long last_k{-1};
+    unsigned worker{0};            ///< the thread that steps it (--threads)
+    ControllerOutput out{};        ///< its last step's output
+    bool stepped{false};           ///< in this round of a threaded pass
+    std::int64_t last_sent_ns{0};  ///< the last step's state stamp
+    bool last_superseded{false};   ///< the last step's StepResult::superseded
     std::uint64_t missing_reference{0};
     std::uint64_t state_gaps{0};  ///< steps whose previous state never came (history restarted)
   };
 
   Robot& robot(std::uint32_t id);
-  bool stepOnce(std::uint32_t id, Robot& r, const Publish& publish);
+  /// Steps r's oldest pending state if its reference is here; false if it waits.
+  bool stepOnce(std::uint32_t id, Robot& r);
+  StepResult result(std::uint32_t id, const Robot& r) const;
+  std::size_t stepThreaded(const Publish& publish);
 
   Scenario scenario_;
   bool realtime_;
@@ -100,7 +114,9 @@ class ControllerCore {
   long checkpoint_every_steps_{0};
   NewRobotHook on_new_robot_;
   std::map<std::uint32_t, Robot> robots_;
-  ControllerOutput last_out_{};
+  std::uint32_t first_robot_{0};      ///< stepReady starts at the first robot id >= this
+  std::unique_ptr<WorkerPool> pool_;  ///< --threads > 1
+  std::vector<std::pair<std::uint32_t, Robot*>> order_;  ///< a threaded pass's robots
 };
 
 }  // namespace nadc::controller

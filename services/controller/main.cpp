@@ -36,6 +36,13 @@ int main(int argc, char** argv) {
                    "; it learns in shadow from the same states and takes a robot over when the "
                    "primary's commands miss the readers' deadline (killed, stopped, cut off)")
       ->excludes(strength_option);
+  unsigned threads = 1;
+  cli.add_option("--threads", threads,
+                 "step the robots on K threads (each robot always on the same one, so every "
+                 "result is the one thread's, bit for bit); torques are written by one")
+      ->type_name("K")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
   std::string shard_text;
   cli.add_option("--shard", shard_text,
                  "serve only shard I of N of the fleet: the robots with robot_id mod N = I "
@@ -55,6 +62,6 @@ int main(int argc, char** argv) {
         options,
         kind == "adaptive" ? nadc::ControllerKind::kAdaptive : nadc::ControllerKind::kNonAdaptive,
         torque_observers, checkpoints, shard,
-        standby ? nadc::controller::kStandbyStrength : strength);
+        standby ? nadc::controller::kStandbyStrength : strength, threads);
   });
 }

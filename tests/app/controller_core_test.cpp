@@ -1,13 +1,16 @@
 // The controller's logic (services/controller/controller_core.hpp) in-process with fake I/O:
 // the plant's logic (plant_sim/plant_loop.hpp) stands in for the plant, the scenario's
-// trajectory for the planner. No DDS, no threads.
+// trajectory for the planner. No DDS; threads only where --threads is tested.
 #include "controller_core.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <limits>
+#include <map>
+#include <tuple>
 #include <vector>
 
 #include "plant_loop.hpp"
@@ -171,6 +174,105 @@ TEST(ControllerCore, keeps_one_estimator_per_robot) {
   // …and robot 1's differs (another path, another seed): the two are not one estimator
   EXPECT_FALSE(sameEstimator(*shared.estimator(1), *shared.estimator(2)));
   EXPECT_EQ(seen, std::vector<std::uint32_t>{2});  // the new-robot hook, once
+}
+
+TEST(ControllerCore, starts_each_pass_one_robot_further_so_no_robot_is_always_served_last) {
+  // GIVEN one core serving robots 1, 2 and 3, every pass with a state of each
+  const Scenario scenario = lockstepScenario();
+  ControllerCore core(scenario, ControllerKind::kAdaptive, nullptr, 1.0);
+  std::vector<plant::PlantLoop> plants;
+  for (std::uint32_t id = 1; id <= 3; ++id) plants.emplace_back(scenario, id);
+  std::vector<std::uint32_t> firsts, lasts;
+  for (int pass = 0; pass < 4; ++pass) {
+    for (plant::PlantLoop& p : plants) {
+      const plant::StateSample s = p.sample(0.0, pass + 1);
+      core.onReference(referenceOf(scenario, s.robot_id, s.k));
+      core.onState(stateOf(s));
+    }
+    std::vector<StepResult> published;
+    core.stepReady([&](const StepResult& r) { published.push_back(r); });
+    ASSERT_EQ(published.size(), 3u) << "pass " << pass;
+    firsts.push_back(published.front().robot_id);
+    lasts.push_back(published.back().robot_id);
+    for (std::size_t i = 0; i < 3; ++i) {
+      plants[published[i].robot_id - 1].integrateAnswer(
+          plant::TorqueSample{published[i].robot_id, published[i].k, published[i].state_sent_ns,
+                              published[i].out->tau_Nm});
+    }
+  }
+  // THEN the first robot served moves on by one each pass (round robin), and so does the last
+  EXPECT_EQ(firsts, (std::vector<std::uint32_t>{1, 2, 3, 1}));
+  EXPECT_EQ(lasts, (std::vector<std::uint32_t>{3, 1, 2, 3}));
+}
+
+TEST(ControllerCore, publishes_the_diagnostics_of_every_nth_step_only) {
+  // GIVEN diagnostics.every_n_steps = 4
+  Scenario scenario = lockstepScenario();
+  scenario.diagnostics.every_n_steps = 4;
+  ControllerCore core(scenario, ControllerKind::kAdaptive, nullptr, 1.0);
+  Loop loop(scenario, 1);
+  // WHEN 10 steps run THEN every step is answered, and steps 0, 4 and 8 carry diagnostics
+  std::vector<long> with_diagnostics;
+  for (int i = 0; i < 10; ++i) {
+    const std::vector<StepResult> published = loop.step(core);
+    ASSERT_EQ(published.size(), 1u);
+    if (published[0].diagnostics) with_diagnostics.push_back(published[0].k);
+  }
+  EXPECT_EQ(with_diagnostics, (std::vector<long>{0, 4, 8}));
+}
+
+TEST(ControllerCore, threads_give_every_robot_the_one_thread_result_bit_for_bit) {
+  // GIVEN a core on 3 threads and one on 1, each serving robots 1-5: lockstep, a closed loop
+  // per robot; realtime, two states of each robot pending at every pass (a backlog)
+  Scenario scenario = lockstepScenario();
+  for (TimingMode mode : {TimingMode::kLockstep, TimingMode::kRealtime}) {
+    scenario.timing.mode = mode;
+    const bool backlog = mode == TimingMode::kRealtime;
+    ControllerCore threaded(scenario, ControllerKind::kAdaptive, nullptr, 1.0, {}, 3);
+    ControllerCore single(scenario, ControllerKind::kAdaptive, nullptr, 1.0);
+    std::vector<plant::PlantLoop> plants;
+    for (std::uint32_t id = 1; id <= 5; ++id) plants.emplace_back(lockstepScenario(), id);
+    std::map<std::uint32_t, std::vector<long>> ks;  // what the threaded core published
+    for (int pass = 0; pass < 20; ++pass) {
+      for (plant::PlantLoop& p : plants) {
+        StateSample s = stateOf(p.sample(0.0, pass + 1));
+        for (long extra = 0; extra < (backlog ? 2 : 1); ++extra) {
+          if (backlog) s.k = 2 * pass + extra;
+          for (ControllerCore* core : {&threaded, &single}) {
+            core->onReference(referenceOf(scenario, s.robot_id, s.k));
+            core->onState(s);
+          }
+        }
+      }
+      // Each robot's steps: k, superseded, torque (a round of one step per robot on the
+      // threads interleaves the robots of a backlog differently, each robot's order is kept).
+      using Steps = std::map<std::uint32_t, std::vector<std::tuple<long, bool, double, double>>>;
+      Steps a, b;
+      std::vector<StepResult> answered;
+      threaded.stepReady([&](const StepResult& r) {
+        a[r.robot_id].emplace_back(r.k, r.superseded, r.out->tau_Nm(0), r.out->tau_Nm(1));
+        ks[r.robot_id].push_back(r.k);
+        answered.push_back(r);
+      });
+      single.stepReady([&](const StepResult& r) {
+        b[r.robot_id].emplace_back(r.k, r.superseded, r.out->tau_Nm(0), r.out->tau_Nm(1));
+      });
+      // WHEN both step THEN each robot gets the same steps with the same torques
+      ASSERT_EQ(answered.size(), backlog ? 10u : 5u) << "pass " << pass;
+      EXPECT_EQ(a, b) << "pass " << pass;
+      if (backlog) continue;
+      for (const StepResult& r : answered)
+        plants[r.robot_id - 1].integrateAnswer(
+            plant::TorqueSample{r.robot_id, r.k, r.state_sent_ns, r.out->tau_Nm});
+    }
+    // THEN every estimator is bit for bit the single thread's, and each robot's steps came
+    // in k order, every one of them
+    for (std::uint32_t id = 1; id <= 5; ++id) {
+      EXPECT_TRUE(sameEstimator(*threaded.estimator(id), *single.estimator(id))) << id;
+      EXPECT_TRUE(std::is_sorted(ks[id].begin(), ks[id].end())) << id;
+      EXPECT_EQ(ks[id].size(), backlog ? 40u : 20u) << id;
+    }
+  }
 }
 
 TEST(ControllerCore, rejects_a_bad_state_without_changing_its_estimator) {

@@ -65,4 +65,6 @@ nadc_dds_test(fleet_lockstep fleet_lockstep_test.sh 900)
 nadc_dds_test(fleet_mixed fleet_mixed_test.sh 300)
 nadc_dds_test(fleet_shards fleet_shards_test.sh 300)
 nadc_dds_test(fleet_realtime fleet_realtime_test.sh 600)
-set_tests_properties(fleet_lockstep fleet_mixed fleet_shards fleet_realtime PROPERTIES LABELS "dds;fleet")
+nadc_dds_test(fleet_diagnostics_decimation diagnostics_decimation_test.sh 300)
+set_tests_properties(fleet_lockstep fleet_mixed fleet_shards fleet_realtime
+                     fleet_diagnostics_decimation PROPERTIES LABELS "dds;fleet")

@@ -11,7 +11,7 @@ setup_work
 robots=${2:-100} duration=${3:-20}
 steps=$(awk -v d="$duration" 'BEGIN { printf "%d", d / 0.05 + 0.5 }')
 "$NADC_BIN_DIR/nadc" sim --robots "$robots" --duration "$duration" --controller adaptive \
-  --out "$work/sim" >"$work/sim.txt" || { cat "$work/sim.txt"; fail "nadc sim --robots failed"; }
+  --out "$work/sim" --no-robot-figures >"$work/sim.txt" || { cat "$work/sim.txt"; fail "nadc sim --robots failed"; }
 t0=$(date +%s.%N)
 timeout 900 $(weighted) "$NADC_BIN_DIR/nadc" up --robots "$robots" --duration "$duration" \
   --controller adaptive --domain "$domain" --quiet --out "$work/up" >"$work/up.txt" 2>&1 || {
@@ -36,17 +36,22 @@ check "every robot's trace equals its in-process run bit for bit (differ: ${diff
 check "fleet.csv has a row per robot and window" \
   test "$(grep -c ',adaptive,' "$work/up/fleet.csv")" -ge "$robots"
 check "fleet.png drawn" test -s "$work/up/fleet.png"
+missing=()
+for i in $(seq 1 "$robots"); do [ -s "$work/up/robot_$i/fig4.png" ] || missing+=("$i"); done
+check "every robot's fig4.png drawn (missing: ${missing[*]:-none})" test ${#missing[@]} -eq 0
+check "nadc sim --no-robot-figures drew none" test ! -e "$work/sim/robot_1/fig4.png"
 
-# Two controller shards (robot_id mod 2): every robot is served by exactly one controller, so
-# the traces are again the in-process runs, bit for bit.
-timeout 600 $(weighted) "$NADC_BIN_DIR/nadc" up --robots 20 --controllers 2 --duration "$duration" \
-  --controller adaptive --domain "$domain" --quiet --out "$work/shards" >"$work/shards.txt" 2>&1 || {
+# Two controller shards (robot_id mod 2), each stepping its robots on 2 threads: every robot is
+# served by exactly one controller, and by one of its threads, so the traces are again the
+# in-process runs, bit for bit.
+timeout 600 $(weighted) "$NADC_BIN_DIR/nadc" up --robots 20 --controllers 2 --threads 2 --duration "$duration" \
+  --controller adaptive --domain "$domain" --quiet --out "$work/shards" --no-robot-figures >"$work/shards.txt" 2>&1 || {
   cat "$work/shards.txt"; tail -n 20 "$work"/shards/logs/*.log; fail "nadc up --controllers 2 failed"; }
 differ=()
 for i in $(seq 1 20); do
   cmp -s "$work/sim/robot_$i/trace_adaptive.csv" "$work/shards/robot_$i/trace_adaptive.csv" || differ+=("$i")
 done
-check "2 controller shards: every robot's trace equals its in-process run (differ: ${differ[*]:-none})" \
+check "2 controller shards of 2 threads: every robot's trace equals its in-process run (differ: ${differ[*]:-none})" \
   test ${#differ[@]} -eq 0
 for i in 0 1; do
   check "shard $i served 10 robots" \

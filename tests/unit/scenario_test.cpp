@@ -313,9 +313,10 @@ TEST(ScenarioYaml, written_scenario_reads_back_to_identical_values) {
       std::snprintf(text, sizeof text, "%.17g", 0.1 * index + 1.0 / 3.0);
       value = text;
     } else if (key.type == "integer") {
-      value = key.name == "seed"            ? "18446744073709551557"
-              : key.name == "plant.casters" ? "1"  // its range is [1, 2]
-                                            : std::to_string(1000 + index);
+      value = key.name == "seed"                        ? "18446744073709551557"
+              : key.name == "plant.casters"             ? "1"  // its range is [1, 2]
+              : key.name == "diagnostics.every_n_steps" ? "7"  // its range is [1, 20]
+                                                        : std::to_string(1000 + index);
     } else if (key.type == "bool") {
       value = current == "true" ? "false" : "true";
     } else if (key.type == "path") {

@@ -86,7 +86,7 @@ RunMetrics computeMetrics(const std::vector<TraceRow>& trace, double duration_s,
   std::vector<ErrorWindow> windows = errorWindows(duration_s, disturbance_s);
   std::vector<double> sum2(windows.size(), 0.0);
   double innov_sum = 0, nis_sum = 0, innov_settled2 = 0;
-  long innov_n = 0, innov_settled_n = 0, saturated = 0;
+  long innov_n = 0, innov_settled_n = 0, saturated = 0, commanded = 0;
   const ErrorWindow& last = windows.back();
   for (const TraceRow& r : trace) {
     for (std::size_t i = 0; i < windows.size(); ++i) {
@@ -96,10 +96,13 @@ RunMetrics computeMetrics(const std::vector<TraceRow>& trace, double duration_s,
       w.max_m = std::max(w.max_m, r.err_norm);
       ++w.samples;
     }
-    if (std::abs(std::abs(r.tau_cmd_r) - std::abs(r.tau_r)) > 0 ||
-        std::abs(std::abs(r.tau_cmd_l) - std::abs(r.tau_l)) > 0)
-      ++saturated;
-    if (r.k >= 1) {
+    if (std::isfinite(r.tau_cmd_r)) {  // NaN: a row without its diagnostics
+      ++commanded;
+      if (std::abs(std::abs(r.tau_cmd_r) - std::abs(r.tau_r)) > 0 ||
+          std::abs(std::abs(r.tau_cmd_l) - std::abs(r.tau_l)) > 0)
+        ++saturated;
+    }
+    if (r.k >= 1 && std::isfinite(r.nis)) {  // NaN: a row without its diagnostics
       const double n = std::hypot(r.innov_r, r.innov_l);
       innov_sum += n;
       nis_sum += r.nis;
@@ -124,10 +127,15 @@ RunMetrics computeMetrics(const std::vector<TraceRow>& trace, double duration_s,
   if (innov_settled_n > 0)
     m.innovation_norm_rms_settled_Nm =
         std::sqrt(innov_settled2 / static_cast<double>(innov_settled_n));
-  if (trace.size() > 1) m.p_diag_mean_first = trace[1].p_diag_mean;
-  if (!trace.empty()) m.p_diag_mean_last = trace.back().p_diag_mean;
-  if (!trace.empty())
-    m.saturation_fraction = static_cast<double>(saturated) / static_cast<double>(trace.size());
+  // The first after k = 0 and the last of the rows with diagnostics.
+  const auto has_p = [](const TraceRow& r) { return std::isfinite(r.p_diag_mean); };
+  if (const auto first = std::find_if(trace.begin() + (trace.empty() ? 0 : 1), trace.end(), has_p);
+      first != trace.end())
+    m.p_diag_mean_first = first->p_diag_mean;
+  if (const auto newest = std::find_if(trace.rbegin(), trace.rend(), has_p); newest != trace.rend())
+    m.p_diag_mean_last = newest->p_diag_mean;
+  if (commanded > 0)
+    m.saturation_fraction = static_cast<double>(saturated) / static_cast<double>(commanded);
   return m;
 }
 

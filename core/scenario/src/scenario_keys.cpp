@@ -444,6 +444,10 @@ std::vector<KeyEntry> makeTable() {
                      kNone, "realtime: a service silent this long is a fault"));
   t.push_back(number("health.stale_after_s", NADC_FIELD(health.stale_after_s), 5.0, "s", gt(0),
                      kNone, "a robot with no data this long is STALE (OK/WARN/ERROR/STALE)"));
+  t.push_back(integer("diagnostics.every_n_steps", NADC_FIELD(diagnostics.every_n_steps), 1, "", 1,
+                      20,
+                      "the controller publishes each robot's EstimatorDiagnostics of every n-th "
+                      "step only (k mod n = 0); the monitor judges those"));
   t.push_back(integer("seed", NADC_FIELD(seed), 1, "", 0, std::numeric_limits<std::uint64_t>::max(),
                       "random seed (noise, initial weights)"));
   t.push_back(boolean("deterministic", NADC_FIELD(deterministic), false,

@@ -1,5 +1,6 @@
 #include "nadc/scenario/simulation.hpp"
 
+#include <limits>
 #include <memory>
 
 #include "nadc/robot/actuator.hpp"
@@ -40,6 +41,19 @@ TraceRow makeTraceRow(long k, double t_s, const PlantState& true_state,
   r.v_r = ref_now.v_mps;
   r.omega_r = ref_now.omega_radps;
   return r;
+}
+
+ControllerOutput withoutDiagnostics() {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  ControllerOutput out;
+  out.tau_cmd_Nm = Vec2::Constant(nan);
+  out.nu_c_now = out.nu_c_next = Vec2::Constant(nan);
+  out.tracking_error = Vec3::Constant(nan);
+  out.f_hat_Nm = Vec2::Constant(nan);
+  out.G_hat = Mat2::Constant(nan);
+  out.innovation_Nm = Vec2::Constant(nan);
+  out.nis = out.p_trace = out.p_diag_mean = nan;
+  return out;
 }
 
 ClosedLoop::ClosedLoop(const Scenario& scenario, std::uint32_t robot_id,

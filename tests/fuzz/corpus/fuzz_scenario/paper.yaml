@@ -128,5 +128,8 @@ health:
   event_hold_s: 5  # a counter reason (deadline miss, ...) stays up this long [s] (number)
   silence_fault_s: 2  # realtime: a service silent this long is a fault [s] (number)
   stale_after_s: 5  # a robot with no data this long is STALE (OK/WARN/ERROR/STALE) [s] (number)
+
+diagnostics:
+  every_n_steps: 1  # the controller publishes each robot's EstimatorDiagnostics of every n-th step only (k mod n = 0); the monitor judges those (integer)
 seed: 1  # random seed (noise, initial weights) (integer)
 deterministic: false  # no noise, zero network weights, G_0 = I (docs/MODEL.md) (bool)

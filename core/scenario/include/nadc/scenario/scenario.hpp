@@ -36,6 +36,11 @@ struct FleetConfig {
   double spacing_y_m{};  ///< [m]
 };
 
+struct DiagnosticsConfig {
+  /// The controller publishes EstimatorDiagnostics k of a robot for k mod n = 0 only.
+  long every_n_steps{};
+};
+
 struct Scenario {
   /// Every key at the schema's default (the paper scenario).
   Scenario();
@@ -59,8 +64,9 @@ struct Scenario {
   TimingConfig timing{};
   FleetConfig fleet{};
   std::uint64_t seed{};
-  bool deterministic{};   ///< docs/MODEL.md "Deterministic mode"
-  HealthConfig health{};  ///< nadc-monitor rules (keys health.*)
+  bool deterministic{};             ///< docs/MODEL.md "Deterministic mode"
+  HealthConfig health{};            ///< nadc-monitor rules (keys health.*)
+  DiagnosticsConfig diagnostics{};  ///< what the controller publishes of its estimator
   CommandGateConfig
       gate{};  ///< the plant's command gate (keys gate.*; deadline: timing.deadline_s)
 

@@ -16,6 +16,10 @@ namespace nadc {
 TraceRow makeTraceRow(long k, double t_s, const PlantState& true_state,
                       const ReferencePoint& ref_now, const ControllerOutput& out,
                       const Vec2& tau_applied_Nm, const RobotParams& nominal);
+/// What a DDS run knows of a step whose EstimatorDiagnostics it has not (decimated by
+/// diagnostics.every_n_steps, or lost): every field but the torques NaN, so its trace row's
+/// estimator columns are empty points of the plots, not counted by computeMetrics.
+ControllerOutput withoutDiagnostics();
 
 /// The closed loop without its controller: robot simulator and trajectory of one robot,
 /// stepped with a controller and state the caller owns (so a test can swap them mid-run).

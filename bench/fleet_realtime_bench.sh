@@ -1,0 +1,65 @@
+#!/bin/sh
+# The fleet benchmark, realtime (run inside tests/support/netns_run.sh; `cmake --build build
+# --target fleet_realtime_bench` does): for each fleet size N, `nadc up --robots N --mode
+# realtime` for DURATION s at 20 Hz, and what it held:
+#   stale %       the plant's stale intervals (no usable command in time) of all N x steps
+#   late          commands that came after their deadline (counted by the plant)
+#   p50/p99 ms    state -> torque round trip, as the recorder saw it
+#   CPU us/step   per robot-step, of each service (ps, just before the end): plant, planner,
+#                 controller, monitor, and nadc up's recorder
+#   bytes/step    loopback bytes of the whole system per robot-step
+#   RSS MB        peak resident memory (VmHWM) of every process, summed
+# The largest N with stale < 0.1 % is the fleet one controller serves at 20 Hz here.
+# Usage: fleet_realtime_bench.sh BIN_DIR [DURATION_S] [N ...]   (default: 60 s; N = 100 200)
+set -eu
+BIN=$1
+DURATION=${2:-60}
+shift $(( $# >= 2 ? 2 : 1 ))
+SIZES=${*:-100 200}
+DOMAIN=$(( $$ % 200 + 20 ))
+WORK=$(mktemp -d /tmp/nadc_fleet_rt_bench.XXXXXX)
+trap 'rm -rf "$WORK"' EXIT
+STEPS=$(awk -v d="$DURATION" 'BEGIN { printf "%d", d / 0.05 + 0.5 }')
+lo_bytes() { cat /sys/class/net/lo/statistics/tx_bytes; }
+printf '%6s %8s %6s %8s %8s %36s %11s %8s\n' N "stale %" late "p50 ms" "p99 ms" \
+  "CPU us/step plant/plan/ctrl/mon/rec" "bytes/step" "RSS MB"
+for N in $SIZES; do
+  bytes0=$(lo_bytes)
+  timeout $((DURATION * 4 + 300)) "$BIN/nadc" up --robots "$N" --mode realtime \
+    --duration "$DURATION" --controller adaptive --domain "$DOMAIN" --quiet \
+    --out "$WORK/out" --no-robot-figures >"$WORK/up.txt" 2>&1 &
+  up=$!
+  : >"$WORK/rss"
+  : >"$WORK/cpu"
+  began=$(date +%s)
+  while kill -0 "$up" 2>/dev/null; do
+    for p in $(pgrep '^nadc' || true); do
+      hwm=$(sed -n 's/^VmHWM: *\([0-9]*\) kB/\1/p' "/proc/$p/status" 2>/dev/null || true)
+      [ -z "$hwm" ] || echo "$p $hwm" >>"$WORK/rss"
+    done
+    # CPU seconds of each process while the plant still runs (its last reading counts).
+    if pgrep -x nadc-plant >/dev/null; then
+      for p in $(pgrep '^nadc' || true); do
+        cat "/proc/$p/comm" "/proc/$p/stat" 2>/dev/null | tr '\n' ' '
+        echo
+      done | awk 'NF > 16 { print $1, $15 + $16 }' >"$WORK/cpu.now"  # comm, utime + stime
+      cp "$WORK/cpu.now" "$WORK/cpu"
+    fi
+    sleep 1
+  done
+  wait "$up" || { tail -n 30 "$WORK/up.txt"; exit 1; }
+  bytes=$(( $(lo_bytes) - bytes0 ))
+  plant_log="$WORK/out/logs/nadc-plant.log"
+  stale=$(sed -n 's/.*run finished at step [0-9]* (stale intervals \([0-9]*\), late commands \([0-9]*\),.*/\1 \2/p' \
+    "$plant_log" | awk '{ s += $1; l += $2 } END { print s + 0, l + 0 }')
+  rt=$(sed -n 's/^state -> torque round trip: p50 \([0-9.]*\) us, p99 \([0-9.]*\) us.*/\1 \2/p' "$WORK/up.txt")
+  cpu=$(awk -v steps="$((N * STEPS))" -v hz="$(getconf CLK_TCK)" '
+    { name = $1; sub(/^nadc-/, "", name); t[name] += $2 / hz }
+    END { printf "%.0f/%.0f/%.0f/%.0f/%.0f", t["plant"] * 1e6 / steps, t["planner"] * 1e6 / steps,
+          t["controller"] * 1e6 / steps, t["monitor"] * 1e6 / steps, t["nadc"] * 1e6 / steps }' "$WORK/cpu")
+  rss=$(awk '{ m[$1] = $2 } END { for (p in m) s += m[p]; printf "%.0f", s / 1024 }' "$WORK/rss")
+  echo "$N $stale $rt $cpu $bytes $rss" | awk -v steps="$STEPS" '{
+    printf "%6d %8.3f %6d %8.1f %8.1f %36s %11.0f %8s\n", $1, 100 * $2 / ($1 * steps), $3,
+           $4 / 1000, $5 / 1000, $6, $7 / ($1 * steps), $8 }'
+  rm -rf "$WORK/out"
+done
