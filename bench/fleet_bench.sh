@@ -21,7 +21,8 @@ DOMAIN=$(( $$ % 200 + 20 ))
 WORK=$(mktemp -d /tmp/nadc_fleet_bench.XXXXXX)
 trap 'rm -rf "$WORK"' EXIT
 STEPS=$(awk -v d="$DURATION" 'BEGIN { printf "%d", d / 0.05 + 1.5 }')  # rows k = 0..n
-lo_bytes() { cat /sys/class/net/lo/statistics/tx_bytes; }
+# /proc/net/dev is the reader's own namespace (sysfs shows the one it was mounted in)
+lo_bytes() { awk '/^ *lo:/ { sub(/^ *lo:/, ""); print $9 }' /proc/net/dev; }
 # seconds of the day of a log line's [HH:MM:SS.mmm] stamp
 stamp_s() { sed -n 's/^\[\([0-9]*\):\([0-9]*\):\([0-9.]*\)\].*/\1 \2 \3/p' | head -n 1 |
   awk '{ printf "%.3f", $1 * 3600 + $2 * 60 + $3 }'; }
@@ -46,7 +47,7 @@ sys.exit(code)' "$WORK/up.txt" timeout 3600 "$BIN/nadc" up --robots "$N" --durat
   : >"$WORK/rss"
   while kill -0 "$up" 2>/dev/null; do
     for p in $(pgrep '^nadc' || true); do
-      hwm=$(sed -n 's/^VmHWM: *\([0-9]*\) kB/\1/p' "/proc/$p/status" 2>/dev/null || true)
+      hwm=$(sed -n 's/^VmHWM:[[:space:]]*\([0-9]*\) kB/\1/p' "/proc/$p/status" 2>/dev/null || true)
       [ -z "$hwm" ] || echo "$p $hwm" >>"$WORK/rss"
     done
     sleep 0.5

@@ -11,6 +11,8 @@
 #   RSS MB        peak resident memory (VmHWM) of every process, summed
 # The largest N with stale < 0.1 % is the fleet one controller serves at 20 Hz here.
 # Usage: fleet_realtime_bench.sh BIN_DIR [DURATION_S] [N ...]   (default: 60 s; N = 100 200)
+#   NADC_BENCH_SET="KEY=VALUE ..." adds `--set KEY=VALUE` to nadc up (e.g.
+#   diagnostics.every_n_steps=10)
 set -eu
 BIN=$1
 DURATION=${2:-60}
@@ -19,22 +21,25 @@ SIZES=${*:-100 200}
 DOMAIN=$(( $$ % 200 + 20 ))
 WORK=$(mktemp -d /tmp/nadc_fleet_rt_bench.XXXXXX)
 trap 'rm -rf "$WORK"' EXIT
+SETS=""
+for kv in ${NADC_BENCH_SET:-}; do SETS="$SETS --set $kv"; done
 STEPS=$(awk -v d="$DURATION" 'BEGIN { printf "%d", d / 0.05 + 0.5 }')
-lo_bytes() { cat /sys/class/net/lo/statistics/tx_bytes; }
+# /proc/net/dev is the reader's own namespace (sysfs shows the one it was mounted in)
+lo_bytes() { awk '/^ *lo:/ { sub(/^ *lo:/, ""); print $9 }' /proc/net/dev; }
 printf '%6s %8s %6s %8s %8s %36s %11s %8s\n' N "stale %" late "p50 ms" "p99 ms" \
   "CPU us/step plant/plan/ctrl/mon/rec" "bytes/step" "RSS MB"
 for N in $SIZES; do
   bytes0=$(lo_bytes)
   timeout $((DURATION * 4 + 300)) "$BIN/nadc" up --robots "$N" --mode realtime \
     --duration "$DURATION" --controller adaptive --domain "$DOMAIN" --quiet \
-    --out "$WORK/out" --no-robot-figures >"$WORK/up.txt" 2>&1 &
+    --out "$WORK/out" --no-robot-figures $SETS >"$WORK/up.txt" 2>&1 &
   up=$!
   : >"$WORK/rss"
   : >"$WORK/cpu"
   began=$(date +%s)
   while kill -0 "$up" 2>/dev/null; do
     for p in $(pgrep '^nadc' || true); do
-      hwm=$(sed -n 's/^VmHWM: *\([0-9]*\) kB/\1/p' "/proc/$p/status" 2>/dev/null || true)
+      hwm=$(sed -n 's/^VmHWM:[[:space:]]*\([0-9]*\) kB/\1/p' "/proc/$p/status" 2>/dev/null || true)
       [ -z "$hwm" ] || echo "$p $hwm" >>"$WORK/rss"
     done
     # CPU seconds of each process while the plant still runs (its last reading counts).
@@ -53,10 +58,12 @@ for N in $SIZES; do
   stale=$(sed -n 's/.*run finished at step [0-9]* (stale intervals \([0-9]*\), late commands \([0-9]*\),.*/\1 \2/p' \
     "$plant_log" | awk '{ s += $1; l += $2 } END { print s + 0, l + 0 }')
   rt=$(sed -n 's/^state -> torque round trip: p50 \([0-9.]*\) us, p99 \([0-9.]*\) us.*/\1 \2/p' "$WORK/up.txt")
+  [ -n "$rt" ] || rt="nan nan"
   cpu=$(awk -v steps="$((N * STEPS))" -v hz="$(getconf CLK_TCK)" '
     { name = $1; sub(/^nadc-/, "", name); t[name] += $2 / hz }
     END { printf "%.0f/%.0f/%.0f/%.0f/%.0f", t["plant"] * 1e6 / steps, t["planner"] * 1e6 / steps,
           t["controller"] * 1e6 / steps, t["monitor"] * 1e6 / steps, t["nadc"] * 1e6 / steps }' "$WORK/cpu")
+  [ -n "$cpu" ] || cpu=-
   rss=$(awk '{ m[$1] = $2 } END { for (p in m) s += m[p]; printf "%.0f", s / 1024 }' "$WORK/rss")
   echo "$N $stale $rt $cpu $bytes $rss" | awk -v steps="$STEPS" '{
     printf "%6d %8.3f %6d %8.1f %8.1f %36s %11.0f %8s\n", $1, 100 * $2 / ($1 * steps), $3,

@@ -30,7 +30,7 @@ one_rms=$(rms_over_5_end "$work/logs/one/trace_adaptive.csv")
 echo "  one robot, realtime: RMS error over [5, $duration] s $one_rms m"
 
 timeout 600 $(weighted) "$NADC_BIN_DIR/nadc" up --robots "$robots" --mode realtime \
-  --duration "$duration" --controller adaptive --domain "$domain" --quiet --out "$work/logs/up" \
+  --duration "$duration" --controller adaptive --domain "$domain" --quiet --out "$work/logs/up" --no-robot-figures \
   >"$work/up.txt" 2>&1 &
 up_pid=$!
 children+=($up_pid)
