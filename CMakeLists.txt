@@ -18,6 +18,17 @@ option(NADC_FUZZ "Build the libFuzzer targets (clang)" OFF)
 option(NADC_WERROR "Treat warnings as errors (ON in CI: the ci presets, scripts/test.sh with CI=true)"
        OFF)
 
+# Compiler cache: ccache (scripts/packages.txt) unless a launcher is given. Paths below the
+# source tree hash as relative (CCACHE_BASEDIR, CCACHE_NOHASHDIR), so a fresh clone in another
+# folder reuses what an earlier build compiled. scripts/test.sh and run.sh keep the cache
+# outside the clone (scripts/ccache_env.sh); on 2 cores the main build is 10 minutes of CI and
+# the sanitizer build 9.
+find_program(NADC_CCACHE ccache)
+if(NADC_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR}
+                                  CCACHE_NOHASHDIR=1 ${NADC_CCACHE})
+endif()
+
 # Every nadc target links nadc_warnings (generated IDL code does not: it is not ours to fix).
 add_library(nadc_warnings INTERFACE)
 target_compile_options(nadc_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow

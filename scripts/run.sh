@@ -7,6 +7,7 @@
 #        scripts/run.sh --scenario deploy/scenarios/nadc.yaml   (nadc's estimator)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/ccache_env.sh
 scripts/setup.sh
 cmake --build build -j"$(nproc)"
 scenario=(--scenario deploy/scenarios/paper.yaml)

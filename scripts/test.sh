@@ -5,6 +5,7 @@
 # Usage: scripts/test.sh [ctest arguments…]   e.g. scripts/test.sh -L unit
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/ccache_env.sh
 scripts/setup.sh
 if [ "${CI:-}" = true ]; then
   cmake --preset ci >/dev/null
