@@ -43,7 +43,7 @@ RunRecorder::RunRecorder(const std::string& profile_file, int domain, bool realt
         std::lock_guard lock(mutex_);
         auto it = robots_.find(w.robot_id());
         if (it == robots_.end()) return;
-        if (diagnostics_every_n_ > 1 && static_cast<long>(w.k()) % diagnostics_every_n_ != 0) {
+        if (static_cast<long>(w.k()) % diagnostics_every_n_ != 0) {  // a step without diagnostics
           it->second.torques_Nm[static_cast<long>(w.k())] = Vec2{w.tau_Nm()[0], w.tau_Nm()[1]};
           updateComplete(it->second);
         }

@@ -75,21 +75,16 @@ std::size_t ControllerCore::stepReady(const Publish& publish) {
   // From a robot one further on each pass (round robin): the robots stepped last get their
   // torques last, and a fixed order made the highest ids the late ones of a loaded machine.
   const auto first = robots_.lower_bound(first_robot_);
+  order_.clear();  // keeps its capacity: no allocation once every robot was seen
+  for (auto it = first; it != robots_.end(); ++it) order_.emplace_back(it->first, &it->second);
+  for (auto it = robots_.begin(); it != first; ++it) order_.emplace_back(it->first, &it->second);
   std::size_t steps = 0;
   if (pool_) {
-    order_.clear();  // keeps its capacity: no allocation once every robot was seen
-    for (auto it = first; it != robots_.end(); ++it) order_.emplace_back(it->first, &it->second);
-    for (auto it = robots_.begin(); it != first; ++it) order_.emplace_back(it->first, &it->second);
     steps = stepThreaded(publish);
   } else {
-    const auto serve = [&](auto it) {
-      while (!it->second.pending.empty() && stepOnce(it->first, it->second)) {
-        publish(result(it->first, it->second));
-        ++steps;
-      }
-    };
-    for (auto it = first; it != robots_.end(); ++it) serve(it);
-    for (auto it = robots_.begin(); it != first; ++it) serve(it);
+    for (const auto& [id, r] : order_) {
+      for (; !r->pending.empty() && stepOnce(id, *r); ++steps) publish(result(id, *r));
+    }
   }
   if (first != robots_.end()) first_robot_ = first->first + 1;
   if (robots_.lower_bound(first_robot_) == robots_.end()) first_robot_ = 0;
@@ -120,8 +115,8 @@ std::size_t ControllerCore::stepThreaded(const Publish& publish) {
 }
 
 StepResult ControllerCore::result(std::uint32_t id, const Robot& r) const {
-  // The step's own state sample is gone from pending: `superseded` and `diagnostics` were
-  // decided at the step, from what was pending then (stepOnce).
+  // The step's own state sample is gone from pending: `superseded` was decided at the step,
+  // from what was pending then (stepOnce).
   return StepResult{id,
                     r.last_k,
                     r.last_sent_ns,

@@ -116,7 +116,7 @@ class ControllerCore {
   std::map<std::uint32_t, Robot> robots_;
   std::uint32_t first_robot_{0};      ///< stepReady starts at the first robot id >= this
   std::unique_ptr<WorkerPool> pool_;  ///< --threads > 1
-  std::vector<std::pair<std::uint32_t, Robot*>> order_;  ///< a threaded pass's robots
+  std::vector<std::pair<std::uint32_t, Robot*>> order_;  ///< a pass's robots, in its order
 };
 
 }  // namespace nadc::controller
