@@ -2,10 +2,12 @@
 
 #include <fcntl.h>
 #include <spdlog/spdlog.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -149,9 +151,10 @@ void CheckpointStore::writerLoop() {
 
 bool CheckpointStore::writeFile(std::uint32_t robot_id) {
   const std::filesystem::path path = pathOf(robot_id);
-  // Per process: a primary and its standby may share the folder (the primary then resumes from
-  // the standby's state), and two writers of one temporary file would mix their bytes.
-  const std::filesystem::path temp = path.string() + ".tmp." + std::to_string(::getpid());
+  // A temporary file of this write only (mkostemp: O_EXCL on a fresh name). A primary and its
+  // standby may share the folder (the primary then resumes from the standby's state), and in
+  // containers both are often pid 7: a name made of the pid let one rename the other's file.
+  std::string temp = path.string() + ".tmp.XXXXXX";
   const auto fail = [&](const char* what) {
     const std::string why = errnoText();
     if (failed_ == 0)
@@ -159,15 +162,25 @@ bool CheckpointStore::writeFile(std::uint32_t robot_id) {
                    why);
     return false;
   };
-  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) return fail("open");
-  const bool written = writeAll(fd, buffer_.data(), buffer_.size()) && ::fsync(fd) == 0;
+  const int fd = ::mkostemp(temp.data(), O_CLOEXEC);
+  if (fd < 0) return fail("mkostemp");
+  const bool written =
+      ::fchmod(fd, 0644) == 0 && writeAll(fd, buffer_.data(), buffer_.size()) && ::fsync(fd) == 0;
   const int saved_errno = errno;
   ::close(fd);
   errno = saved_errno;
-  if (!written) return fail("write/fsync");
+  if (!written) {
+    ::unlink(temp.c_str());
+    errno = saved_errno;
+    return fail("write/fsync");
+  }
   // rename(2) is atomic: a reader sees the old file or the new one, never a partial one.
-  if (::rename(temp.c_str(), path.c_str()) != 0) return fail("rename");
+  if (::rename(temp.c_str(), path.c_str()) != 0) {
+    const int rename_errno = errno;
+    ::unlink(temp.c_str());
+    errno = rename_errno;
+    return fail("rename");
+  }
   // The rename itself is durable only once the directory is synced.
   const int dir_fd = ::open(dir_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dir_fd >= 0) {
@@ -175,6 +188,11 @@ bool CheckpointStore::writeFile(std::uint32_t robot_id) {
     ::close(dir_fd);
   }
   return true;
+}
+
+std::uint64_t CheckpointStore::failedWrites() const {
+  std::lock_guard lock(mutex_);
+  return failed_;
 }
 
 std::string CheckpointStore::summary() const {

@@ -37,6 +37,8 @@ class CheckpointStore {
   void save(std::uint32_t robot_id, std::int64_t k, const ControllerState& state);
   /// "N written (B bytes each), write time mean/max, S skipped".
   std::string summary() const;
+  /// Checkpoints that could not be written (each logged once: the first).
+  std::uint64_t failedWrites() const;
 
  private:
   struct Slot {

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <thread>
 #include <tuple>
 #include <vector>
 
@@ -350,6 +351,33 @@ TEST_F(ControllerCoreCheckpoint, a_restarted_controller_resumes_where_the_checkp
   ControllerCore cold(scenario, ControllerKind::kAdaptive, nullptr, 1.0);
   cold_loop.run(cold, 10);
   EXPECT_NE(cold_loop.torques, reference.torques);
+}
+
+TEST_F(ControllerCoreCheckpoint, a_primary_and_its_standby_share_the_folder_without_a_lost_write) {
+  const Scenario scenario = lockstepScenario();
+  const ControllerConfig config = controllerConfig(scenario, ControllerKind::kAdaptive);
+  ControllerCore core(scenario, ControllerKind::kAdaptive, nullptr, 1.0);
+  Loop loop(scenario, 1);
+  loop.run(core, 5);
+  const ControllerState state = *core.estimator(1);
+  // GIVEN two stores on one folder in one process (one pid, like two containers' pid 7)
+  CheckpointStore primary(dir, config), standby(dir, config);
+  // WHEN both write robot 1's checkpoint at once, many times
+  constexpr int kWrites = 100;
+  std::thread other([&] {
+    for (int i = 0; i < kWrites; ++i) standby.save(1, 2 * i + 1, state);
+  });
+  for (int i = 0; i < kWrites; ++i) primary.save(1, 2 * i, state);
+  other.join();
+  // THEN no write was lost, the file holds one whole checkpoint, and no temporary file is left
+  EXPECT_EQ(primary.failedWrites(), 0u);
+  EXPECT_EQ(standby.failedWrites(), 0u);
+  const auto loaded = primary.load(1);
+  ASSERT_NE(loaded, nullptr);
+  EXPECT_TRUE(sameEstimator(loaded->state, state));
+  int files = 0;
+  for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(dir)) ++files;
+  EXPECT_EQ(files, 1);
 }
 
 }  // namespace
