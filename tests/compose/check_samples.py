@@ -11,11 +11,17 @@
   check_samples.py applied FILE --min N          RobotState: a non-zero torque applied in at
                                                  least 90 % of the samples (a controller)
   check_samples.py fleet FILE --robots SET --min N [--max-stale S] [--from-k A] [--to-k B]
-                         [--last-k N]            RobotState of every robot of SET (e.g. 1-10)
+                         [--last-k N] [--sent-after NS]
+                                                 RobotState of every robot of SET (e.g. 1-10)
                                                  of the steps A..B (or of each robot's last N
                                                  steps): at least N samples each, a torque
                                                  applied in 90 % of them; its stale intervals
-                                                 grew by at most S over them (if given)
+                                                 grew by at most S over them (if given); its
+                                                 newest sample sent at NS or later (sent_ns,
+                                                 the plant's steady clock: the record is
+                                                 current, not lagging behind the plant)
+  check_samples.py step-at FILE --sent-ns NS     prints the first step k that the plant sent
+                                                 at its steady clock NS or later (any robot)
   check_samples.py owners FILE --robots SET --strength S [--more-changes-than EARLIER]
                          [--level L] [--no-fault] /healthz (FILE: its JSON body): every robot
                                                  of SET listed, its commands owned by a
@@ -162,12 +168,17 @@ def robot_set(text):
     return sorted(ids)
 
 
-def check_fleet(samples, robots, minimum, max_stale, from_k, to_k, last_k):
+def check_fleet(samples, robots, minimum, max_stale, from_k, to_k, last_k, sent_after):
     """Per robot, over the steps from_k..to_k (or its last last_k steps): enough samples, nearly
     all applying a torque (as check_applied), and the growth of its stale-interval counter."""
     growth = {}
     for robot in robots:
         mine = [s for s in samples if field(s, "robot_id") == robot]
+        if sent_after is not None and mine:
+            newest = max(field(s, "sent_ns") for s in mine)
+            if newest < sent_after:
+                fail(f"robot {robot}: its newest RobotState was sent "
+                     f"{(sent_after - newest) / 1e9:.2f} s before the bound: the record lags")
         if last_k is not None and mine:
             from_k = max(field(s, "k") for s in mine) - last_k + 1
         mine = [s for s in mine if (from_k is None or field(s, "k") >= from_k)
@@ -188,6 +199,14 @@ def check_fleet(samples, robots, minimum, max_stale, from_k, to_k, last_k):
           f"(per robot: {' '.join(f'{r}:{g}' for r, g in growth.items())})")
     if max_stale is not None and worst > max_stale:
         fail(f"stale intervals grew by {worst}{steps}, more than {max_stale}")
+
+
+def step_at(samples, sent_ns):
+    """The first step the plant sent at its steady clock sent_ns or later."""
+    later = [field(s, "k") for s in samples if field(s, "sent_ns") >= sent_ns]
+    if not later:
+        fail(f"no RobotState sent at {sent_ns} ns or later")
+    print(min(later))
 
 
 def healthz_robots(path):
@@ -240,7 +259,8 @@ def check_owners(path, robots, strength, earlier, level, no_fault):
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("check",
-                        choices=["diagnostics", "health", "stopped", "applied", "fleet", "owners"])
+                        choices=["diagnostics", "health", "stopped", "applied", "fleet", "owners",
+                                 "step-at"])
     parser.add_argument("file")
     parser.add_argument("--min", type=int, default=1)
     parser.add_argument("--level", default="OK")
@@ -252,6 +272,8 @@ def main():
     parser.add_argument("--from-k", type=int)
     parser.add_argument("--to-k", type=int)
     parser.add_argument("--last-k", type=int)
+    parser.add_argument("--sent-after", type=int)
+    parser.add_argument("--sent-ns", type=int)
     parser.add_argument("--no-fault", action="store_true")
     args = parser.parse_args()
     if args.check == "owners":
@@ -268,7 +290,11 @@ def main():
         check_stopped(samples, args.min)
     elif args.check == "fleet":
         check_fleet(samples, robot_set(args.robots), args.min, args.max_stale, args.from_k,
-                    args.to_k, args.last_k)
+                    args.to_k, args.last_k, args.sent_after)
+    elif args.check == "step-at":
+        if args.sent_ns is None:
+            fail("step-at needs --sent-ns NS")
+        step_at(samples, args.sent_ns)
     else:
         check_applied(samples, args.min)
 

@@ -91,7 +91,9 @@ states_window() {
 }
 
 # states_start FILE: a background client container reading RobotState into FILE until
-# states_stop; states_snapshot FILE: its complete samples so far, in FILE.snap.
+# states_stop; states_snapshot FILE: its complete samples so far, in FILE.snap; states_recent
+# FILE: those of its last 5 s (what the polls below read: parsing the whole record twice a
+# second grew to a good part of a core on a 2-core machine, load of the test's own).
 states_start() {
   nadc_client 120 echo RobotState --count $((120 * robots_n * rate_hz)) --json --timeout 60 \
     >"$1" 2>"$1.err" &
@@ -99,6 +101,7 @@ states_start() {
   background "$states_pid"
 }
 states_snapshot() { grep -a '^{.*}$' "$1" >"$1.snap" || true; }
+states_recent() { tail -n $((5 * rate_hz * robots_n)) "$1" | grep -a '^{.*}$' >"$1.snap" || true; }
 states_stop() {
   local client
   client=$(docker ps -q --filter "label=com.docker.compose.project=$COMPOSE_PROJECT_NAME" \
@@ -106,12 +109,19 @@ states_stop() {
   [ -z "$client" ] || docker kill -s INT "$client" >/dev/null 2>&1 || true
   wait_background "$states_pid" || true
 }
-# quiet FILE: each robot's last 2 s of RobotState (40 steps) came in full, with no stale interval.
+# mono_ns: this host's steady clock (CLOCK_MONOTONIC, which the containers share): the clock of
+# RobotState's sent_ns. The record runs behind the plant by its own delivery (the client
+# container, docker-compose's stream: seconds on a loaded machine), so time is read from sent_ns.
+mono_ns() { python3 -c 'import time; print(time.clock_gettime_ns(time.CLOCK_MONOTONIC))'; }
+# quiet FILE: each robot's last 2 s of RobotState (40 steps) came in full, with no stale
+# interval, and the record is current (its newest sample sent within the last second).
 quiet() {
+  local fresh_ns
   sleep 0.5
-  states_snapshot "$1"
+  fresh_ns=$(($(mono_ns) - 1000000000))
+  states_recent "$1"
   "$check_samples" fleet "$1.snap" --robots "$NADC_FLEET_ROBOTS" --min $((2 * rate_hz)) \
-    --last-k $((2 * rate_hz)) --max-stale 0
+    --last-k $((2 * rate_hz)) --max-stale 0 --sent-after "$fresh_ns"
 }
 # newest_k FILE: the step every robot's RobotState has reached in FILE.snap.
 newest_k() {
@@ -125,8 +135,14 @@ print(min(newest.values()) if newest else -1)' "$1.snap"
 # reached FILE K: every robot's RobotState in FILE has reached step K.
 reached() {
   sleep 0.5
-  states_snapshot "$1"
+  states_recent "$1"
   [ "$(newest_k "$1")" -ge "$2" ]
+}
+# sent_since FILE NS: the record holds a state the plant sent at NS or later.
+sent_since() {
+  sleep 0.5
+  states_recent "$1"
+  "$check_samples" step-at "$1.snap" --sent-ns "$2" >/dev/null 2>&1
 }
 
 install_tools tcpdump
@@ -254,7 +270,7 @@ grep -Eq '^client exit=0 samples=1 ' "$work/plain.txt" \
 primary=$(container_of controller)
 [ -n "$primary" ] || fail "no controller container"
 failover() {
-  local how=$1 t_off t_switch t_on t_back resumed k_off
+  local how=$1 t_off t_off_ns t_switch t_on t_back resumed k_off
   step "failover: docker $how the primary"
   http_get /healthz "$work/healthz_before_$how.json" >/dev/null
   owners "$work/healthz_before_$how.json" --strength 100 >"$work/owners_before_$how.txt" \
@@ -266,8 +282,8 @@ failover() {
   wait_until 30 quiet "$work/states_$how.jsonl" \
     || { quiet "$work/states_$how.jsonl" || true
          fail "the fleet did not run 2 s without a stale interval (machine load) within 30 s"; }
-  k_off=$(newest_k "$work/states_$how.jsonl")
   t_off=$(now)
+  t_off_ns=$(mono_ns)
   if [ "$how" = stop ]; then
     docker stop -t 5 "$primary" >/dev/null || fail "docker stop of the primary failed"
   else
@@ -283,6 +299,11 @@ failover() {
   [ "$(docker inspect -f '{{.State.Running}}' "$primary")" = false ] || fail "the primary still runs"
   # The robots across the switch: 2 s from the stop (ownership passed within the bound), and
   # 8 s (they track under the standby).
+  # k_off: the step the plant was at when the signal went out (not the record's newest then).
+  wait_until 30 sent_since "$work/states_$how.jsonl" "$t_off_ns" \
+    || { tail -20 "$work/states_$how.jsonl.err" >&2; fail "no RobotState after docker $how"; }
+  states_snapshot "$work/states_$how.jsonl"
+  k_off=$("$check_samples" step-at "$work/states_$how.jsonl.snap" --sent-ns "$t_off_ns")
   wait_until 30 reached "$work/states_$how.jsonl" $((k_off + 8 * rate_hz)) \
     || { tail -20 "$work/states_$how.jsonl.err" >&2; fail "no RobotState 8 s after docker $how"; }
   states_stop
