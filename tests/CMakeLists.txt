@@ -93,6 +93,9 @@ add_subdirectory(app)
 if(NADC_WITH_DDS)
   nadc_unit_test(safe_type_support_test SOURCES unit/safe_type_support_test.cpp LIBS nadc_dds)
   nadc_unit_test(plan_conversions_test SOURCES unit/plan_conversions_test.cpp LIBS nadc_dds)
+  # The controller's diagnostics message, refilled without allocating (counting allocator).
+  nadc_unit_test(diagnostics_fill_test SOURCES unit/diagnostics_fill_test.cpp
+                 support/allocation_counter.cpp LIBS nadc_dds)
   add_subdirectory(support/probe)  # nadc-test-probe, the probe of tests/support/lib.sh
   add_subdirectory(integration)
   add_subdirectory(fault)

@@ -169,7 +169,7 @@ void ControllerApp::publish(const StepResult& step) {
   // delayed the last robots' answers past the plant's budget (late commands).
   if (diagnostics_used_ == pending_diagnostics_.size()) pending_diagnostics_.emplace_back();
   msg::EstimatorDiagnostics& diag = pending_diagnostics_[diagnostics_used_++];
-  diag = dds::makeDiagnostics(step.robot_id, step.k, *step.out, *step.state);
+  dds::fillDiagnostics(step.robot_id, step.k, *step.out, *step.state, diag);
   diag.dropped_samples(refused_.load() + dds::malformedSampleCount().load());
   diag.missing_reference(step.missing_reference);
 }

@@ -135,10 +135,8 @@ msg::WheelTorque makeWheelTorque(std::uint32_t robot_id, long k, const Controlle
   return w;
 }
 
-msg::EstimatorDiagnostics makeDiagnostics(std::uint32_t robot_id, long k,
-                                          const ControllerOutput& out,
-                                          const ControllerState& state) {
-  msg::EstimatorDiagnostics d;
+void fillDiagnostics(std::uint32_t robot_id, long k, const ControllerOutput& out,
+                     const ControllerState& state, msg::EstimatorDiagnostics& d) {
   d.robot_id(robot_id);
   d.k(k);
   d.innovation_Nm({out.innovation_Nm(0), out.innovation_Nm(1)});
@@ -146,9 +144,9 @@ msg::EstimatorDiagnostics makeDiagnostics(std::uint32_t robot_id, long k,
   d.p_trace(out.p_trace);
   d.p_diag_mean(out.p_diag_mean);
   static_assert(kNumWeights <= msg::P_DIAG_MAX, "diag(P) does not fit its IDL bound");
-  std::vector<double> diag(static_cast<std::size_t>(kNumWeights));
+  std::vector<double>& diag = d.p_diag();  // its capacity is kept: no allocation after the first
+  diag.resize(static_cast<std::size_t>(kNumWeights));
   for (int i = 0; i < kNumWeights; ++i) diag[static_cast<std::size_t>(i)] = state.kalman.P(i, i);
-  d.p_diag(std::move(diag));
   d.f_hat_Nm({out.f_hat_Nm(0), out.f_hat_Nm(1)});
   d.g1(out.G_hat(0, 0));
   d.g2(out.G_hat(0, 1));
@@ -161,7 +159,6 @@ msg::EstimatorDiagnostics makeDiagnostics(std::uint32_t robot_id, long k,
   d.step_status(static_cast<std::uint8_t>(out.status));
   d.saturated(out.saturated);
   d.rejected_inputs(state.rejected);
-  return d;
 }
 
 bool isValid(const msg::RobotState& s) {

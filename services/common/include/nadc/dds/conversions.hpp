@@ -47,9 +47,10 @@ msg::RobotState makeRobotState(std::uint32_t robot_id, long k, double t_s, const
 /// The controller input of a state and reference.
 ControllerInput makeControllerInput(const msg::RobotState& state, const msg::Reference& ref);
 msg::WheelTorque makeWheelTorque(std::uint32_t robot_id, long k, const ControllerOutput& out);
-msg::EstimatorDiagnostics makeDiagnostics(std::uint32_t robot_id, long k,
-                                          const ControllerOutput& out,
-                                          const ControllerState& state);
+/// Step k's diagnostics into `d`, every field but dropped_samples and missing_reference (the
+/// adapter's). Reuses d's diag(P) storage: no allocation once `d` has held one.
+void fillDiagnostics(std::uint32_t robot_id, long k, const ControllerOutput& out,
+                     const ControllerState& state, msg::EstimatorDiagnostics& d);
 
 bool isValid(const msg::RobotState& s);
 bool isValid(const msg::Reference& r);
