@@ -1,7 +1,9 @@
 #!/bin/sh
 # The DDS benchmark (run inside tests/support/netns_run.sh; `cmake --build build --target
 # dds_bench` does): the 180 s paper scenario through lockstep DDS (wall time and state →
-# torque round trip as seen by the loop), then plain Fast DDS ping-pong with the same sizes.
+# torque round trip as seen by the loop), then plain Fast DDS ping-pong with the same sizes,
+# and fleet rounds of plain Fast DDS (N keyed states out, N torques back: the floor under
+# `nadc up --robots N`, which bench/fleet_bench.sh measures).
 # Usage: dds_bench.sh BIN_DIR
 set -eu
 BIN=$1
@@ -18,3 +20,6 @@ end=$(date +%s.%N)
 python3 -c "print(f'nadc up total, process start to exit: {$end - $start:.2f} s')"
 echo "== plain Fast DDS ping-pong"
 timeout 120 "$BIN/nadc_dds_pingpong" "$((DOMAIN + 1))" 5000
+echo "== plain Fast DDS fleet rounds"
+timeout 120 "$BIN/nadc_dds_pingpong" "$((DOMAIN + 2))" 2000 "" 10
+timeout 120 "$BIN/nadc_dds_pingpong" "$((DOMAIN + 3))" 200 "" 100
