@@ -162,6 +162,12 @@ bool CheckpointStore::writeFile(std::uint32_t robot_id) {
                    why);
     return false;
   };
+  const auto discard = [&](const char* what) {  // the temporary file goes; errno is kept
+    const int saved = errno;
+    ::unlink(temp.c_str());
+    errno = saved;
+    return fail(what);
+  };
   const int fd = ::mkostemp(temp.data(), O_CLOEXEC);
   if (fd < 0) return fail("mkostemp");
   const bool written =
@@ -169,18 +175,9 @@ bool CheckpointStore::writeFile(std::uint32_t robot_id) {
   const int saved_errno = errno;
   ::close(fd);
   errno = saved_errno;
-  if (!written) {
-    ::unlink(temp.c_str());
-    errno = saved_errno;
-    return fail("write/fsync");
-  }
+  if (!written) return discard("write/fsync");
   // rename(2) is atomic: a reader sees the old file or the new one, never a partial one.
-  if (::rename(temp.c_str(), path.c_str()) != 0) {
-    const int rename_errno = errno;
-    ::unlink(temp.c_str());
-    errno = rename_errno;
-    return fail("rename");
-  }
+  if (::rename(temp.c_str(), path.c_str()) != 0) return discard("rename");
   // The rename itself is durable only once the directory is synced.
   const int dir_fd = ::open(dir_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dir_fd >= 0) {
