@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <deque>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <thread>
 
@@ -37,6 +38,14 @@ constexpr auto kResendAfter = std::chrono::milliseconds(500);
 /// copying the whole vector on every write — 100 robots ran 5x slower as the run went on. Well
 /// below allocated_samples (4096), so that vector never grows.
 constexpr long kAckEveryStates = 1024;
+
+/// Lockstep flow control: at most this many states unanswered at once. Every state fans out to
+/// 4 readers and is answered by a reference, a torque and diagnostics to 2 readers each, all
+/// as separate datagrams; a whole fleet's burst at once overflowed the slowest reader's socket
+/// (then it waits for repairs). bench/fleet_bench.sh, 2 cores: 100 robots 3480 robot-steps/s
+/// unbounded, 4230 with 32; 1000 robots 690 unbounded (10.2 kB per robot-step on loopback),
+/// 940 with 32 (7.1 kB); 64 was no better than 32.
+constexpr std::size_t kStatesInFlight = 32;
 
 }  // namespace
 
@@ -314,44 +323,55 @@ void PlantApp::logFinished(const Robot& r) const {
 
 // Each robot on its own: state k published, its answer integrated, state k+1 published. A
 // state unanswered for kResendAfter is sent again (the controller drops duplicates): a
-// restarted controller answers only states sent after it started.
+// restarted controller answers only states sent after it started. At most kStatesInFlight
+// states are unanswered at once; the other robots wait their turn, oldest first. Each robot's
+// run is its own (its noise stream, its k), so the order changes nothing in any trace.
 void PlantApp::runLockstep() {
-  applyDisturbances();
-  takeGateRequests();
-  for (auto& r : robots_) publish(*r, r->loop.sample(0.0, dds::steadyNowNs()));
+  std::deque<Robot*> waiting;  ///< integrated (or not started): their next state waits
+  for (auto& r : robots_) waiting.push_back(r.get());
+  std::size_t in_flight = 0;
   std::size_t running = robots_.size();
-  std::vector<Robot*> advanced;
-  long unacknowledged = static_cast<long>(robots_.size());  ///< states since the last wait
+  long unacknowledged = 0;  ///< states since the last wait for acknowledgments
+  bool integrated = true;   ///< something to publish: the start, or an interval integrated
   while (running > 0 && !stopping_.load()) {
+    if (integrated) {
+      // Between the interval integrated and the next state, as for one robot: what arrived
+      // meanwhile applies from that state on.
+      applyDisturbances();
+      takeGateRequests();
+      for (; in_flight < kStatesInFlight && !waiting.empty(); waiting.pop_front()) {
+        Robot& r = *waiting.front();
+        r.waiting = false;
+        publish(r, r.loop.sample(0.0, dds::steadyNowNs()));
+        ++in_flight;
+        ++unacknowledged;
+      }
+      if (unacknowledged >= kAckEveryStates) {
+        state_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
+        unacknowledged = 0;
+      }
+    }
     takeTorques(Clock::now() + kResendAfter);
     checkClaims();
-    advanced.clear();
+    integrated = false;
     const auto now = Clock::now();
     for (auto& r : robots_) {
-      if (r->loop.finished()) continue;
+      if (r->loop.finished() || r->waiting) continue;
       if (r->answered) {
         const long k = r->loop.step();
         reportGate(*r, r->loop.integrateAnswer(*r->newest), /*force=*/k == 0);
+        --in_flight;
+        integrated = true;
         if (r->loop.finished()) {
           --running;
           logFinished(*r);
         } else {
-          advanced.push_back(r.get());
+          r->waiting = true;
+          waiting.push_back(r.get());
         }
       } else if (now - r->sent >= kResendAfter) {
         publish(*r, r->loop.resend(dds::steadyNowNs()));
       }
-    }
-    if (advanced.empty()) continue;
-    // Between the interval integrated and the next state, as for one robot: what arrived
-    // meanwhile applies from that state on.
-    applyDisturbances();
-    takeGateRequests();
-    for (Robot* r : advanced) publish(*r, r->loop.sample(0.0, dds::steadyNowNs()));
-    unacknowledged += static_cast<long>(advanced.size());
-    if (unacknowledged >= kAckEveryStates) {
-      state_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
-      unacknowledged = 0;
     }
   }
 }

@@ -53,13 +53,21 @@
       </rtps>
     </participant>
 
-    <!-- lockstep: nothing may be lost or overwritten (the plant waits for WheelTorque k) -->
+    <!-- lockstep: nothing may be lost or overwritten (the plant waits for WheelTorque k).
+         No heartbeat piggyback: Fast DDS 2.9.1 sent, after each sample, a HEARTBEAT datagram
+         of its own to every matched reader, for each reader it delivered to (a capture of
+         100 robots: 4.3 heartbeats per sample per reader, each answered by an ACKNACK). That
+         load overflowed the recorder's socket and the repairs kept it overflowing: 100
+         robots ran at 650-750 robot-steps/s with 27 kB per robot-step on loopback, and at
+         3500-4200 with 5.2-5.5 kB without it (bench/fleet_bench.sh). The periodic heartbeat
+         below still drives every repair. -->
     <data_writer profile_name="lockstep_writer">
       <qos>
         <data_sharing><kind>OFF</kind></data_sharing>
         <reliability><kind>RELIABLE</kind><max_blocking_time><sec>5</sec></max_blocking_time></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
       </qos>
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>100000</depth></historyQos>
