@@ -42,9 +42,10 @@ constexpr long kAckEveryStates = 1024;
 /// Lockstep flow control: at most this many states unanswered at once. Every state fans out to
 /// 4 readers and is answered by a reference, a torque and diagnostics to 2 readers each, all
 /// as separate datagrams; a whole fleet's burst at once overflowed the slowest reader's socket
-/// (then it waits for repairs). bench/fleet_bench.sh, 2 cores: 100 robots 3480 robot-steps/s
-/// unbounded, 4230 with 32; 1000 robots 690 unbounded (10.2 kB per robot-step on loopback),
-/// 940 with 32 (7.1 kB); 64 was no better than 32.
+/// (then it waits for repairs). bench/fleet_bench.sh, 2 cores, one run each: 100 robots 3480
+/// robot-steps/s unbounded, 4230 with 32; 1000 robots 690 unbounded (10.2 kB per robot-step on
+/// loopback), 940 with 32 (7.1 kB); 64 no better than 32. (Those runs also took samples in
+/// loaned batches, since reverted; with 32 and without them: 4430 and 3070.)
 constexpr std::size_t kStatesInFlight = 32;
 
 }  // namespace
