@@ -342,7 +342,6 @@ void PlantApp::runLockstep() {
       takeGateRequests();
       for (; in_flight < kStatesInFlight && !waiting.empty(); waiting.pop_front()) {
         Robot& r = *waiting.front();
-        r.waiting = false;
         publish(r, r.loop.sample(0.0, dds::steadyNowNs()));
         ++in_flight;
         ++unacknowledged;
@@ -357,7 +356,7 @@ void PlantApp::runLockstep() {
     integrated = false;
     const auto now = Clock::now();
     for (auto& r : robots_) {
-      if (r->loop.finished() || r->waiting) continue;
+      if (r->loop.finished() || !r->loop.sampled()) continue;  // in `waiting`
       if (r->answered) {
         const long k = r->loop.step();
         reportGate(*r, r->loop.integrateAnswer(*r->newest), /*force=*/k == 0);
@@ -367,7 +366,6 @@ void PlantApp::runLockstep() {
           --running;
           logFinished(*r);
         } else {
-          r->waiting = true;
           waiting.push_back(r.get());
         }
       } else if (now - r->sent >= kResendAfter) {

@@ -42,10 +42,9 @@ class PlantApp : public dds::Service {
   struct Robot {
     Robot(const Scenario& scenario, std::uint32_t id) : loop(scenario, id) {}
     PlantLoop loop;
-    std::optional<TorqueSample> newest;  ///< the newest admitted command
-    bool answered{false};                ///< `newest` answers the newest state
-    Clock::time_point sent{};            ///< when the newest state was (re)sent
-    bool waiting{true};  ///< lockstep: integrated, its next state not yet sent (no answer due)
+    std::optional<TorqueSample> newest;            ///< the newest admitted command
+    bool answered{false};                          ///< `newest` answers the newest state
+    Clock::time_point sent{};                      ///< when the newest state was (re)sent
     std::optional<std::uint32_t> gate_request_id;  ///< until an interval handled it
     bool gate_request_estop{false};
     std::uint32_t last_request_id{0};

@@ -49,6 +49,8 @@ class PlantLoop {
   long step() const { return robot_.step(); }        ///< k of the next (or newest) sample
   double time_s() const { return robot_.time_s(); }  ///< [s] sim time t_k
   bool finished() const { return done_; }
+  /// The newest state is sampled and its interval not yet integrated (its answer is due).
+  bool sampled() const { return sampled_; }
 
   /// Whether a received command is for this robot and well-formed (k ≥ 0, finite torque).
   /// Const and reads only what the constructor set: callable from a listener thread.
