@@ -186,16 +186,21 @@ def check_fleet(samples, robots, minimum, max_stale, from_k, to_k, last_k, sent_
         if len(mine) < minimum:
             fail(f"robot {robot}: {len(mine)} RobotState samples, expected at least {minimum}")
         idle = [s for s in mine if not any(abs(x) > 0.0 for x in field(s, "tau_applied_Nm"))]
-        if len(idle) > len(mine) // 10:
-            fail(f"robot {robot}: {len(idle)} of {len(mine)} samples apply no torque: "
-                 f"k = {[s['k'] for s in idle][:10]}")
+        # A stale interval brakes (zero torque): where the stale intervals have a bound of their
+        # own (a switch's 2 s), as many idle samples are allowed, not only 10 % of the window
+        # (41 samples: 4, below the switch's bound of 5 that the header derives).
+        allowed = len(mine) // 10 if max_stale is None else max(len(mine) // 10, max_stale)
+        if len(idle) > allowed:
+            fail(f"robot {robot}: {len(idle)} of {len(mine)} samples apply no torque "
+                 f"(at most {allowed}): k = {[s['k'] for s in idle][:10]}")
         stale = [field(s, "stale_intervals") for s in mine]
         growth[robot] = stale[-1] - stale[0]
     worst = max(growth.values())
     steps = (f" of each robot's last {last_k} steps" if last_k is not None else
              "" if from_k is None and to_k is None else f" of k = {from_k}..{to_k}")
-    print(f"{len(robots)} robots, RobotState{steps}: a torque applied in >= 90 % "
-          f"of each robot's samples; stale intervals grew by {worst} at most "
+    applied = ("a torque applied in >= 90 % of each robot's samples" if max_stale is None else
+               f"at most 10 % or {max_stale} of each robot's samples without a torque")
+    print(f"{len(robots)} robots, RobotState{steps}: {applied}; stale intervals grew by {worst} at most "
           f"(per robot: {' '.join(f'{r}:{g}' for r, g in growth.items())})")
     if max_stale is not None and worst > max_stale:
         fail(f"stale intervals grew by {worst}{steps}, more than {max_stale}")
