@@ -51,6 +51,9 @@ void ChildProcesses::start(const ChildSpec& spec) {
         dup2(fd, STDERR_FILENO);
       }
     }
+    // Nothing of nadc up's own but the standard streams: Fast DDS 2.9.1 opens its sockets
+    // without close-on-exec, and every service held the recorder's sockets open.
+    close_range(3, ~0U, 0);
     execv(spec.executable.c_str(), argv.data());
     _exit(127);
   }

@@ -16,6 +16,7 @@ RunRecorder::RunRecorder(const std::string& profile_file, int domain, bool realt
   state_listener_ = std::make_unique<dds::TakeListener<msg::RobotState>>(
       [this](const msg::RobotState& s, const dds::fdds::SampleInfo&) {
         std::lock_guard lock(mutex_);
+        last_state_at_ = std::chrono::steady_clock::now();
         auto it = robots_.find(s.robot_id());
         if (it == robots_.end()) return;
         it->second.states[static_cast<long>(s.k())] = s;
@@ -64,10 +65,10 @@ RunRecorder::RunRecorder(const std::string& profile_file, int domain, bool realt
       dds::topicOf<msg::EstimatorDiagnostics>(*participant_, dds::topic::kDiagnostics);
   auto* torque_topic = dds::topicOf<msg::WheelTorque>(*participant_, dds::topic::kWheelTorque);
   auto* health_topic = dds::topicOf<msg::HealthStatus>(*participant_, dds::topic::kHealth);
-  participant_->reader(state_topic, qos.control_reader, state_listener_.get());
-  participant_->reader(ref_topic, qos.reference_reader, reference_listener_.get());
-  participant_->reader(diag_topic, qos.stream_reader, diag_listener_.get());
-  participant_->reader(torque_topic, qos.torque_reader, torque_listener_.get());
+  participant_->reader(state_topic, qos.observer_reader, state_listener_.get());
+  participant_->reader(ref_topic, qos.observer_reader, reference_listener_.get());
+  participant_->reader(diag_topic, qos.observer_reader, diag_listener_.get());
+  participant_->reader(torque_topic, qos.torque_observer_reader, torque_listener_.get());
   participant_->reader(health_topic, "realtime_reader", health_listener_.get());
 }
 
@@ -98,6 +99,12 @@ bool RunRecorder::plantsDone(long last_k) const {
     if (!r.states.count(last_k)) return false;
   }
   return true;
+}
+
+double RunRecorder::stateSilenceS() const {
+  std::lock_guard lock(mutex_);
+  if (!last_state_at_) return 0.0;
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - *last_state_at_).count();
 }
 
 std::map<std::uint32_t, RobotProgress> RunRecorder::progress() const {

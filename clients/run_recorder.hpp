@@ -2,10 +2,12 @@
 // Records every topic of a `nadc up` run (its own participant, created before the services)
 // and rebuilds the trace rows exactly as the in-process loop writes them.
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <vector>
 
 #include "nadc/dds/participant.hpp"
@@ -45,6 +47,9 @@ class RunRecorder {
   bool complete(long last_k) const;
   /// True once every robot's RobotState last_k arrived (realtime: the plants are done).
   bool plantsDone(long last_k) const;
+  /// [s] since the newest RobotState arrived (0 before the first): in realtime the recorder
+  /// reads best effort, so a robot's last state may be lost, and silence ends the run too.
+  double stateSilenceS() const;
   std::map<std::uint32_t, RobotProgress> progress() const;
   /// Robot `id`'s trace rows (k = 0 … last_k that are complete; `missing` counts the others).
   std::vector<TraceRow> trace(std::uint32_t id, const Scenario& scenario, long last_k,
@@ -70,6 +75,7 @@ class RunRecorder {
 
   mutable std::mutex mutex_;
   std::map<std::uint32_t, Robot> robots_;
+  std::optional<std::chrono::steady_clock::time_point> last_state_at_;
   std::atomic<std::uint64_t> health_samples_{0};
   std::atomic<std::uint64_t> torque_samples_{0};
 

@@ -132,9 +132,11 @@ RunResult runSystem(const UpOptions& o, const Scenario& scenario, ControllerKind
                          0.005 * static_cast<double>(n) * static_cast<double>(o.robots);
   auto last_print = start;
   // Realtime: once every plant is done, what has not arrived 1 s later is reported missing.
+  // The recorder reads realtime topics best effort: a plant is done when its last state came,
+  // or when no state has come for 2 s (a realtime plant sends one every period until its end).
   std::optional<std::chrono::steady_clock::time_point> plants_done;
   while (!recorder.complete(n)) {
-    if (realtime && !plants_done && recorder.plantsDone(n)) {
+    if (realtime && !plants_done && (recorder.plantsDone(n) || recorder.stateSilenceS() > 2.0)) {
       plants_done = std::chrono::steady_clock::now();
     }
     if (plants_done && std::chrono::steady_clock::now() - *plants_done > std::chrono::seconds(1)) {

@@ -303,6 +303,74 @@
       </times>
     </data_reader>
 
+    <!-- realtime observers that keep no robot running (the monitor, nadc up's recorder): BEST_EFFORT, so
+         a sample lost at their socket is a gap in their record, not a repair. Reliable, the
+         recorder of 200 robots fell behind on a busy machine (1.4 million datagrams dropped
+         at its full socket in 40 s), every writer's repairs to it cost the control loop its
+         CPU, and 97 % of the intervals went stale (bench/fleet_realtime_bench.sh). -->
+    <data_reader profile_name="realtime_observer_reader">
+      <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>200</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>200000</max_samples>
+          <max_instances>1000</max_instances>
+          <max_samples_per_instance>200</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+    </data_reader>
+    <!-- the same for realtime RobotState and WheelTorque, with the deadline and liveliness of
+         the control readers (the monitor judges the services by them); WheelTorque EXCLUSIVE,
+         with the deadline that passes ownership on -->
+    <data_reader profile_name="realtime_control_observer_reader">
+      <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><nanosec>200000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>1</sec></lease_duration>
+        </liveliness>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>64000</max_samples>
+          <max_instances>1000</max_instances>
+          <max_samples_per_instance>64</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+    </data_reader>
+    <data_reader profile_name="realtime_torque_observer_reader">
+      <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <deadline><period><nanosec>200000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><sec>1</sec></lease_duration>
+        </liveliness>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>200</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>200000</max_samples>
+          <max_instances>1000</max_instances>
+          <max_samples_per_instance>200</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+    </data_reader>
+
     <!-- realtime references: as realtime_writer, but a reader that matches late still gets
          the last few. The planner publishes Reference k+2 on state k; the plant repeats state
          0 until it is answered, so a controller whose side of the match with the planner

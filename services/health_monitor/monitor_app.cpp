@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <string_view>
+#include <thread>
 
 #include "http_endpoint.hpp"
 #include "nadc/dds/conversions.hpp"
@@ -14,6 +15,16 @@
 namespace nadc::monitor {
 
 namespace {
+
+/// [s] Every robot's rules run at least this often, with or without a sample (silence, writer
+/// status). Before, every robot's ran after every drain of the inbox: per sample, so the cost
+/// grew with the square of the fleet.
+constexpr double kSweepPeriodS = 0.02;
+
+/// The loop takes what arrived at most this often: a wake-up per sample (4 per robot-step) was
+/// a quarter of the monitor's CPU in futex wake-ups and task switches (perf, 150 realtime
+/// robots). Every health threshold is 100 ms or more.
+constexpr auto kDrainPeriod = std::chrono::milliseconds(5);
 
 std::uint64_t deadlineOf(const WriterStatus& s, std::uint32_t id) {
   const auto it = s.deadline_missed.find(id);
@@ -121,14 +132,14 @@ MonitorApp::MonitorApp(const MonitorOptions& options)
   // Durable (TRANSIENT_LOCAL, keep last per robot and service): a late `nadc health` or
   // dashboard gets the current state at once.
   health_writer_ = p.writer(health_topic, qos.command_writer);
-  p.reader(dds::topicOf<msg::RobotState>(p, dds::topic::kRobotState), qos.control_reader,
+  p.reader(dds::topicOf<msg::RobotState>(p, dds::topic::kRobotState), qos.control_observer_reader,
            state_listener_.get());
-  p.reader(dds::topicOf<msg::Reference>(p, dds::topic::kReference), qos.stream_reader,
+  p.reader(dds::topicOf<msg::Reference>(p, dds::topic::kReference), qos.observer_reader,
            reference_listener_.get());
-  p.reader(dds::topicOf<msg::WheelTorque>(p, dds::topic::kWheelTorque), qos.torque_reader,
+  p.reader(dds::topicOf<msg::WheelTorque>(p, dds::topic::kWheelTorque), qos.torque_observer_reader,
            torque_listener_.get());
-  p.reader(dds::topicOf<msg::EstimatorDiagnostics>(p, dds::topic::kDiagnostics), qos.stream_reader,
-           diag_listener_.get());
+  p.reader(dds::topicOf<msg::EstimatorDiagnostics>(p, dds::topic::kDiagnostics),
+           qos.observer_reader, diag_listener_.get());
   spdlog::info("monitor ready (domain {}, {} mode, NIS bound {}, rate window {} s)",
                options.service.domain, realtime_ ? "realtime" : "lockstep",
                scenario_.health.nis_bound, scenario_.health.nis_rate_window_s);
@@ -152,6 +163,7 @@ void MonitorApp::handle(const Arrival& a) {
   const auto robot = [this](std::uint32_t id) -> Robot& {
     auto it = robots_.find(id);
     if (it == robots_.end()) it = robots_.emplace(id, Robot(scenario_.health)).first;
+    it->second.dirty = true;
     return it->second;
   };
   const double T = scenario_.timing.T_s;
@@ -300,7 +312,11 @@ void MonitorApp::evaluate(double now_s, bool publish_all) {
   const WriterStatus plant = state_listener_->status();
   const WriterStatus planner = reference_listener_->status();
   const WriterStatus controller = torque_listener_->status();
+  const bool sweep = publish_all || now_s >= next_sweep_s_;
+  if (sweep) next_sweep_s_ = now_s + kSweepPeriodS;
   for (auto& [id, r] : robots_) {
+    if (!sweep && !r.dirty) continue;
+    r.dirty = false;
     r.plant.update(observe(plant, id, r.last_state_s, now_s, realtime_, r.loop_closed), now_s);
     r.planner.update(observe(planner, id, r.last_reference_s, now_s, realtime_, r.loop_closed),
                      now_s);
@@ -338,6 +354,7 @@ void MonitorApp::run() {
   double next_publish_s = 0;
   while (!stopping_.load()) {
     inbox_.drain(batch, std::chrono::steady_clock::now() + std::chrono::milliseconds(100));
+    const auto drained = std::chrono::steady_clock::now();
     {
       std::lock_guard lock(mutex_);
       for (const Arrival& a : batch) handle(a);
@@ -346,8 +363,12 @@ void MonitorApp::run() {
     const bool periodic = now >= next_publish_s;
     if (periodic) next_publish_s = now + options_.publish_period_s;
     evaluate(now, periodic);
+    if (!batch.empty() && !stopping_.load()) std::this_thread::sleep_until(drained + kDrainPeriod);
   }
+  // What came during the last wait counts too (interrupted: drain does not wait).
+  inbox_.drain(batch, std::chrono::steady_clock::now());
   std::lock_guard lock(mutex_);
+  for (const Arrival& a : batch) handle(a);
   for (const auto& [id, r] : robots_) {
     spdlog::info(
         "robot {}: {} RobotState, {} diagnostics (and {} of a controller that did not own it), "

@@ -69,8 +69,8 @@ class MonitorApp : public dds::Service {
     RobotHealth rules;
     ServiceHealth plant, controller, planner;
     PeriodFilter arrivals;
-    OwnerChanges owner;          ///< the writer of its WheelTorque
-    std::string owner_identity;  ///< ControllerDirectory::identityOf(owner)
+    OwnerChanges owner;                   ///< the writer of its WheelTorque
+    std::string owner_identity;           ///< ControllerDirectory::identityOf(owner)
     std::uint64_t shadow_diagnostics{0};  ///< from a controller that does not own the robot
     double last_state_s{-1}, last_reference_s{-1}, last_control_s{-1};  ///< monitor clock
     double t_s{0};
@@ -82,10 +82,14 @@ class MonitorApp : public dds::Service {
     HealthLevel published_level{HealthLevel::kOk};
     std::string published_key;  ///< level and reason codes last logged
     bool announced{false};
+    bool dirty{true};  ///< a sample arrived since its last evaluation
   };
 
   double nowS() const;
   void handle(const Arrival& a);
+  /// Runs the rules of each robot with a sample since its last evaluation, and of every robot
+  /// on a sweep (at most kSweepPeriodS apart, and with publish_all): silence and writer status
+  /// change with no sample at all.
   void evaluate(double now_s, bool publish_all);
   void publish(std::uint32_t id, const Robot& r, const std::string& service,
                const HealthReport& report);
@@ -101,6 +105,7 @@ class MonitorApp : public dds::Service {
 
   mutable std::mutex mutex_;  ///< guards robots_ (the loop writes, HTTP reads)
   std::map<std::uint32_t, Robot> robots_;
+  double next_sweep_s_{0};  ///< monitor clock
 
   std::unique_ptr<WatchListener<msg::RobotState>> state_listener_;
   std::unique_ptr<WatchListener<msg::Reference>> reference_listener_;

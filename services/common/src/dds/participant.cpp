@@ -288,11 +288,15 @@ QosProfiles qosProfiles(bool realtime) {
     q.reference_reader = "realtime_reference_reader";
     q.stream_writer = "realtime_writer";
     q.stream_reader = "realtime_reader";
+    q.observer_reader = "realtime_observer_reader";
+    q.control_observer_reader = "realtime_control_observer_reader";
+    q.torque_observer_reader = "realtime_torque_observer_reader";
   } else {
     q.control_writer = q.reference_writer = q.stream_writer = "lockstep_writer";
     q.control_reader = q.reference_reader = q.stream_reader = "lockstep_reader";
     q.torque_writer = "lockstep_writer";  // SHARED: localhost.xml, the realtime torque profiles
     q.torque_reader = "lockstep_reader";
+    q.observer_reader = q.control_observer_reader = q.torque_observer_reader = "lockstep_reader";
   }
   return q;
 }

@@ -135,6 +135,10 @@ bool waitForWriters(fdds::DataReader* reader, int count, std::chrono::millisecon
 struct QosProfiles {
   std::string control_writer, control_reader, torque_writer, torque_reader, reference_writer,
       reference_reader, stream_writer, stream_reader;
+  /// Readers of a process that keeps no robot running (the monitor, a recorder): best effort
+  /// in realtime, where a slow observer's repairs would cost the control loop; reliable in
+  /// lockstep. RobotState's and WheelTorque's with the control readers' deadline and liveliness.
+  std::string observer_reader, control_observer_reader, torque_observer_reader;
   std::string command_writer{"command_writer"}, command_reader{"command_reader"};
 };
 QosProfiles qosProfiles(bool realtime);
