@@ -16,9 +16,9 @@ RunRecorder::RunRecorder(const std::string& profile_file, int domain, bool realt
   state_listener_ = std::make_unique<dds::TakeListener<msg::RobotState>>(
       [this](const msg::RobotState& s, const dds::fdds::SampleInfo&) {
         std::lock_guard lock(mutex_);
-        last_state_at_ = std::chrono::steady_clock::now();
         auto it = robots_.find(s.robot_id());
         if (it == robots_.end()) return;
+        last_state_at_ = std::chrono::steady_clock::now();
         it->second.states[static_cast<long>(s.k())] = s;
         updateComplete(it->second);
       });

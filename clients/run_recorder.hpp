@@ -47,7 +47,8 @@ class RunRecorder {
   bool complete(long last_k) const;
   /// True once every robot's RobotState last_k arrived (realtime: the plants are done).
   bool plantsDone(long last_k) const;
-  /// [s] since the newest RobotState arrived (0 before the first): in realtime the recorder
+  /// [s] since the newest RobotState of a recorded robot arrived (0 before the first): another
+  /// plant's robots on the domain do not count. In realtime the recorder
   /// reads best effort, so a robot's last state may be lost, and silence ends the run too.
   double stateSilenceS() const;
   std::map<std::uint32_t, RobotProgress> progress() const;
