@@ -5,6 +5,10 @@
 # which took 17 minutes on a loaded 2-core machine) up to about 30 minutes; with the bases and
 # the ccache of the last run cached (NADC_COMPOSE_CACHE) 5 to 9 minutes.
 #   cmake --build build && (cd build && ctest -L compose --output-on-failure)
+# The record checks of these tests, on made-up records (no docker).
+add_test(NAME check_samples_self_test
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_samples_test.py)
+set_tests_properties(check_samples_self_test PROPERTIES LABELS unit TIMEOUT 60)
 if(NOT NADC_WITH_DDS)
   return()  # the images hold the DDS services
 endif()

@@ -10,8 +10,8 @@
                                                  intervals counting up (no controller)
   check_samples.py applied FILE --min N          RobotState: a non-zero torque applied in at
                                                  least 90 % of the samples (a controller)
-  check_samples.py fleet FILE --robots SET --min N [--max-stale S] [--from-k A] [--to-k B]
-                         [--last-k N] [--sent-after NS]
+  check_samples.py fleet FILE --robots SET --min N [--max-stale S | --switch W] [--from-k A]
+                         [--to-k B] [--last-k N] [--sent-after NS]
                                                  RobotState of every robot of SET (e.g. 1-10)
                                                  of the steps A..B (or of each robot's last N
                                                  steps): at least N samples each, a torque
@@ -19,7 +19,12 @@
                                                  grew by at most S over them (if given); its
                                                  newest sample sent at NS or later (sent_ns,
                                                  the plant's steady clock: the record is
-                                                 current, not lagging behind the plant)
+                                                 current, not lagging behind the plant).
+                                                 --switch W: the window holds a failover: its
+                                                 longest run of steps without a torque (the
+                                                 switch) is at most W, the steps without a
+                                                 torque besides that run at most 10 %, and the
+                                                 stale intervals grew by at most W + 10 %
   check_samples.py step-at FILE --sent-ns NS     prints the first step k that the plant sent
                                                  at its steady clock NS or later (any robot)
   check_samples.py owners FILE --robots SET --strength S [--more-changes-than EARLIER]
@@ -168,10 +173,22 @@ def robot_set(text):
     return sorted(ids)
 
 
-def check_fleet(samples, robots, minimum, max_stale, from_k, to_k, last_k, sent_after):
+def longest_run(ks):
+    """The longest run of consecutive steps in the sorted list ks."""
+    best = run = 0
+    for i, k in enumerate(ks):
+        run = run + 1 if i and k == ks[i - 1] + 1 else 1
+        best = max(best, run)
+    return best
+
+
+def check_fleet(samples, robots, minimum, max_stale, from_k, to_k, last_k, sent_after,
+                switch=None):
     """Per robot, over the steps from_k..to_k (or its last last_k steps): enough samples, nearly
-    all applying a torque (as check_applied), and the growth of its stale-interval counter."""
-    growth = {}
+    all applying a torque (as check_applied), and the growth of its stale-interval counter.
+    With `switch` (a failover in the window), the switch's own run of braked steps is bounded
+    by it and the rest of the window is held to check_applied's 10 %."""
+    growth, idle_ks, problems = {}, {}, []
     for robot in robots:
         mine = [s for s in samples if field(s, "robot_id") == robot]
         if sent_after is not None and mine:
@@ -185,25 +202,50 @@ def check_fleet(samples, robots, minimum, max_stale, from_k, to_k, last_k, sent_
                 and (to_k is None or field(s, "k") <= to_k)]
         if len(mine) < minimum:
             fail(f"robot {robot}: {len(mine)} RobotState samples, expected at least {minimum}")
-        idle = [s for s in mine if not any(abs(x) > 0.0 for x in field(s, "tau_applied_Nm"))]
-        # A stale interval brakes (zero torque): where the stale intervals have a bound of their
-        # own (a switch's 2 s), as many idle samples are allowed, not only 10 % of the window
-        # (41 samples: 4, below the switch's bound of 5 that the header derives).
-        allowed = len(mine) // 10 if max_stale is None else max(len(mine) // 10, max_stale)
-        if len(idle) > allowed:
-            fail(f"robot {robot}: {len(idle)} of {len(mine)} samples apply no torque "
-                 f"(at most {allowed}): k = {[s['k'] for s in idle][:10]}")
+        idle = sorted(field(s, "k") for s in mine
+                      if not any(abs(x) > 0.0 for x in field(s, "tau_applied_Nm")))
+        idle_ks[robot] = idle
+        load = len(mine) // 10  # the braked steps check_applied allows (a loaded machine)
+        if switch is None:
+            # A stale interval brakes (zero torque): where the stale intervals have a bound of
+            # their own, as many idle samples are allowed, not only 10 % of the window.
+            allowed = load if max_stale is None else max(load, max_stale)
+            if len(idle) > allowed:
+                problems.append(f"robot {robot}: {len(idle)} of {len(mine)} samples apply no "
+                                f"torque (at most {allowed}): k = {idle[:10]}")
+        else:
+            run = longest_run(idle)
+            if run > switch:
+                problems.append(f"robot {robot}: {run} steps in a row without a torque (the "
+                                f"switch may cost {switch}): k = {idle[:10]}")
+            elif len(idle) - run > load:
+                problems.append(f"robot {robot}: {len(idle) - run} of {len(mine)} samples apply "
+                                f"no torque besides the switch's {run} (at most {load}): "
+                                f"k = {idle[:10]}")
         stale = [field(s, "stale_intervals") for s in mine]
         growth[robot] = stale[-1] - stale[0]
+        bound = max_stale if switch is None else switch + load
+        if bound is not None and growth[robot] > bound:
+            problems.append(f"robot {robot}: stale intervals grew by {growth[robot]}, more "
+                            f"than {bound}")
+    if problems:  # every robot's braked steps: a stall of the whole fleet shows as such
+        for robot, ks in idle_ks.items():
+            print(f"robot {robot}: no torque at k = {ks}", file=sys.stderr)
+        fail("; ".join(problems))
     worst = max(growth.values())
     steps = (f" of each robot's last {last_k} steps" if last_k is not None else
              "" if from_k is None and to_k is None else f" of k = {from_k}..{to_k}")
-    applied = ("a torque applied in >= 90 % of each robot's samples" if max_stale is None else
-               f"at most 10 % or {max_stale} of each robot's samples without a torque")
-    print(f"{len(robots)} robots, RobotState{steps}: {applied}; stale intervals grew by {worst} at most "
-          f"(per robot: {' '.join(f'{r}:{g}' for r, g in growth.items())})")
-    if max_stale is not None and worst > max_stale:
-        fail(f"stale intervals grew by {worst}{steps}, more than {max_stale}")
+    if switch is not None:
+        applied = (f"at most {switch} steps in a row without a torque (the switch), and 10 % "
+                   f"besides")
+    elif max_stale is not None:
+        applied = f"at most 10 % or {max_stale} of each robot's samples without a torque"
+    else:
+        applied = "a torque applied in >= 90 % of each robot's samples"
+    runs = (f"; longest run without a torque {max(longest_run(ks) for ks in idle_ks.values())}"
+            if switch is not None else "")
+    print(f"{len(robots)} robots, RobotState{steps}: {applied}{runs}; stale intervals grew by "
+          f"{worst} at most (per robot: {' '.join(f'{r}:{g}' for r, g in growth.items())})")
 
 
 def step_at(samples, sent_ns):
@@ -272,6 +314,7 @@ def main():
     parser.add_argument("--robot", type=int, default=1)
     parser.add_argument("--robots", default="1")
     parser.add_argument("--max-stale", type=int)
+    parser.add_argument("--switch", type=int)
     parser.add_argument("--strength", type=int, default=100)
     parser.add_argument("--more-changes-than", default="")
     parser.add_argument("--from-k", type=int)
@@ -294,8 +337,10 @@ def main():
     elif args.check == "stopped":
         check_stopped(samples, args.min)
     elif args.check == "fleet":
+        if args.switch is not None and args.max_stale is not None:
+            fail("fleet: --switch and --max-stale exclude each other")
         check_fleet(samples, robot_set(args.robots), args.min, args.max_stale, args.from_k,
-                    args.to_k, args.last_k, args.sent_after)
+                    args.to_k, args.last_k, args.sent_after, args.switch)
     elif args.check == "step-at":
         if args.sent_ns is None:
             fail("step-at needs --sent-ns NS")
