@@ -6,6 +6,10 @@
 #include <cmath>
 
 namespace nadc::controller {
+namespace {
+/// On state k the planner publishes the reference of step k + 2 (services/planner/planner_app.cpp).
+constexpr long kPlannerLeadSteps = 2;
+}  // namespace
 
 ControllerCore::ControllerCore(const Scenario& scenario, ControllerKind kind,
                                CheckpointStore* checkpoints, double checkpoint_period_s,
@@ -17,6 +21,12 @@ ControllerCore::ControllerCore(const Scenario& scenario, ControllerKind kind,
       on_new_robot_(std::move(on_new_robot)) {
   if (checkpoints_)
     checkpoint_every_steps_ = std::max(1L, std::lround(checkpoint_period_s / scenario.timing.T_s));
+  // The planner answers state k with the reference of k + 2 (services/planner/planner_app.cpp);
+  // a reference newer than that plus the deadline's steps means the plant sampled state
+  // k + 1 + the deadline's steps at least, so state k's torque would be stale when it came.
+  passed_after_steps_ =
+      kPlannerLeadSteps +
+      static_cast<long>(std::ceil(scenario.timing.deadline_s / scenario.timing.T_s));
   if (threads > 1) pool_ = std::make_unique<WorkerPool>(threads);
 }
 
@@ -161,7 +171,9 @@ bool ControllerCore::stepOnce(std::uint32_t id, Robot& r) {
   in.ref_next = ref->ref_next;
   r.out = controller_.step(*r.state, in);
   r.last_sent_ns = s.sent_ns;
-  r.last_superseded = realtime_ && r.pending.size() > 1;
+  r.last_superseded =
+      realtime_ && (r.pending.size() > 1 ||
+                    (r.latest_reference && r.latest_reference->k > k + passed_after_steps_));
   r.last_k = k;
   if (checkpoints_ && (k + 1) % checkpoint_every_steps_ == 0) checkpoints_->offer(id, k, *r.state);
   r.references.erase(r.references.begin(), r.references.upper_bound(k));

@@ -42,9 +42,12 @@ struct StepResult {
   const ControllerOutput* out{nullptr};
   const ControllerState* state{nullptr};  ///< after the step
   std::uint64_t missing_reference{0};     ///< realtime: steps run on the newest reference
-  /// Realtime: a newer state of the robot is already here, so this step trains the estimator
-  /// but its torque is not sent (it would answer an old state: a backlog after a link cut
-  /// would reach the plant as commands for steps another controller already answered).
+  /// Realtime: a newer state of the robot is already here, or the planner's references have
+  /// moved past this state by more than the deadline (the plant is that far ahead: the torque
+  /// would be stale on arrival), so this step trains the estimator but its torque is not sent
+  /// (it would answer an old state: a backlog after a link cut, reaching the controller over
+  /// several passes, would reach the plant as commands for steps another controller already
+  /// answered).
   bool superseded{false};
   /// Its EstimatorDiagnostics is published: k mod diagnostics.every_n_steps = 0.
   bool diagnostics{true};
@@ -112,6 +115,8 @@ class ControllerCore {
   DynamicController controller_;
   CheckpointStore* checkpoints_;
   long checkpoint_every_steps_{0};
+  /// Realtime: a state is old once a reference of a later step than k + this has come.
+  long passed_after_steps_{0};
   NewRobotHook on_new_robot_;
   std::map<std::uint32_t, Robot> robots_;
   std::uint32_t first_robot_{0};      ///< stepReady starts at the first robot id >= this

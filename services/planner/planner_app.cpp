@@ -130,7 +130,8 @@ void PlannerApp::handle(const Event& e) {
   }
   const auto& s = std::get<msg::RobotState>(e);
   Robot& r = *find(s.robot_id());
-  // On state k, the reference of step k+2 (so k+1 is always already there).
+  // On state k, the reference of step k+2 (so k+1 is always already there). The realtime
+  // controller counts on this lead (controller_core.cpp, kPlannerLeadSteps).
   while (r.next_k <= static_cast<long>(s.k()) + 2) publish(r, r.next_k++);
 }
 

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <limits>
 #include <map>
@@ -134,6 +135,43 @@ TEST(ControllerCore, realtime_sends_only_the_answer_to_the_newest_state_and_lear
   EXPECT_FALSE(out[2].superseded);
   EXPECT_EQ(out[2].k, 7);
   EXPECT_EQ(core.estimator(1)->kalman.updates, updates + 3);
+}
+
+TEST(ControllerCore, realtime_does_not_send_the_answer_to_a_state_the_plan_has_passed) {
+  // GIVEN a realtime controller that answered states 0..4; D: the plant's deadline in steps
+  Scenario scenario = lockstepScenario();
+  scenario.timing.mode = TimingMode::kRealtime;
+  const long D = std::lround(std::ceil(scenario.timing.deadline_s / scenario.timing.T_s));
+  ASSERT_GE(D, 1);
+  ControllerCore core(scenario, ControllerKind::kAdaptive, nullptr, 1.0);
+  Loop loop(scenario, 1);
+  loop.run(core, 5);
+  const std::uint32_t updates = core.estimator(1)->kalman.updates;
+  StateSample s = stateOf(loop.plant.sample(0.0, 100));
+  const auto answer = [&](long k, long newest_reference_k) {
+    core.onReference(referenceOf(scenario, 1, newest_reference_k));
+    s.k = k;
+    core.onState(s);
+    std::vector<StepResult> out;
+    core.stepReady([&](const StepResult& r) { out.push_back(r); });
+    EXPECT_EQ(out.size(), 1u) << "state " << k;
+    return out.empty() ? StepResult{} : out[0];
+  };
+  // WHEN state 5 comes alone and the planner's newest reference is that of 5 + 2 + D (the
+  // planner answers state j with reference j + 2: the plant is at state 5 + D, state 5's
+  // deadline not yet passed)  THEN its torque is sent
+  EXPECT_FALSE(answer(5, 5 + 2 + D).superseded);
+  // WHEN state 6 comes alone (a backlog over several passes, after a link cut) and the newest
+  // reference is that of 6 + 2 + D + 1 (the plant D + 1 periods past state 6)  THEN it trains
+  // the estimator, but its torque would be stale at the plant: it is not sent
+  const StepResult passed = answer(6, 6 + 2 + D + 1);
+  EXPECT_TRUE(passed.superseded);
+  EXPECT_EQ(core.estimator(1)->kalman.updates, updates + 2);
+  // WHEN the planner is gone (its newest reference older than the state)  THEN the newest
+  // reference is used and the torque sent, as before
+  const StepResult late = answer(6 + 2 + D + 5, 3);
+  EXPECT_FALSE(late.superseded);
+  EXPECT_EQ(late.missing_reference, passed.missing_reference + 1);
 }
 
 TEST(ControllerCore, lockstep_waits_for_the_reference_of_the_state) {

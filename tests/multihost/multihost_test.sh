@@ -58,6 +58,18 @@ bench=false
 run_s=${NADC_MH_RUN_S:-30}
 kill_at_s=10 # ds: the primary's SIGKILL, seconds after the plant started
 cut_s=3      # link: how long B's link is down [s]
+# standby: B's link goes down this long after the plant started, clear of the scenario's
+# payload and wheel fault at t = 10 s. Cut 5 s after the checks before it (about 10.2 s), the
+# cut once came 0.15 s after the fault, as its innovations reset the estimator (NIS 11 437):
+# the standby took the robot over with its model reset and commanded 239 N m (saturated at
+# 50), and the error peaked at 0.129 m (k = 211), above this test's 0.1 m for the switch alone
+# (the fault alone: 0.029 m), recovered 1 s later: a clean-clone .ci/run failed on it, and
+# 1 of 8 runs here.
+standby_cut_at_s=16
+if [ "$mode" = standby ] && [ "$run_s" -lt $((standby_cut_at_s + cut_s + 8)) ]; then
+  echo "NADC_MH_RUN_S=$run_s: standby needs at least $((standby_cut_at_s + cut_s + 8)) s" >&2
+  exit 2
+fi
 
 make_hosts A B C
 all="${host_addr[A]},${host_addr[B]},${host_addr[C]}"
@@ -171,7 +183,13 @@ if $uses_ds; then
 fi
 
 if [ "$mode" = link ] || [ "$mode" = standby ]; then
-  nap 5
+  if [ "$mode" = standby ]; then
+    wait_s=$(awk -v a="$t1" -v b="$(now_us)" -v at="$standby_cut_at_s" \
+      'BEGIN { w = at - (b - a) / 1e6; printf "%.3f", (w > 0 ? w : 0) }')
+    nap "$wait_s"
+  else
+    nap 5
+  fi
   t_down0=$(now_us)
   host_link B down
   t_cut=$(now_us)
@@ -235,7 +253,9 @@ if ! $bench; then
   # owner's backlog reaches it over two of its passes (a controller sends only its answer to
   # the newest state it has, but cannot know of a state still on the way): at most 2 per
   # change. Measured: 2 for 2 changes idle, 4 for 3 under stress-ng --cpu 2; 64 for 3 before
-  # the newest-state rule.
+  # the newest-state rule. With the cut at 16 s: 5 and 6 for 2 changes (2 of 3 runs); with the
+  # controller's rule for a state the plan has passed (controller_core.hpp, superseded) too:
+  # 1 for 2 changes, 1-5 for 3 (the returning primary's change and the start's), 7 runs.
   check "no duplicated command: $plant_dups for a step already commanded, <= 2 x $plant_changes change(s) of writer at the plant" \
     test "${plant_dups:-x}" -le $((2 * ${plant_changes:-0}))
   guid_of() { sed -n 's/.*WheelTorque writer \([0-9a-f]*\) .*/\1/p' "$work/logs/$1.log" | head -1; }
