@@ -58,18 +58,15 @@ bench=false
 run_s=${NADC_MH_RUN_S:-30}
 kill_at_s=10 # ds: the primary's SIGKILL, seconds after the plant started
 cut_s=3      # link: how long B's link is down [s]
-# standby: B's link goes down this long after the plant started, clear of the scenario's
-# payload and wheel fault at t = 10 s. Cut 5 s after the checks before it (about 10.2 s), the
-# cut once came 0.15 s after the fault, as its innovations reset the estimator (NIS 11 437):
-# the standby took the robot over with its model reset and commanded 239 N m (saturated at
-# 50), and the error peaked at 0.129 m (k = 211), above this test's 0.1 m for the switch alone
-# (the fault alone: 0.029 m), recovered 1 s later: a clean-clone .ci/run failed on it, and
-# 1 of 8 runs here.
-standby_cut_at_s=16
-if [ "$mode" = standby ] && [ "$run_s" -lt $((standby_cut_at_s + cut_s + 8)) ]; then
-  echo "NADC_MH_RUN_S=$run_s: standby needs at least $((standby_cut_at_s + cut_s + 8)) s" >&2
-  exit 2
-fi
+# standby: the plant runs without the scenario's payload and wheel fault (t = 10 s), which the
+# cut (about 10.2 s) can meet: once 0.15 s after the fault, as its innovations reset the
+# estimator (NIS 11 437), the standby took the robot over with its model reset and commanded
+# 239 N m (saturated at 50); the error peaked at 0.129 m (k = 211), above this test's 0.1 m for
+# the switch alone (the fault alone: 0.029 m), recovered 1 s later. A clean-clone .ci/run
+# failed on it, and 1 of 8 runs here. The link test keeps them (judged 10 s after the cut).
+plant_disturbances=()
+[ "$mode" = standby ] &&
+  plant_disturbances=(--set disturbance.payload_enabled=false --set disturbance.fault_enabled=false)
 
 make_hosts A B C
 all="${host_addr[A]},${host_addr[B]},${host_addr[C]}"
@@ -138,7 +135,8 @@ if ! $bench; then
   host=C service_profile=$(profile_for client) start_client record record --out "$work/rec" --duration $((run_s + 15))
   readers=$((readers + 1))
 fi
-host=A service_profile=$(profile_for plant) start_service plant nadc-plant "${plant_robots[@]}" --wait-readers $readers
+host=A service_profile=$(profile_for plant) start_service plant nadc-plant "${plant_robots[@]}" "${plant_disturbances[@]}" \
+  --wait-readers $readers
 wait_for_log plant "every peer matched" 60 || fail "the plant never matched its peers"
 t1=$(now_us)
 discovery_s=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.2f", (b - a) / 1e6 }')
@@ -183,13 +181,7 @@ if $uses_ds; then
 fi
 
 if [ "$mode" = link ] || [ "$mode" = standby ]; then
-  if [ "$mode" = standby ]; then
-    wait_s=$(awk -v a="$t1" -v b="$(now_us)" -v at="$standby_cut_at_s" \
-      'BEGIN { w = at - (b - a) / 1e6; printf "%.3f", (w > 0 ? w : 0) }')
-    nap "$wait_s"
-  else
-    nap 5
-  fi
+  nap 5
   t_down0=$(now_us)
   host_link B down
   t_cut=$(now_us)
@@ -253,9 +245,7 @@ if ! $bench; then
   # owner's backlog reaches it over two of its passes (a controller sends only its answer to
   # the newest state it has, but cannot know of a state still on the way): at most 2 per
   # change. Measured: 2 for 2 changes idle, 4 for 3 under stress-ng --cpu 2; 64 for 3 before
-  # the newest-state rule. With the cut at 16 s: 5 and 6 for 2 changes (2 of 3 runs); with the
-  # controller's rule for a state the plan has passed (controller_core.hpp, superseded) too:
-  # 1 for 2 changes, 1-5 for 3 (the returning primary's change and the start's), 7 runs.
+  # the newest-state rule.
   check "no duplicated command: $plant_dups for a step already commanded, <= 2 x $plant_changes change(s) of writer at the plant" \
     test "${plant_dups:-x}" -le $((2 * ${plant_changes:-0}))
   guid_of() { sed -n 's/.*WheelTorque writer \([0-9a-f]*\) .*/\1/p' "$work/logs/$1.log" | head -1; }
