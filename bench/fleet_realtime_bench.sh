@@ -81,11 +81,10 @@ for N in $SIZES; do
     FNR == 1 { f++ }
     { name = $1; sub(/^nadc-/, "", name); c[f, name] += $2 / hz; t[f] = $3 }
     END { steps = n * 20 * (t[2] - t[1])  # 20 Hz
-          printf "%.0f/%.0f/%.0f/%.0f/%.0f", (c[2, "plant"] - c[1, "plant"]) * 1e6 / steps,
-          (c[2, "planner"] - c[1, "planner"]) * 1e6 / steps,
-          (c[2, "controller"] - c[1, "controller"]) * 1e6 / steps,
-          (c[2, "monitor"] - c[1, "monitor"]) * 1e6 / steps,
-          (c[2, "nadc"] - c[1, "nadc"]) * 1e6 / steps }' "$WORK/cpu0" "$WORK/cpu1")
+          split("plant planner controller monitor nadc", svc, " ")
+          for (i = 1; i <= 5; i++)
+            printf "%s%.0f", (i > 1 ? "/" : ""), (c[2, svc[i]] - c[1, svc[i]]) * 1e6 / steps }' \
+    "$WORK/cpu0" "$WORK/cpu1")
   [ -n "$cpu" ] || cpu=-
   rss=$(awk '{ m[$1] = $2 } END { for (p in m) s += m[p]; printf "%.0f", s / 1024 }' "$WORK/rss")
   echo "$N $stale $rt $cpu $bytes $rss" | awk -v steps="$STEPS" '{

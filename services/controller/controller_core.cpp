@@ -5,11 +5,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "nadc/reference/reference_lead.hpp"
+
 namespace nadc::controller {
-namespace {
-/// On state k the planner publishes the reference of step k + 2 (services/planner/planner_app.cpp).
-constexpr long kPlannerLeadSteps = 2;
-}  // namespace
 
 ControllerCore::ControllerCore(const Scenario& scenario, ControllerKind kind,
                                CheckpointStore* checkpoints, double checkpoint_period_s,
@@ -21,11 +19,11 @@ ControllerCore::ControllerCore(const Scenario& scenario, ControllerKind kind,
       on_new_robot_(std::move(on_new_robot)) {
   if (checkpoints_)
     checkpoint_every_steps_ = std::max(1L, std::lround(checkpoint_period_s / scenario.timing.T_s));
-  // The planner answers state k with the reference of k + 2 (services/planner/planner_app.cpp);
-  // a reference newer than that plus the deadline's steps means the plant sampled state
-  // k + 1 + the deadline's steps at least, so state k's torque would be stale when it came.
+  // The planner answers state k with the reference of k + lead; a reference newer than that plus
+  // the deadline's steps means the plant sampled state k + 1 + the deadline's steps at least,
+  // so state k's torque would be stale when it came.
   passed_after_steps_ =
-      kPlannerLeadSteps +
+      kReferenceLeadSteps +
       static_cast<long>(std::ceil(scenario.timing.deadline_s / scenario.timing.T_s));
   if (threads > 1) pool_ = std::make_unique<WorkerPool>(threads);
 }
@@ -63,7 +61,7 @@ void ControllerCore::onNewRun(std::uint32_t robot_id, long k) {
   r.last_k = k - 1;
   r.latest_reference.reset();
   // The old run's references ahead of its last step; the new run's first ones stay.
-  r.references.erase(r.references.upper_bound(k + 2), r.references.end());
+  r.references.erase(r.references.upper_bound(k + kReferenceLeadSteps), r.references.end());
   spdlog::info("robot {}: new plant run from k = {}, estimator kept", robot_id, k);
 }
 

@@ -6,6 +6,7 @@
 #include <chrono>
 
 #include "nadc/dds/conversions.hpp"
+#include "nadc/reference/reference_lead.hpp"
 #include "nadc/scenario/robot_set.hpp"
 
 namespace nadc::planner {
@@ -130,9 +131,8 @@ void PlannerApp::handle(const Event& e) {
   }
   const auto& s = std::get<msg::RobotState>(e);
   Robot& r = *find(s.robot_id());
-  // On state k, the reference of step k+2 (so k+1 is always already there). The realtime
-  // controller counts on this lead (controller_core.cpp, kPlannerLeadSteps).
-  while (r.next_k <= static_cast<long>(s.k()) + 2) publish(r, r.next_k++);
+  // On state k, the reference of step k + 2 (so k+1 is always already there).
+  while (r.next_k <= static_cast<long>(s.k()) + kReferenceLeadSteps) publish(r, r.next_k++);
 }
 
 void PlannerApp::run() {

@@ -188,7 +188,7 @@ def check_fleet(samples, robots, minimum, max_stale, from_k, to_k, last_k, sent_
     all applying a torque (as check_applied), and the growth of its stale-interval counter.
     With `switch` (a failover in the window), the switch's own run of braked steps is bounded
     by it and the rest of the window is held to check_applied's 10 %."""
-    growth, idle_ks, problems = {}, {}, []
+    growth, idle_ks, runs, problems = {}, {}, {}, []
     for robot in robots:
         mine = [s for s in samples if field(s, "robot_id") == robot]
         if sent_after is not None and mine:
@@ -214,7 +214,7 @@ def check_fleet(samples, robots, minimum, max_stale, from_k, to_k, last_k, sent_
                 problems.append(f"robot {robot}: {len(idle)} of {len(mine)} samples apply no "
                                 f"torque (at most {allowed}): k = {idle[:10]}")
         else:
-            run = longest_run(idle)
+            run = runs[robot] = longest_run(idle)
             if run > switch:
                 problems.append(f"robot {robot}: {run} steps in a row without a torque (the "
                                 f"switch may cost {switch}): k = {idle[:10]}")
@@ -242,9 +242,8 @@ def check_fleet(samples, robots, minimum, max_stale, from_k, to_k, last_k, sent_
         applied = f"at most 10 % or {max_stale} of each robot's samples without a torque"
     else:
         applied = "a torque applied in >= 90 % of each robot's samples"
-    runs = (f"; longest run without a torque {max(longest_run(ks) for ks in idle_ks.values())}"
-            if switch is not None else "")
-    print(f"{len(robots)} robots, RobotState{steps}: {applied}{runs}; stale intervals grew by "
+    longest = f"; longest run without a torque {max(runs.values())}" if runs else ""
+    print(f"{len(robots)} robots, RobotState{steps}: {applied}{longest}; stale intervals grew by "
           f"{worst} at most (per robot: {' '.join(f'{r}:{g}' for r, g in growth.items())})")
 
 
