@@ -35,6 +35,9 @@ prefix=""
 days=30
 owner=""
 base_profile="$here/../profiles/localhost.xml"
+# [bytes] the max message size of a secure profile whose base profile sets one (render_profile):
+# nadc's handshake datagrams are up to 6.2 kB (multihost_secure's capture)
+secure_message_size=8192
 identities=()
 
 die() {
@@ -107,7 +110,14 @@ render_profile() {
     -e "s|@GOVERNANCE@|$(sed_escape "$prefix/governance.p7s")|" \
     -e "s|@PERMISSIONS@|$(sed_escape "$prefix/$name/permissions.p7s")|" \
     "$here/participant_security.xml.in" | sed 's/^/        /')
-  FRAGMENT=$fragment awk '
+  # A base profile whose datagrams fit an MTU (<maxMessageSize>, compose-profile.py) gets
+  # secure_message_size instead: Fast DDS 2.9.1 sizes the authentication handshake's message
+  # (its certificate and signed permissions) by the participant's max message size and cannot
+  # split it ("Cannot serialize ParticipantGenericMessage": no participant is authenticated).
+  FRAGMENT=$fragment SIZE=$secure_message_size awk '
+    /<maxMessageSize>[0-9]+<\/maxMessageSize>/ {
+      sub(/<maxMessageSize>[0-9]+<\/maxMessageSize>/, "<maxMessageSize>" ENVIRON["SIZE"] "</maxMessageSize>")
+    }
     /profile_name="nadc_participant"/ { in_participant = 1 }
     in_participant && !done && /<rtps>/ {
       sub(/<rtps>/, "<rtps>\n" ENVIRON["FRAGMENT"]); done = 1
