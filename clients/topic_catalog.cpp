@@ -141,6 +141,7 @@ json toJson(const msg::RobotState& m) {
           {"true_state", array(m.true_state())},
           {"tau_applied_Nm", array(m.tau_applied_Nm())},
           {"stale_intervals", m.stale_intervals()},
+          {"braked_intervals", m.braked_intervals()},
           {"late_commands", m.late_commands()},
           {"disturbances_applied", m.disturbances_applied()},
           {"realtime", m.realtime()},

@@ -31,6 +31,7 @@ nadc_core_library(robot DEPS nadc_base SOURCES
 # What the robot is to track: reference points, analytic trajectories, waypoint paths.
 nadc_core_library(reference DEPS nadc_base SOURCES
   reference/src/active_plan.cpp
+  reference/src/plan_clock.cpp
   reference/src/plan_spec.cpp
   reference/src/plan_transition.cpp
   reference/src/trajectory.cpp

@@ -288,6 +288,7 @@ void PlantApp::publish(Robot& r, const StateSample& state) {
   msg::RobotState s = dds::makeRobotState(state.robot_id, state.k, state.t_s, state.measured,
                                           state.true_state, state.tau_applied_Nm);
   s.stale_intervals(state.stale_intervals);
+  s.braked_intervals(state.braked_intervals);
   s.late_commands(state.late_commands);
   s.disturbances_applied(state.disturbances_applied);
   s.realtime(state.realtime);

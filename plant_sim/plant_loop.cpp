@@ -45,6 +45,7 @@ StateSample PlantLoop::stateSample(std::int64_t sent_ns) const {
   s.tau_applied_Nm = robot_.lastApplied();
   s.stale_intervals = gate_.counters().stale_intervals;
   s.late_commands = gate_.counters().late_commands;
+  s.braked_intervals = gate_.counters().braked_intervals;
   s.disturbances_applied = disturbances_applied_;
   s.realtime = realtime_;
   s.sent_ns = sent_ns;

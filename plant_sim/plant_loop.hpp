@@ -33,6 +33,7 @@ struct StateSample {
   PlantState true_state{};
   Vec2 tau_applied_Nm{0, 0};  ///< [N m] applied on [t_{k−1}, t_k)
   std::uint64_t stale_intervals{0}, late_commands{0}, disturbances_applied{0};
+  std::uint64_t braked_intervals{0};  ///< intervals run with zero torque (Stop, E-stop)
   bool realtime{false};
   std::int64_t sent_ns{0};  ///< the stamp its answer echoes (the shell's steady clock)
 };

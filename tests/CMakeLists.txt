@@ -33,6 +33,7 @@ nadc_unit_test(kinematic_controller_test SOURCES unit/kinematic_controller_test.
 nadc_unit_test(dynamic_controller_test SOURCES unit/dynamic_controller_test.cpp)
 nadc_unit_test(cautious_law_test SOURCES unit/cautious_law_test.cpp)
 nadc_unit_test(trajectory_test SOURCES unit/trajectory_test.cpp)
+nadc_unit_test(plan_clock_test SOURCES unit/plan_clock_test.cpp)
 nadc_unit_test(plan_transition_test SOURCES unit/plan_transition_test.cpp)
 nadc_unit_test(scenario_test SOURCES unit/scenario_test.cpp LIBS nadc_config)
 nadc_unit_test(robot_set_test SOURCES unit/robot_set_test.cpp)

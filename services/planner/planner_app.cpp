@@ -84,15 +84,16 @@ void PlannerApp::publish(const Robot& robot, long k) {
   msg::Reference r;
   r.robot_id(robot.id);
   r.k(k);
-  // The same expressions as the in-process loop: t = k·T as a double product.
-  r.ref_now(dds::toMsg(robot.plan.at(static_cast<double>(k) * T)));
-  r.ref_next(dds::toMsg(robot.plan.at(static_cast<double>(k + 1) * T)));
+  // The same expressions as the in-process loop: t = k·T as a double product (lockstep; realtime
+  // until a stop sets the plan's clock back).
+  r.ref_now(dds::toMsg(robot.plan.at(robot.clock.time_s(k, T))));
+  r.ref_next(dds::toMsg(robot.plan.at(robot.clock.time_s(k + 1, T))));
   r.plan_id(robot.plan.id());
   reference_writer_->write(&r);
 }
 
 void PlannerApp::acceptPlan(Robot& r, const msg::PlanRequest& p) {
-  const double start_s = static_cast<double>(r.next_k) * scenario_.timing.T_s;
+  const double start_s = r.clock.time_s(r.next_k, scenario_.timing.T_s);
   std::string why;
   std::optional<ActivePlan> plan;
   if (p.plan_id() == 0 || p.plan_id() <= r.plan.id()) {
@@ -111,8 +112,10 @@ void PlannerApp::acceptPlan(Robot& r, const msg::PlanRequest& p) {
     return;
   }
   r.plan = std::move(*plan);
-  spdlog::info("robot {}: plan {} accepted, from reference {} (t = {} s), joined in {:.2f} s", r.id,
-               r.plan.id(), r.next_k, start_s, r.plan.joinDuration_s());
+  const double run_s = static_cast<double>(r.next_k) * scenario_.timing.T_s;
+  spdlog::info("robot {}: plan {} accepted, from reference {} (t = {} s), joined in {:.2f} s{}",
+               r.id, r.plan.id(), r.next_k, run_s, r.plan.joinDuration_s(),
+               start_s != run_s ? fmt::format(", plan time {:.2f} s", start_s) : std::string());
 }
 
 void PlannerApp::handle(const Event& e) {
@@ -123,6 +126,7 @@ void PlannerApp::handle(const Event& e) {
   if (const auto* n = std::get_if<dds::NewPlantRun>(&e)) {
     Robot& r = *find(n->robot_id);
     r.next_k = n->k;
+    r.clock.reset();  // the new run's counters start again
     if (r.plan.id() != 0) r.plan.restartAt(static_cast<double>(n->k) * scenario_.timing.T_s);
     spdlog::info(
         "robot {}: new plant run from k = {}: references from there, plan {} from its start", r.id,
@@ -131,6 +135,10 @@ void PlannerApp::handle(const Event& e) {
   }
   const auto& s = std::get<msg::RobotState>(e);
   Robot& r = *find(s.robot_id());
+  if (realtime_) {
+    r.clock.onState(static_cast<long>(s.k()), s.braked_intervals(), Vec2(s.pose()[0], s.pose()[1]),
+                    r.plan, scenario_.timing.T_s);
+  }
   // On state k, the reference of step k + 2 (so k+1 is always already there).
   while (r.next_k <= static_cast<long>(s.k()) + kReferenceLeadSteps) publish(r, r.next_k++);
 }
@@ -155,7 +163,10 @@ void PlannerApp::run() {
     for (const Event& e : events) handle(e);
   }
   for (const Robot& r : robots_) {
-    spdlog::info("robot {}: published references 0..{}", r.id, r.next_k - 1);
+    spdlog::info(
+        "robot {}: published references 0..{}; plan clock set on {} braked states, "
+        "{:.2f} s behind the run",
+        r.id, r.next_k - 1, r.clock.rejoins(), r.clock.offset_s());
   }
   spdlog::info("refused samples {}, inbox overflows {}", refused_.load(), inbox_.overflowed());
 }

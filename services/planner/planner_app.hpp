@@ -7,7 +7,11 @@
 // from the next reference it publishes: the new plan, translated by the robot's fleet offset,
 // starts there with a join from where the reference is (ActivePlan), so it never jumps. A
 // restarted plant (a new RobotState writer) is a new run from its first k: references from
-// there, the active plan from its beginning.
+// there, the active plan from its beginning. Realtime: while the plant brakes
+// (RobotState.braked_intervals), the plan's clock is set to where the robot is on its plan
+// (PlanClock), so after a stop the reference goes on from the robot. Without it the robot
+// chased a plan that had run on without it, at saturated torque (15 s of stale commands on CI:
+// wheel speeds of 55 rad/s, 7 m of tracking error). Lockstep keeps t = k T.
 #include <atomic>
 #include <memory>
 #include <variant>
@@ -19,6 +23,7 @@
 #include "nadc/dds/service.hpp"
 #include "nadc/dds/types.hpp"
 #include "nadc/reference/active_plan.hpp"
+#include "nadc/reference/plan_clock.hpp"
 #include "nadc/reference/plan_spec.hpp"
 #include "nadc/scenario/scenario.hpp"
 
@@ -40,6 +45,8 @@ class PlannerApp : public dds::Service {
     ActivePlan plan;
     Eigen::Vector2d fleet_offset_m;  ///< [m] this robot's translation (trajectoryForRobot)
     long next_k{0};                  ///< the next reference index to publish
+    /// Reference j is the plan at clock.time_s(j): j·T, set back after a stop (realtime).
+    PlanClock clock;
   };
   /// The robot of `id` (nullptr: another planner's).
   Robot* find(std::uint32_t id);

@@ -187,6 +187,7 @@ TEST_F(PlantLoopRealtime, brakes_on_a_command_older_than_the_deadline_and_counts
   EXPECT_EQ(loop.robot().lastApplied(), Vec2::Zero());
   const StateSample next = loop.sample(late_s + T, ++sent_ns);
   EXPECT_EQ(next.stale_intervals, 1u);
+  EXPECT_EQ(next.braked_intervals, 1u);  // what the planner's plan clock follows
   EXPECT_EQ(next.late_commands, 1u);
   EXPECT_EQ(next.tau_applied_Nm, Vec2::Zero());
   // WHEN a fresh answer comes  THEN it drives again at once (today's rule: stop hold 0)
@@ -239,6 +240,11 @@ TEST_F(PlantLoopRealtime, an_operator_estop_brakes_until_its_clear_and_the_newes
   EXPECT_NE(step(true).level, GateLevel::kEstop);
   EXPECT_EQ(loop.gate().counters().estops, 1u);
   EXPECT_EQ(loop.gate().counters().estop_clears, 1u);
+  // AND the states count every braked interval, the E-stop's too (none of them stale): 9 of
+  // the E-stop and 1 of the Stop after the clear
+  const StateSample after = loop.sample(loop.time_s(), ++sent_ns);
+  EXPECT_EQ(after.braked_intervals, 10u);
+  EXPECT_EQ(after.stale_intervals, 0u);
 }
 
 }  // namespace

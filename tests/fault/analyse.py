@@ -250,6 +250,39 @@ def cmd_resume(a):
     return 1 if failed else 0
 
 
+def cmd_rejoin(a):
+    """After SIGCONT of a stopped controller the robot goes on from where it stopped: the
+    planner's plan clock stopped while the plant braked (RobotState.braked_intervals), so the
+    controller's tracking error |e_k| (EstimatorDiagnostics) over --after-s s from the first
+    non-zero torque stays within --threshold-m, instead of the distance the plan ran on."""
+    states, _, diags, _, signals = load(a.log)
+    if len(signals) < 2:
+        print("no SIGSTOP and SIGCONT")
+        return 2
+    stop, cont = signals[0]["t"], signals[1]["t"]
+    T = a.period_s
+    stopped = next((s for s in states if s["sent"] > stop), None)
+    resumed = next((s for s in states if s["sent"] > cont and not zero(s["tau"])), None)
+    if stopped is None or resumed is None:
+        expect(False, "a RobotState after SIGSTOP and a non-zero torque after SIGCONT")
+        return 1
+    steps = round(a.after_s / T)
+    before = [d["error"] for d in diags if stopped["k"] - steps <= d["k"] < stopped["k"]]
+    after = [d["error"] for d in diags if resumed["k"] <= d["k"] < resumed["k"] + steps]
+    if not before or len(after) < steps // 2:
+        expect(False, f"diagnostics around the stop ({len(before)} before, {len(after)} after)")
+        return 1
+    print(f"stopped at k = {stopped['k']} for {ms(cont - stop) / 1e3:.2f} s, resumed at k = "
+          f"{resumed['k']}; |e| max {max(before):.3f} over {a.after_s} s before the stop, "
+          f"max {max(after):.3f} (mean {sum(after) / len(after):.3f}) over {a.after_s} s from "
+          f"the resume")
+    print(f"rejoin_error_max={max(after):.4f} before_error_max={max(before):.4f}")
+    expect(max(after) <= a.threshold_m,
+           f"the robot rejoined its plan where it stopped: |e| <= {a.threshold_m} over "
+           f"{a.after_s} s from the resume (max {max(after):.3f})")
+    return 1 if failed else 0
+
+
 def window(states, a):
     t0 = states[0]["sent"]
     return [s for s in states if a.from_s * 1e9 <= s["sent"] - t0 <= a.to_s * 1e9]
@@ -417,7 +450,7 @@ def main():
     ap = argparse.ArgumentParser()
     sub = ap.add_subparsers(dest="cmd", required=True)
     for name in ("safe_stop", "health", "resume", "period", "progress", "finite", "counters", "diag",
-                 "converge", "rematch"):
+                 "converge", "rematch", "rejoin"):
         p = sub.add_parser(name)
         p.add_argument("log")
         p.add_argument("--deadline-s", type=float, default=0.1)

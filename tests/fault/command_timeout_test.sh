@@ -8,7 +8,10 @@
 #   - the monitor reports the controller FAULT, and counts deadline misses (first) and the
 #     liveliness loss (after the 1 s lease) separately;
 #   - SIGCONT: the loop resumes and no command answering a state older than the deadline is
-#     applied.
+#     applied; the robot goes on from where it is on its plan (the planner set the plan's clock
+#     while the plant braked): the controller's tracking error over the 3 s from the resume stays
+#     under the error the monitor calls DEGRADED (health.tracking_error_degraded_m). Before the
+#     plan clock it chased the plan that had run on for the 4 s: 3.9 m, at saturated torque.
 # Usage: command_timeout_test.sh kill|stop
 source "$(dirname "$0")/../support/lib.sh"
 enter_private_netns "$@"
@@ -32,6 +35,8 @@ check "health after SIG${kind^^} of the controller" \
   python3 "$analyse" health "$work/logs/watch.log"
 if [ "$kind" = stop ]; then
   check "resume after SIGCONT" python3 "$analyse" resume "$work/logs/watch.log" --deadline-s $deadline_s
+  check "rejoin after SIGCONT" python3 "$analyse" rejoin "$work/logs/watch.log" --after-s 3 \
+    --threshold-m "$("$NADC_BIN_DIR/nadc" scenario | awk '$1 == "tracking_error_degraded_m:" { print $2 }')"
 fi
 check "every torque the plant applied was finite" python3 "$analyse" finite "$work/logs/watch.log"
 if [ "$kind" = stop ]; then  # the same controller (the same DDS writer) resumes: not a new owner
