@@ -16,7 +16,7 @@ namespace nadc::controller {
 
 namespace {
 
-StateSample toSample(const msg::RobotState& s) {
+StateSample toSample(const msg::RobotState& s, std::int64_t received_ns) {
   StateSample out;
   out.robot_id = s.robot_id();
   out.k = static_cast<long>(s.k());
@@ -24,6 +24,7 @@ StateSample toSample(const msg::RobotState& s) {
   out.nu_radps = Vec2{s.nu_radps()[0], s.nu_radps()[1]};
   out.tau_applied_Nm = Vec2{s.tau_applied_Nm()[0], s.tau_applied_Nm()[1]};
   out.sent_ns = s.sent_ns();
+  out.received_ns = received_ns;
   return out;
 }
 
@@ -79,7 +80,7 @@ ControllerApp::ControllerApp(const dds::ServiceOptions& options, ControllerKind 
         if (runs_.isNewRun(s.robot_id(), info)) {
           inbox_.push(dds::NewPlantRun{s.robot_id(), static_cast<long>(s.k())});
         }
-        inbox_.push(s);
+        inbox_.push(ReceivedState{s, dds::steadyNowNs()});
       });
   reference_listener_ = std::make_unique<dds::TakeListener<msg::Reference>>(
       [this](const msg::Reference& r, const dds::fdds::SampleInfo&) {
@@ -147,8 +148,8 @@ void ControllerApp::waitForReaders(std::uint32_t id) {
 void ControllerApp::accept(const Event& event) {
   if (const auto* n = std::get_if<dds::NewPlantRun>(&event)) {
     core_->onNewRun(n->robot_id, n->k);
-  } else if (const auto* s = std::get_if<msg::RobotState>(&event)) {
-    core_->onState(toSample(*s));
+  } else if (const auto* s = std::get_if<ReceivedState>(&event)) {
+    core_->onState(toSample(s->sample, s->received_ns));
   } else {
     core_->onReference(toSample(std::get<msg::Reference>(event)));
   }
@@ -185,7 +186,7 @@ void ControllerApp::run() {
   while (!stopping_.load()) {
     inbox_.drain(events, std::chrono::steady_clock::now() + std::chrono::milliseconds(200));
     for (const Event& e : events) accept(e);
-    core_->stepReady([this](const StepResult& step) { publish(step); });
+    core_->stepReady([this](const StepResult& step) { publish(step); }, dds::steadyNowNs());
     publishDiagnostics();
   }
   core_->finish();

@@ -48,7 +48,12 @@ class ControllerApp : public dds::Service {
   void stop() override;
 
  private:
-  using Event = std::variant<msg::RobotState, msg::Reference, dds::NewPlantRun>;
+  /// A RobotState with this controller's steady clock at its arrival (its age: ControllerCore).
+  struct ReceivedState {
+    msg::RobotState sample;
+    std::int64_t received_ns;
+  };
+  using Event = std::variant<ReceivedState, msg::Reference, dds::NewPlantRun>;
 
   void accept(const Event& event);
   /// Writes a step's torque; keeps its diagnostics for publishDiagnostics.

@@ -25,6 +25,7 @@ ControllerCore::ControllerCore(const Scenario& scenario, ControllerKind kind,
   passed_after_steps_ =
       kReferenceLeadSteps +
       static_cast<long>(std::ceil(scenario.timing.deadline_s / scenario.timing.T_s));
+  deadline_ns_ = std::llround(scenario.timing.deadline_s * 1e9);
   if (threads > 1) pool_ = std::make_unique<WorkerPool>(threads);
 }
 
@@ -67,6 +68,16 @@ void ControllerCore::onNewRun(std::uint32_t robot_id, long k) {
 
 void ControllerCore::onState(const StateSample& s) {
   Robot& r = robot(s.robot_id);
+  if (realtime_ && s.received_ns != 0) {
+    // The least receive − send bounds the offset of the plant's clock from above (by the least
+    // latency), on one host or across hosts; 1/10 000 of the time since: a drift of 100 ppm.
+    const std::int64_t offset = s.received_ns - s.sent_ns;
+    r.clock_offset_ns =
+        r.clock_offset_ns
+            ? std::min(offset, *r.clock_offset_ns + (s.received_ns - r.offset_seen_ns) / 10000)
+            : offset;
+    r.offset_seen_ns = s.received_ns;
+  }
   if (s.k <= r.last_k) return;  // a duplicate or an old sample
   r.pending[s.k] = s;
 }
@@ -79,7 +90,8 @@ void ControllerCore::onReference(const ReferenceSample& ref) {
   if (!r.latest_reference || ref.k >= r.latest_reference->k) r.latest_reference = ref;
 }
 
-std::size_t ControllerCore::stepReady(const Publish& publish) {
+std::size_t ControllerCore::stepReady(const Publish& publish, std::int64_t now_ns) {
+  now_ns_ = now_ns;
   // From a robot one further on each pass (round robin): the robots stepped last get their
   // torques last, and a fixed order made the highest ids the late ones of a loaded machine.
   const auto first = robots_.lower_bound(first_robot_);
@@ -169,8 +181,12 @@ bool ControllerCore::stepOnce(std::uint32_t id, Robot& r) {
   in.ref_next = ref->ref_next;
   r.out = controller_.step(*r.state, in);
   r.last_sent_ns = s.sent_ns;
+  // Its age on the plant's clock: sent, then now − the offset (an upper bound of the offset:
+  // the age is never overestimated). Older than the deadline, its torque would be refused.
+  const bool too_old = now_ns_ != 0 && s.received_ns != 0 && r.clock_offset_ns &&
+                       now_ns_ - *r.clock_offset_ns - s.sent_ns > deadline_ns_;
   r.last_superseded =
-      realtime_ && (r.pending.size() > 1 ||
+      realtime_ && (r.pending.size() > 1 || too_old ||
                     (r.latest_reference && r.latest_reference->k > k + passed_after_steps_));
   r.last_k = k;
   if (checkpoints_ && (k + 1) % checkpoint_every_steps_ == 0) checkpoints_->offer(id, k, *r.state);

@@ -24,6 +24,8 @@ struct StateSample {
   Vec2 nu_radps{0, 0};        ///< sampled ν_k
   Vec2 tau_applied_Nm{0, 0};  ///< [N m] applied on [t_{k−1}, t_k)
   std::int64_t sent_ns{0};    ///< the plant's stamp, echoed by the answer
+  /// [ns] this controller's steady clock when the sample arrived (0: unknown, age not judged)
+  std::int64_t received_ns{0};
 };
 
 /// A Reference as the controller uses it.
@@ -44,7 +46,8 @@ struct StepResult {
   std::uint64_t missing_reference{0};     ///< realtime: steps run on the newest reference
   /// Realtime: a newer state of the robot is already here, or the planner's references have
   /// moved past this state by more than the deadline (the plant is that far ahead: the torque
-  /// would be stale on arrival), so this step trains the estimator but its torque is not sent
+  /// would be stale on arrival), or the state is older than the deadline by this controller's
+  /// estimate of the plant's clock, so this step trains the estimator but its torque is not sent
   /// (it would answer an old state: a backlog after a link cut, reaching the controller over
   /// several passes, would reach the plant as commands for steps another controller already
   /// answered).
@@ -72,8 +75,9 @@ class ControllerCore {
   void onNewRun(std::uint32_t robot_id, long k);
   /// Steps every robot while its oldest unanswered state has its reference (realtime: or a
   /// newest one); `publish` is called once per step, on this thread, in each robot's k order.
-  /// Returns the steps taken.
-  std::size_t stepReady(const Publish& publish);
+  /// Returns the steps taken. `now_ns`: this controller's steady clock (realtime: a state older
+  /// than the deadline is not answered; 0: ages not judged).
+  std::size_t stepReady(const Publish& publish, std::int64_t now_ns = 0);
   /// Clean stop: logs each robot's counts and checkpoints it.
   void finish();
 
@@ -102,6 +106,10 @@ class ControllerCore {
     bool last_superseded{false};   ///< the last step's StepResult::superseded
     std::uint64_t missing_reference{0};
     std::uint64_t state_gaps{0};  ///< steps whose previous state never came (history restarted)
+    /// [ns] the plant's clock against this one: the least received_ns − sent_ns seen (the
+    /// offset plus the least latency), let up by 100 µs a second to follow a drift.
+    std::optional<std::int64_t> clock_offset_ns;
+    std::int64_t offset_seen_ns{0};  ///< received_ns of the sample that last set it
   };
 
   Robot& robot(std::uint32_t id);
@@ -117,6 +125,8 @@ class ControllerCore {
   long checkpoint_every_steps_{0};
   /// Realtime: a state is old once a reference of a later step than k + this has come.
   long passed_after_steps_{0};
+  std::int64_t deadline_ns_{0};  ///< timing.deadline_s
+  std::int64_t now_ns_{0};       ///< stepReady's now_ns
   NewRobotHook on_new_robot_;
   std::map<std::uint32_t, Robot> robots_;
   std::uint32_t first_robot_{0};      ///< stepReady starts at the first robot id >= this

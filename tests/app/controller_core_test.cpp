@@ -174,6 +174,45 @@ TEST(ControllerCore, realtime_does_not_send_the_answer_to_a_state_the_plan_has_p
   EXPECT_EQ(late.missing_reference, passed.missing_reference + 1);
 }
 
+TEST(ControllerCore, realtime_does_not_send_the_answer_to_a_state_older_than_the_deadline) {
+  // GIVEN a realtime controller that answered states 0..4, whose plant's clock is 7 s behind
+  // its own (another host) with 2 ms of latency at least; the references keep up
+  Scenario scenario = lockstepScenario();
+  scenario.timing.mode = TimingMode::kRealtime;
+  const std::int64_t deadline_ns = std::llround(scenario.timing.deadline_s * 1e9);
+  const std::int64_t T_ns = std::llround(scenario.timing.T_s * 1e9);
+  const std::int64_t offset_ns = 7'000'000'000, latency_ns = 2'000'000;
+  ControllerCore core(scenario, ControllerKind::kAdaptive, nullptr, 1.0);
+  Loop loop(scenario, 1);
+  loop.run(core, 5);
+  StateSample s = stateOf(loop.plant.sample(0.0, 100));
+  const auto answer = [&](long k, std::int64_t received_late_ns, std::int64_t stepped_late_ns) {
+    core.onReference(referenceOf(scenario, 1, k));
+    s.k = k;
+    s.sent_ns = k * T_ns;
+    s.received_ns = s.sent_ns + offset_ns + latency_ns + received_late_ns;
+    core.onState(s);
+    std::vector<StepResult> out;
+    core.stepReady([&](const StepResult& r) { out.push_back(r); }, s.received_ns + stepped_late_ns);
+    EXPECT_EQ(out.size(), 1u) << "state " << k;
+    return out.empty() ? StepResult{} : out[0];
+  };
+  // WHEN states come with the least latency and are stepped at once  THEN answered
+  EXPECT_FALSE(answer(5, 0, 0).superseded);
+  EXPECT_FALSE(answer(6, 0, 0).superseded);
+  // WHEN one is stepped just within the deadline of its sending  THEN answered
+  EXPECT_FALSE(answer(7, 0, deadline_ns - latency_ns).superseded);
+  // WHEN one arrives 3 s late (a backlog after a link cut, one state a pass), or is stepped so
+  // late that even its age less the least latency (the estimate: never above the true age) is
+  // past the deadline  THEN stepped, but its torque is not sent: the plant would refuse it
+  EXPECT_TRUE(answer(8, 3'000'000'000, 0).superseded);
+  EXPECT_FALSE(answer(9, 0, deadline_ns).superseded);  // true age deadline + latency: kept
+  EXPECT_TRUE(answer(10, 0, deadline_ns + 1'000'000).superseded);
+  // AND the late arrival did not move the clock estimate: the next fresh state is answered
+  EXPECT_FALSE(answer(11, 0, 0).superseded);
+  EXPECT_EQ(core.lastStep(1), 11);
+}
+
 TEST(ControllerCore, lockstep_waits_for_the_reference_of_the_state) {
   const Scenario scenario = lockstepScenario();
   ControllerCore core(scenario, ControllerKind::kAdaptive, nullptr, 1.0);
