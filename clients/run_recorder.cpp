@@ -13,6 +13,7 @@ RunRecorder::RunRecorder(const std::string& profile_file, int domain, bool realt
                          const std::vector<std::uint32_t>& robot_ids, long diagnostics_every_n)
     : diagnostics_every_n_(diagnostics_every_n) {
   for (std::uint32_t id : robot_ids) robots_[id];
+  const dds::QosProfiles qos = dds::qosProfiles(realtime);
   state_listener_ = std::make_unique<dds::TakeListener<msg::RobotState>>(
       [this](const msg::RobotState& s, const dds::fdds::SampleInfo&) {
         std::lock_guard lock(mutex_);
@@ -21,7 +22,8 @@ RunRecorder::RunRecorder(const std::string& profile_file, int domain, bool realt
         last_state_at_ = std::chrono::steady_clock::now();
         it->second.states[static_cast<long>(s.k())] = s;
         updateComplete(it->second);
-      });
+      },
+      qos.batched);
   reference_listener_ = std::make_unique<dds::TakeListener<msg::Reference>>(
       [this](const msg::Reference& r, const dds::fdds::SampleInfo&) {
         std::lock_guard lock(mutex_);
@@ -29,7 +31,8 @@ RunRecorder::RunRecorder(const std::string& profile_file, int domain, bool realt
         if (it == robots_.end()) return;
         it->second.references[static_cast<long>(r.k())] = r;
         updateComplete(it->second);
-      });
+      },
+      qos.batched);
   diag_listener_ = std::make_unique<dds::TakeListener<msg::EstimatorDiagnostics>>(
       [this](const msg::EstimatorDiagnostics& d, const dds::fdds::SampleInfo&) {
         std::lock_guard lock(mutex_);
@@ -37,7 +40,8 @@ RunRecorder::RunRecorder(const std::string& profile_file, int domain, bool realt
         if (it == robots_.end()) return;
         it->second.diagnostics[static_cast<long>(d.k())] = d;
         updateComplete(it->second);
-      });
+      },
+      qos.batched);
   torque_listener_ = std::make_unique<dds::TakeListener<msg::WheelTorque>>(
       [this](const msg::WheelTorque& w, const dds::fdds::SampleInfo&) {
         torque_samples_.fetch_add(1);
@@ -51,25 +55,29 @@ RunRecorder::RunRecorder(const std::string& profile_file, int domain, bool realt
         if (w.state_sent_ns() <= 0) return;
         it->second.round_trip_us.push_back(static_cast<double>(w.sent_ns() - w.state_sent_ns()) *
                                            1e-3);
-      });
+      },
+      qos.batched);
   health_listener_ = std::make_unique<dds::TakeListener<msg::HealthStatus>>(
       [this](const msg::HealthStatus&, const dds::fdds::SampleInfo&) {
         health_samples_.fetch_add(1);
       });
 
-  const dds::QosProfiles qos = dds::qosProfiles(realtime);
   participant_ = std::make_unique<dds::Participant>(profile_file, domain, "recorder");
-  auto* state_topic = dds::topicOf<msg::RobotState>(*participant_, dds::topic::kRobotState);
-  auto* ref_topic = dds::topicOf<msg::Reference>(*participant_, dds::topic::kReference);
+  auto& p = *participant_;
+  const bool batched = qos.batched;  // lockstep: the batch topics (batching.hpp)
+  auto* state_topic = dds::sampleTopicOf<msg::RobotState>(p, dds::topic::kRobotState, batched);
+  auto* ref_topic = dds::sampleTopicOf<msg::Reference>(p, dds::topic::kReference, batched);
   auto* diag_topic =
-      dds::topicOf<msg::EstimatorDiagnostics>(*participant_, dds::topic::kDiagnostics);
-  auto* torque_topic = dds::topicOf<msg::WheelTorque>(*participant_, dds::topic::kWheelTorque);
-  auto* health_topic = dds::topicOf<msg::HealthStatus>(*participant_, dds::topic::kHealth);
-  participant_->reader(state_topic, qos.observer_reader, state_listener_.get());
-  participant_->reader(ref_topic, qos.observer_reader, reference_listener_.get());
-  participant_->reader(diag_topic, qos.observer_reader, diag_listener_.get());
-  participant_->reader(torque_topic, qos.torque_observer_reader, torque_listener_.get());
-  participant_->reader(health_topic, "realtime_reader", health_listener_.get());
+      dds::sampleTopicOf<msg::EstimatorDiagnostics>(p, dds::topic::kDiagnostics, batched);
+  auto* torque_topic = dds::sampleTopicOf<msg::WheelTorque>(p, dds::topic::kWheelTorque, batched);
+  auto* health_topic = dds::topicOf<msg::HealthStatus>(p, dds::topic::kHealth);
+  const std::string& observer = batched ? qos.batch_reader : qos.observer_reader;
+  p.reader(state_topic, observer, state_listener_.get());
+  p.reader(ref_topic, observer, reference_listener_.get());
+  p.reader(diag_topic, observer, diag_listener_.get());
+  p.reader(torque_topic, batched ? qos.batch_reader : qos.torque_observer_reader,
+           torque_listener_.get());
+  p.reader(health_topic, "realtime_reader", health_listener_.get());
 }
 
 RunRecorder::~RunRecorder() { participant_.reset(); }

@@ -30,23 +30,22 @@ TorqueSample toSample(const msg::WheelTorque& w, const dds::fdds::SampleInfo& in
 /// How long a lockstep state waits for its answer before it is sent again.
 constexpr auto kResendAfter = std::chrono::milliseconds(500);
 
-/// Lockstep flow control: after this many states the plant waits until every RobotState
+/// Lockstep flow control: after this many RobotState batches the plant waits until every
 /// reader acknowledged them. Without it a slow reader (a monitor, a recorder) of a fleet falls
 /// behind without bound, and Fast DDS 2.9.1 then pays O(lag) per sample: a writer's ReaderProxy
 /// keeps the reader's unacknowledged changes in a ResourceLimitedVector that grows by one
 /// element at a time beyond allocated_samples (resource_limits_from_history with increment 1),
 /// copying the whole vector on every write — 100 robots ran 5x slower as the run went on. Well
 /// below allocated_samples (4096), so that vector never grows.
-constexpr long kAckEveryStates = 1024;
+constexpr std::uint64_t kAckEveryBatches = 1024;
 
-/// Lockstep flow control: at most this many states unanswered at once. Every state fans out to
-/// 4 readers and is answered by a reference, a torque and diagnostics to 2 readers each, all
-/// as separate datagrams; a whole fleet's burst at once overflowed the slowest reader's socket
-/// (then it waits for repairs). bench/fleet_bench.sh, 2 cores, one run each: 100 robots 3480
-/// robot-steps/s unbounded, 4230 with 32; 1000 robots 690 unbounded (10.2 kB per robot-step on
-/// loopback), 940 with 32 (7.1 kB); 64 no better than 32. (Those runs also took samples in
-/// loaned batches, since reverted; with 32 and without them: 4430 and 3070.)
-constexpr std::size_t kStatesInFlight = 32;
+/// Lockstep flow control: at most this many states unanswered at once. Sent one sample per
+/// state, every state fanned out to 4 readers and was answered by a reference, a torque and
+/// diagnostics to 2 readers each, all as separate datagrams, and a whole fleet's burst at once
+/// overflowed the slowest reader's socket: 32 was best (bench/fleet_bench.sh, 100 robots: 3480
+/// robot-steps/s unbounded, 4230-4430 with 32; 1000 robots 690 and 940). Batched (batching.hpp),
+/// a pass's states are a few samples, and the controller answers each batch as it steps it.
+constexpr std::size_t kStatesInFlight = 1024;
 
 }  // namespace
 
@@ -97,6 +96,7 @@ PlantApp::PlantApp(const dds::ServiceOptions& options)
   claim_.started_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
                           std::chrono::system_clock::now().time_since_epoch())
                           .count();
+  const dds::QosProfiles qos = dds::qosProfiles(realtime_);
   torque_listener_ = std::make_unique<dds::TakeListener<msg::WheelTorque>>(
       [this](const msg::WheelTorque& w, const dds::fdds::SampleInfo& info) {
         Robot* r = find(w.robot_id());
@@ -106,8 +106,9 @@ PlantApp::PlantApp(const dds::ServiceOptions& options)
           refused_.fetch_add(1);
           return;
         }
-        torques_.push(sample);
-      });
+        torques_.push(sample, /*notify=*/false);
+      },
+      qos.batched, [this] { torques_.notify(); });
   disturbance_listener_ = std::make_unique<dds::TakeListener<msg::Disturbance>>(
       [this](const msg::Disturbance& d, const dds::fdds::SampleInfo&) {
         if (d.robot_id() == 0 || find(d.robot_id()) != nullptr) disturbances_.push(d);
@@ -118,18 +119,23 @@ PlantApp::PlantApp(const dds::ServiceOptions& options)
       });
   claim_listener_ = std::make_unique<ClaimListener>(*this);
 
-  const dds::QosProfiles qos = dds::qosProfiles(realtime_);
   const std::string name = participantName("plant", ids_);
   created_ = Clock::now();
   participant_ =
       std::make_unique<dds::Participant>(dds::resolveProfileFile(options.profile), options.domain,
                                          name, claim_listener_.get(), encodeClaim(claim_));
   auto* state_topic = dds::topicOf<msg::RobotState>(*participant_, dds::topic::kRobotState);
-  auto* torque_topic = dds::topicOf<msg::WheelTorque>(*participant_, dds::topic::kWheelTorque);
+  auto* torque_topic =
+      dds::sampleTopicOf<msg::WheelTorque>(*participant_, dds::topic::kWheelTorque, qos.batched);
   auto* disturbance_topic = dds::topicOf<msg::Disturbance>(*participant_, dds::topic::kDisturbance);
-  state_writer_ = participant_->writer(state_topic, qos.control_writer);
-  dds::requireInstances(state_writer_, qos.control_writer, ids_.size());
-  torque_reader_ = participant_->reader(torque_topic, qos.torque_reader, torque_listener_.get());
+  dds::fdds::DataWriter* state_writer = participant_->writer(state_topic, qos.control_writer);
+  dds::requireInstances(state_writer, qos.control_writer, ids_.size());
+  states_ = std::make_unique<dds::SampleWriter<msg::RobotState>>(
+      state_writer, qos.batched ? dds::batchWriterOf<msg::RobotState>(
+                                      *participant_, dds::topic::kRobotState, qos.batch_writer)
+                                : nullptr);
+  torque_reader_ = participant_->reader(
+      torque_topic, qos.batched ? qos.batch_reader : qos.torque_reader, torque_listener_.get());
   participant_->reader(disturbance_topic, qos.command_reader, disturbance_listener_.get());
   participant_->reader(dds::topicOf<msg::GateRequest>(*participant_, dds::topic::kGateRequest),
                        qos.command_reader, gate_listener_.get());
@@ -168,7 +174,7 @@ bool PlantApp::waitForPeers() {
   };
   const auto timeout = std::chrono::seconds(60);
   if (!dds::waitForWriters(torque_reader_, 1, timeout, keep) ||
-      !dds::waitForReaders(state_writer_, options_.wait_readers, timeout, keep)) {
+      !states_->waitForReaders(options_.wait_readers, timeout, keep)) {
     return false;
   }
   // Another plant's claim comes with its participant's announcements, which a running
@@ -295,7 +301,7 @@ void PlantApp::publish(Robot& r, const StateSample& state) {
   s.sent_ns(state.sent_ns);
   r.sent = Clock::now();
   r.answered = false;
-  state_writer_->write(&s);
+  states_->write(s);
 }
 
 void PlantApp::idleUntilStopped() {
@@ -333,8 +339,8 @@ void PlantApp::runLockstep() {
   for (auto& r : robots_) waiting.push_back(r.get());
   std::size_t in_flight = 0;
   std::size_t running = robots_.size();
-  long unacknowledged = 0;  ///< states since the last wait for acknowledgments
-  bool integrated = true;   ///< something to publish: the start, or an interval integrated
+  std::uint64_t acknowledged = 0;  ///< batches written at the last wait for acknowledgments
+  bool integrated = true;          ///< something to publish: the start, or an interval integrated
   while (running > 0 && !stopping_.load()) {
     if (integrated) {
       // Between the interval integrated and the next state, as for one robot: what arrived
@@ -345,11 +351,11 @@ void PlantApp::runLockstep() {
         Robot& r = *waiting.front();
         publish(r, r.loop.sample(0.0, dds::steadyNowNs()));
         ++in_flight;
-        ++unacknowledged;
       }
-      if (unacknowledged >= kAckEveryStates) {
-        state_writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
-        unacknowledged = 0;
+      states_->flush();
+      if (states_->batches() - acknowledged >= kAckEveryBatches) {
+        states_->waitForAcknowledgments(eprosima::fastrtps::Duration_t(5, 0));
+        acknowledged = states_->batches();
       }
     }
     takeTorques(Clock::now() + kResendAfter);
@@ -373,6 +379,7 @@ void PlantApp::runLockstep() {
         publish(*r, r->loop.resend(dds::steadyNowNs()));
       }
     }
+    states_->flush();
   }
 }
 

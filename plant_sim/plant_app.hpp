@@ -5,10 +5,11 @@
 // robot has its own scenario offset, noise stream, disturbances, k and gate.
 // Lockstep: the plant is each robot's clock — it publishes RobotState k of a robot and
 // integrates k → k+1 only after that robot's WheelTorque k arrived (the robots advance
-// independently). Realtime: every T on the wall clock it samples every robot and integrates
-// each with its newest torque as its command gate allows (zero torque, counted, when the newest
-// command is older than timing.deadline_s). An operator's GateRequest (E-stop, clear) goes to
-// the robot's gate at its next interval; GateStatus reports the gate's level.
+// independently; the states of one pass go out as one batch, batching.hpp). Realtime: every T on
+// the wall clock it samples every robot and integrates each with its newest torque as its command
+// gate allows (zero torque, counted, when the newest command is older than timing.deadline_s). An
+// operator's GateRequest (E-stop, clear) goes to the robot's gate at its next interval; GateStatus
+// reports the gate's level.
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -18,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "nadc/dds/batching.hpp"
 #include "nadc/dds/mailbox.hpp"
 #include "nadc/dds/participant.hpp"
 #include "nadc/dds/service.hpp"
@@ -93,7 +95,7 @@ class PlantApp : public dds::Service {
   std::unique_ptr<dds::TakeListener<msg::Disturbance>> disturbance_listener_;
   std::unique_ptr<dds::TakeListener<msg::GateRequest>> gate_listener_;
   std::unique_ptr<dds::Participant> participant_;
-  dds::fdds::DataWriter* state_writer_{nullptr};
+  std::unique_ptr<dds::SampleWriter<msg::RobotState>> states_;  ///< batched in lockstep
   dds::fdds::DataWriter* gate_writer_{nullptr};
   dds::fdds::DataReader* torque_reader_{nullptr};
 };

@@ -105,6 +105,56 @@
       </times>
     </data_reader>
 
+    <!-- lockstep batches (nadc/RobotStateBatch, ReferenceBatch, WheelTorqueBatch,
+         EstimatorDiagnosticsBatch: services/common/include/nadc/dds/batching.hpp): the
+         lockstep QoS above for a topic without a key (one instance per writer), a history as
+         deep in samples as a robot's, and payloads allocated at each sample's own size and
+         reused (DYNAMIC_REUSABLE): the default PREALLOCATED gives every sample of the history
+         the type's maximum size, 256 states = 48 kB, 64 diagnostics = 66 kB. -->
+    <data_writer profile_name="lockstep_batch_writer">
+      <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
+        <reliability><kind>RELIABLE</kind><max_blocking_time><sec>5</sec></max_blocking_time></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <disable_heartbeat_piggyback>true</disable_heartbeat_piggyback>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>100000</depth></historyQos>
+        <resourceLimitsQos>
+          <max_samples>100000</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>100000</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <times>
+        <heartbeatPeriod><nanosec>20000000</nanosec></heartbeatPeriod>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
+      </times>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+    </data_writer>
+    <data_reader profile_name="lockstep_batch_reader">
+      <qos>
+        <data_sharing><kind>OFF</kind></data_sharing>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>100000</max_samples>
+          <max_instances>1</max_instances>
+          <max_samples_per_instance>100000</max_samples_per_instance>
+          <allocated_samples>64</allocated_samples>
+        </resourceLimitsQos>
+      </topic>
+      <times>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
+      </times>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+    </data_reader>
+
     <!-- realtime control topics (RobotState, WheelTorque): newest value wins; 200 ms
          without a sample is a missed deadline; a writer whose process has not asserted it
          for 1 s (killed, stopped) is not alive. MANUAL_BY_TOPIC, asserted by

@@ -64,8 +64,15 @@ ControllerApp::ControllerApp(const dds::ServiceOptions& options, ControllerKind 
   core_ = std::make_unique<ControllerCore>(
       scenario_, kind, checkpoints_.get(), checkpoints.period_s,
       [this](std::uint32_t id) { waitForReaders(id); }, threads);
+  const dds::QosProfiles qos = dds::qosProfiles(realtime_);
+  // Realtime shards read content-filtered topics; a lockstep batch carries every robot of its
+  // writer's pass, so a shard drops the others' here.
+  const auto served_id = [shard, batched = qos.batched](std::uint32_t id) {
+    return !batched || !shard || shard->owns(id);
+  };
   state_listener_ = std::make_unique<dds::TakeListener<msg::RobotState>>(
-      [this](const msg::RobotState& s, const dds::fdds::SampleInfo& info) {
+      [this, served_id](const msg::RobotState& s, const dds::fdds::SampleInfo& info) {
+        if (!served_id(s.robot_id())) return;
         if (!dds::isValid(s)) {
           refused_.fetch_add(1);
           return;
@@ -78,35 +85,47 @@ ControllerApp::ControllerApp(const dds::ServiceOptions& options, ControllerKind 
           return;
         }
         if (runs_.isNewRun(s.robot_id(), info)) {
-          inbox_.push(dds::NewPlantRun{s.robot_id(), static_cast<long>(s.k())});
+          inbox_.push(dds::NewPlantRun{s.robot_id(), static_cast<long>(s.k())}, false);
         }
-        inbox_.push(ReceivedState{s, dds::steadyNowNs()});
-      });
+        inbox_.push(ReceivedState{s, dds::steadyNowNs()}, false);
+      },
+      qos.batched, [this] { inbox_.notify(); });
   reference_listener_ = std::make_unique<dds::TakeListener<msg::Reference>>(
-      [this](const msg::Reference& r, const dds::fdds::SampleInfo&) {
+      [this, served_id](const msg::Reference& r, const dds::fdds::SampleInfo&) {
+        if (!served_id(r.robot_id())) return;
         if (!dds::isValid(r)) {
           refused_.fetch_add(1);
           return;
         }
-        inbox_.push(r);
-      });
-  const dds::QosProfiles qos = dds::qosProfiles(realtime_);
+        inbox_.push(r, false);
+      },
+      qos.batched, [this] { inbox_.notify(); });
   participant_ = std::make_unique<dds::Participant>(dds::resolveProfileFile(options.profile),
                                                     options.domain, "controller", nullptr,
                                                     controllerIdentity(ownership_strength));
-  auto* state_topic = dds::topicOf<msg::RobotState>(*participant_, dds::topic::kRobotState);
-  auto* ref_topic = dds::topicOf<msg::Reference>(*participant_, dds::topic::kReference);
-  auto* torque_topic = dds::topicOf<msg::WheelTorque>(*participant_, dds::topic::kWheelTorque);
-  auto* diag_topic =
-      dds::topicOf<msg::EstimatorDiagnostics>(*participant_, dds::topic::kDiagnostics);
-  torque_writer_ = participant_->writer(torque_topic, qos.torque_writer, ownership_strength);
-  diagnostics_writer_ = participant_->writer(diag_topic, qos.stream_writer);
+  auto& p = *participant_;
+  auto* state_topic = dds::sampleTopicOf<msg::RobotState>(p, dds::topic::kRobotState, qos.batched);
+  auto* ref_topic = dds::sampleTopicOf<msg::Reference>(p, dds::topic::kReference, qos.batched);
+  auto* torque_topic = dds::topicOf<msg::WheelTorque>(p, dds::topic::kWheelTorque);
+  auto* diag_topic = dds::topicOf<msg::EstimatorDiagnostics>(p, dds::topic::kDiagnostics);
+  torques_ = std::make_unique<dds::SampleWriter<msg::WheelTorque>>(
+      p.writer(torque_topic, qos.torque_writer, ownership_strength),
+      qos.batched
+          ? dds::batchWriterOf<msg::WheelTorque>(p, dds::topic::kWheelTorque, qos.batch_writer)
+          : nullptr);
+  diagnostics_ = std::make_unique<dds::SampleWriter<msg::EstimatorDiagnostics>>(
+      p.writer(diag_topic, qos.stream_writer),
+      qos.batched ? dds::batchWriterOf<msg::EstimatorDiagnostics>(p, dds::topic::kDiagnostics,
+                                                                  qos.batch_writer)
+                  : nullptr);
   const auto served = [&](dds::fdds::Topic* topic) -> dds::fdds::TopicDescription* {
-    if (!shard) return topic;
-    return dds::shardTopic(participant_->get(), topic, *shard);
+    if (!shard || qos.batched) return topic;
+    return dds::shardTopic(p.get(), topic, *shard);
   };
-  participant_->reader(served(state_topic), qos.control_reader, state_listener_.get());
-  participant_->reader(served(ref_topic), qos.reference_reader, reference_listener_.get());
+  const std::string& state_profile = qos.batched ? qos.batch_reader : qos.control_reader;
+  const std::string& ref_profile = qos.batched ? qos.batch_reader : qos.reference_reader;
+  p.reader(served(state_topic), state_profile, state_listener_.get());
+  p.reader(served(ref_topic), ref_profile, reference_listener_.get());
   spdlog::info("{} controller ready ({} mode, domain {}, ownership strength {}{}{}{})",
                kind == ControllerKind::kAdaptive ? "adaptive" : "non-adaptive",
                realtime_ ? "realtime" : "lockstep", options.domain, ownership_strength,
@@ -121,7 +140,7 @@ ControllerApp::ControllerApp(const dds::ServiceOptions& options, ControllerKind 
                             : std::string());
   // Equal strengths: every reader keeps the writer with the lower GUID (DDS's tie-break).
   spdlog::info("WheelTorque writer {} (ownership strength {})",
-               dds::writerName(dds::writerId(*torque_writer_)), ownership_strength);
+               dds::writerName(dds::writerId(*torques_->primary())), ownership_strength);
 }
 
 ControllerApp::~ControllerApp() { participant_.reset(); }
@@ -138,9 +157,9 @@ void ControllerApp::waitForReaders(std::uint32_t id) {
   if (realtime_) return;
   const auto keep = [this] { return !stopping_.load(); };
   const auto timeout = std::chrono::seconds(10);
-  if (!dds::waitForReaders(torque_writer_, static_cast<int>(runs_.plants()) + torque_observers_,
-                           timeout, keep) ||
-      !dds::waitForReaders(diagnostics_writer_, options_.wait_readers, timeout, keep)) {
+  if (!torques_->waitForReaders(static_cast<int>(runs_.plants()) + torque_observers_, timeout,
+                                keep) ||
+      !diagnostics_->waitForReaders(options_.wait_readers, timeout, keep)) {
     spdlog::warn("robot {}: not every reader matched within 10 s", id);
   }
 }
@@ -162,7 +181,7 @@ void ControllerApp::publish(const StepResult& step) {
     msg::WheelTorque torque = dds::makeWheelTorque(step.robot_id, step.k, *step.out);
     torque.state_sent_ns(step.state_sent_ns);
     torque.sent_ns(dds::steadyNowNs());
-    torque_writer_->write(&torque);
+    torques_->write(torque);
   }
   if (!step.diagnostics) return;
   // The diagnostics wait until every torque of this pass is written (publishDiagnostics): the
@@ -176,8 +195,8 @@ void ControllerApp::publish(const StepResult& step) {
 }
 
 void ControllerApp::publishDiagnostics() {
-  for (std::size_t i = 0; i < diagnostics_used_; ++i)
-    diagnostics_writer_->write(&pending_diagnostics_[i]);
+  for (std::size_t i = 0; i < diagnostics_used_; ++i) diagnostics_->write(pending_diagnostics_[i]);
+  diagnostics_->flush();
   diagnostics_used_ = 0;
 }
 
@@ -187,6 +206,7 @@ void ControllerApp::run() {
     inbox_.drain(events, std::chrono::steady_clock::now() + std::chrono::milliseconds(200));
     for (const Event& e : events) accept(e);
     core_->stepReady([this](const StepResult& step) { publish(step); }, dds::steadyNowNs());
+    torques_->flush();
     publishDiagnostics();
   }
   core_->finish();

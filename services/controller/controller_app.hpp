@@ -1,8 +1,9 @@
 #pragma once
 // The controller service: the DDS shell around ControllerCore (controller_core.hpp, the
 // logic): for every robot_id it sees, one estimator state; on RobotState k and Reference k it
-// runs one DynamicController step and publishes WheelTorque k and EstimatorDiagnostics k.
-// Listeners only validate and queue; the loop thread steps.
+// runs one DynamicController step and publishes WheelTorque k and EstimatorDiagnostics k
+// (lockstep: a pass's torques, then its diagnostics, as batches: batching.hpp). Listeners only
+// validate and queue; the loop thread steps.
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -12,6 +13,7 @@
 
 #include "checkpoint_store.hpp"
 #include "controller_core.hpp"
+#include "nadc/dds/batching.hpp"
 #include "nadc/dds/mailbox.hpp"
 #include "nadc/dds/participant.hpp"
 #include "nadc/dds/plant_runs.hpp"
@@ -83,8 +85,8 @@ class ControllerApp : public dds::Service {
   std::unique_ptr<dds::TakeListener<msg::RobotState>> state_listener_;
   std::unique_ptr<dds::TakeListener<msg::Reference>> reference_listener_;
   std::unique_ptr<dds::Participant> participant_;
-  dds::fdds::DataWriter* torque_writer_{nullptr};
-  dds::fdds::DataWriter* diagnostics_writer_{nullptr};
+  std::unique_ptr<dds::SampleWriter<msg::WheelTorque>> torques_;  ///< batched in lockstep
+  std::unique_ptr<dds::SampleWriter<msg::EstimatorDiagnostics>> diagnostics_;
 };
 
 }  // namespace nadc::controller

@@ -108,12 +108,15 @@ MonitorApp::MonitorApp(const MonitorOptions& options)
       refused_.fetch_add(1, std::memory_order_relaxed);
       return;
     }
-    inbox_.push(Arrival{sample, nowS(), dds::writerId(writer)});
+    inbox_.push(Arrival{sample, nowS(), dds::writerId(writer)}, /*notify=*/false);
   };
-  state_listener_ = std::make_unique<WatchListener<msg::RobotState>>(box);
-  reference_listener_ = std::make_unique<WatchListener<msg::Reference>>(box);
-  torque_listener_ = std::make_unique<WatchListener<msg::WheelTorque>>(box);
-  diag_listener_ = std::make_unique<WatchListener<msg::EstimatorDiagnostics>>(box);
+  const dds::QosProfiles qos = dds::qosProfiles(realtime_);
+  const auto woken = [this] { inbox_.notify(); };
+  state_listener_ = std::make_unique<WatchListener<msg::RobotState>>(box, qos.batched, woken);
+  reference_listener_ = std::make_unique<WatchListener<msg::Reference>>(box, qos.batched, woken);
+  torque_listener_ = std::make_unique<WatchListener<msg::WheelTorque>>(box, qos.batched, woken);
+  diag_listener_ =
+      std::make_unique<WatchListener<msg::EstimatorDiagnostics>>(box, qos.batched, woken);
 
   if (options.http != "off") {
     std::string host;
@@ -123,7 +126,6 @@ MonitorApp::MonitorApp(const MonitorOptions& options)
     spdlog::info("HTTP on {}:{} (/healthz, /metrics)", host, http_->port());
   }
 
-  const dds::QosProfiles qos = dds::qosProfiles(realtime_);
   participant_ =
       std::make_unique<dds::Participant>(dds::resolveProfileFile(options.service.profile),
                                          options.service.domain, "monitor", &controllers_);
@@ -132,14 +134,18 @@ MonitorApp::MonitorApp(const MonitorOptions& options)
   // Durable (TRANSIENT_LOCAL, keep last per robot and service): a late `nadc health` or
   // dashboard gets the current state at once.
   health_writer_ = p.writer(health_topic, qos.command_writer);
-  p.reader(dds::topicOf<msg::RobotState>(p, dds::topic::kRobotState), qos.control_observer_reader,
-           state_listener_.get());
-  p.reader(dds::topicOf<msg::Reference>(p, dds::topic::kReference), qos.observer_reader,
-           reference_listener_.get());
-  p.reader(dds::topicOf<msg::WheelTorque>(p, dds::topic::kWheelTorque), qos.torque_observer_reader,
-           torque_listener_.get());
-  p.reader(dds::topicOf<msg::EstimatorDiagnostics>(p, dds::topic::kDiagnostics),
-           qos.observer_reader, diag_listener_.get());
+  // Lockstep: the batch topics (batching.hpp), all with the batch reader profile.
+  const auto profile = [&qos](const std::string& realtime_profile) {
+    return qos.batched ? qos.batch_reader : realtime_profile;
+  };
+  p.reader(dds::sampleTopicOf<msg::RobotState>(p, dds::topic::kRobotState, qos.batched),
+           profile(qos.control_observer_reader), state_listener_.get());
+  p.reader(dds::sampleTopicOf<msg::Reference>(p, dds::topic::kReference, qos.batched),
+           profile(qos.observer_reader), reference_listener_.get());
+  p.reader(dds::sampleTopicOf<msg::WheelTorque>(p, dds::topic::kWheelTorque, qos.batched),
+           profile(qos.torque_observer_reader), torque_listener_.get());
+  p.reader(dds::sampleTopicOf<msg::EstimatorDiagnostics>(p, dds::topic::kDiagnostics, qos.batched),
+           profile(qos.observer_reader), diag_listener_.get());
   spdlog::info("monitor ready (domain {}, {} mode, NIS bound {}, rate window {} s)",
                options.service.domain, realtime_ ? "realtime" : "lockstep",
                scenario_.health.nis_bound, scenario_.health.nis_rate_window_s);

@@ -13,6 +13,8 @@
 #include <mutex>
 #include <utility>
 
+#include "nadc/dds/types.hpp"
+
 namespace nadc::monitor {
 
 namespace fdds = eprosima::fastdds::dds;
@@ -29,20 +31,21 @@ template <class Msg>
 class WatchListener : public fdds::DataReaderListener {
  public:
   /// on_sample gets each valid sample and the GUID of its writer (SampleInfo's
-  /// publication_handle).
-  explicit WatchListener(std::function<void(const Msg&, const fdds::InstanceHandle_t&)> on_sample)
-      : on_sample_(std::move(on_sample)) {}
+  /// publication_handle); `batched`: the reader is of the lockstep batch topic (types.hpp), so
+  /// on_sample gets each sample of a batch; `on_taken`: once after each take.
+  explicit WatchListener(std::function<void(const Msg&, const fdds::InstanceHandle_t&)> on_sample,
+                         bool batched = false, std::function<void()> on_taken = {})
+      : on_sample_(std::move(on_sample)), batched_(batched), on_taken_(std::move(on_taken)) {}
 
   void on_data_available(fdds::DataReader* reader) override {
-    fdds::SampleInfo info;
-    while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      {
+    dds::takeEach(reader, batched_, sample_, batch_, [this](const Msg& m, const auto& info) {
+      if (!batched_) {  // a batch's instance is its writer's, not a robot's
         std::lock_guard lock(mutex_);
-        robot_of_instance_[info.instance_handle] = sample_.robot_id();
+        robot_of_instance_[info.instance_handle] = m.robot_id();
       }
-      on_sample_(sample_, info.publication_handle);
-    }
+      on_sample_(m, info.publication_handle);
+    });
+    if (on_taken_) on_taken_();
   }
   void on_requested_deadline_missed(fdds::DataReader* reader,
                                     const fdds::RequestedDeadlineMissedStatus& s) override {
@@ -85,7 +88,10 @@ class WatchListener : public fdds::DataReaderListener {
 
  private:
   std::function<void(const Msg&, const fdds::InstanceHandle_t&)> on_sample_;
+  bool batched_;
+  std::function<void()> on_taken_;
   Msg sample_;
+  typename dds::BatchOf<Msg>::type batch_;
   mutable std::mutex mutex_;
   WriterStatus status_;
   std::map<fdds::InstanceHandle_t, std::uint32_t> robot_of_instance_;

@@ -36,6 +36,7 @@ PlannerApp::PlannerApp(const dds::ServiceOptions& options)
       inbox_(std::max<std::size_t>(4096, 16 * ids_.size())) {
   robots_.reserve(ids_.size());
   for (std::uint32_t id : ids_) robots_.emplace_back(scenario_, id);
+  const dds::QosProfiles qos = dds::qosProfiles(realtime_);
   state_listener_ = std::make_unique<dds::TakeListener<msg::RobotState>>(
       [this](const msg::RobotState& s, const dds::fdds::SampleInfo& info) {
         if (find(s.robot_id()) == nullptr) return;
@@ -44,24 +45,29 @@ PlannerApp::PlannerApp(const dds::ServiceOptions& options)
           return;
         }
         if (runs_.isNewRun(s.robot_id(), info)) {
-          inbox_.push(dds::NewPlantRun{s.robot_id(), static_cast<long>(s.k())});
+          inbox_.push(dds::NewPlantRun{s.robot_id(), static_cast<long>(s.k())}, false);
         }
-        inbox_.push(s);
-      });
+        inbox_.push(s, false);
+      },
+      qos.batched, [this] { inbox_.notify(); });
   plan_listener_ = std::make_unique<dds::TakeListener<msg::PlanRequest>>(
       [this](const msg::PlanRequest& p, const dds::fdds::SampleInfo&) {
         if (find(p.robot_id()) != nullptr) inbox_.push(p);
       });
-  const dds::QosProfiles qos = dds::qosProfiles(realtime_);
   const std::string set = formatRobotSet(ids_);
   participant_ = std::make_unique<dds::Participant>(
       dds::resolveProfileFile(options.profile), options.domain, participantName("planner", ids_));
-  auto* state_topic = dds::topicOf<msg::RobotState>(*participant_, dds::topic::kRobotState);
-  auto* ref_topic = dds::topicOf<msg::Reference>(*participant_, dds::topic::kReference);
-  auto* plan_topic = dds::topicOf<msg::PlanRequest>(*participant_, dds::topic::kPlanRequest);
-  reference_writer_ = participant_->writer(ref_topic, qos.reference_writer);
-  dds::requireInstances(reference_writer_, qos.reference_writer, ids_.size());
-  participant_->reader(state_topic, qos.control_reader, state_listener_.get());
+  auto& p = *participant_;
+  auto* state_topic = dds::sampleTopicOf<msg::RobotState>(p, dds::topic::kRobotState, qos.batched);
+  auto* ref_topic = dds::topicOf<msg::Reference>(p, dds::topic::kReference);
+  auto* plan_topic = dds::topicOf<msg::PlanRequest>(p, dds::topic::kPlanRequest);
+  dds::fdds::DataWriter* reference_writer = p.writer(ref_topic, qos.reference_writer);
+  dds::requireInstances(reference_writer, qos.reference_writer, ids_.size());
+  references_ = std::make_unique<dds::SampleWriter<msg::Reference>>(
+      reference_writer,
+      qos.batched ? dds::batchWriterOf<msg::Reference>(p, dds::topic::kReference, qos.batch_writer)
+                  : nullptr);
+  p.reader(state_topic, qos.batched ? qos.batch_reader : qos.control_reader, state_listener_.get());
   participant_->reader(plan_topic, qos.command_reader, plan_listener_.get());
   spdlog::info("robot{} {} planner ready ({} mode, domain {})", ids_.size() == 1 ? "" : "s", set,
                realtime_ ? "realtime" : "lockstep", options.domain);
@@ -89,7 +95,7 @@ void PlannerApp::publish(const Robot& robot, long k) {
   r.ref_now(dds::toMsg(robot.plan.at(robot.clock.time_s(k, T))));
   r.ref_next(dds::toMsg(robot.plan.at(robot.clock.time_s(k + 1, T))));
   r.plan_id(robot.plan.id());
-  reference_writer_->write(&r);
+  references_->write(r);
 }
 
 void PlannerApp::acceptPlan(Robot& r, const msg::PlanRequest& p) {
@@ -145,8 +151,7 @@ void PlannerApp::handle(const Event& e) {
 
 void PlannerApp::run() {
   const auto keep = [this] { return !stopping_.load(); };
-  if (!dds::waitForReaders(reference_writer_, options_.wait_readers, std::chrono::seconds(60),
-                           keep)) {
+  if (!references_->waitForReaders(options_.wait_readers, std::chrono::seconds(60), keep)) {
     if (stopping_.load()) return;
     throw dds::DdsError("not every Reference reader matched within 60 s");
   }
@@ -155,12 +160,14 @@ void PlannerApp::run() {
     publish(r, 1);
     r.next_k = 2;
   }
+  references_->flush();
   spdlog::info("robot{} {}: references 0 and 1 written, the next ones follow the states",
                ids_.size() == 1 ? "" : "s", formatRobotSet(ids_));
   std::vector<Event> events;
   while (!stopping_.load()) {
     inbox_.drain(events, std::chrono::steady_clock::now() + std::chrono::milliseconds(200));
     for (const Event& e : events) handle(e);
+    references_->flush();
   }
   for (const Robot& r : robots_) {
     spdlog::info(

@@ -17,6 +17,7 @@
 #include <variant>
 #include <vector>
 
+#include "nadc/dds/batching.hpp"
 #include "nadc/dds/mailbox.hpp"
 #include "nadc/dds/participant.hpp"
 #include "nadc/dds/plant_runs.hpp"
@@ -67,7 +68,7 @@ class PlannerApp : public dds::Service {
   std::unique_ptr<dds::TakeListener<msg::RobotState>> state_listener_;
   std::unique_ptr<dds::TakeListener<msg::PlanRequest>> plan_listener_;
   std::unique_ptr<dds::Participant> participant_;
-  dds::fdds::DataWriter* reference_writer_{nullptr};
+  std::unique_ptr<dds::SampleWriter<msg::Reference>> references_;  ///< batched in lockstep
 };
 
 }  // namespace nadc::planner

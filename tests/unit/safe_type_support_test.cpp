@@ -83,6 +83,45 @@ TEST(SafeTypeSupport, WaypointsUpToTheirBound) {
   EXPECT_FALSE(accepted(plan(msg::WAYPOINTS_MAX + 1)));
 }
 
+msg::RobotStateBatch states(std::size_t n) {
+  msg::RobotStateBatch b;
+  for (std::size_t i = 0; i < n; ++i) {
+    msg::RobotState s;
+    s.robot_id(static_cast<std::uint32_t>(i + 1));
+    s.k(static_cast<std::int64_t>(i));
+    s.pose({0.5 * static_cast<double>(i), -1.0, 3.0});
+    b.samples().push_back(s);
+  }
+  return b;
+}
+
+// A lockstep batch (batching.hpp) up to its bound, samples and all, round trip; one sample more
+// is dropped, and so is a batch that holds one sample breaking its own bound.
+TEST(SafeTypeSupport, BatchesUpToTheirBoundAndTheirSamplesBounds) {
+  EXPECT_TRUE(accepted(states(msg::ROBOT_STATE_BATCH_MAX)));
+  EXPECT_FALSE(accepted(states(msg::ROBOT_STATE_BATCH_MAX + 1)));
+  EXPECT_TRUE(accepted(msg::RobotStateBatch{}));
+
+  msg::EstimatorDiagnosticsBatch diags;
+  diags.samples(std::vector<msg::EstimatorDiagnostics>(msg::DIAGNOSTICS_BATCH_MAX,
+                                                       diagnostics(msg::P_DIAG_MAX)));
+  EXPECT_TRUE(accepted(diags));
+  diags.samples().back() = diagnostics(msg::P_DIAG_MAX + 1);
+  EXPECT_FALSE(accepted(diags));
+  diags.samples().pop_back();
+  diags.samples().resize(msg::DIAGNOSTICS_BATCH_MAX + 1);
+  EXPECT_FALSE(accepted(diags));
+
+  msg::WheelTorqueBatch torques;
+  torques.samples(std::vector<msg::WheelTorque>(msg::WHEEL_TORQUE_BATCH_MAX + 1));
+  EXPECT_FALSE(accepted(torques));
+  torques.samples().pop_back();
+  EXPECT_TRUE(accepted(torques));
+  msg::ReferenceBatch references;
+  references.samples(std::vector<msg::Reference>(msg::REFERENCE_BATCH_MAX + 1));
+  EXPECT_FALSE(accepted(references));
+}
+
 TEST(SafeTypeSupport, GateRequestAndStatusRoundTrip) {
   msg::GateRequest r;
   r.robot_id(3);

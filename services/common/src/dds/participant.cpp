@@ -266,6 +266,17 @@ bool waitForReaders(fdds::DataWriter* writer, int count, std::chrono::millisecon
   return waitUntil([writer] { return matchedReaders(writer); }, count, timeout, keep_waiting);
 }
 
+bool waitForReaders(std::initializer_list<fdds::DataWriter*> writers, int count,
+                    std::chrono::milliseconds timeout, const std::function<bool()>& keep_waiting) {
+  return waitUntil(
+      [writers] {
+        int n = 0;
+        for (fdds::DataWriter* w : writers) n += w != nullptr ? matchedReaders(w) : 0;
+        return n;
+      },
+      count, timeout, keep_waiting);
+}
+
 bool waitForWriters(fdds::DataReader* reader, int count, std::chrono::milliseconds timeout,
                     const std::function<bool()>& keep_waiting) {
   return waitUntil(
@@ -297,6 +308,9 @@ QosProfiles qosProfiles(bool realtime) {
     q.torque_writer = "lockstep_writer";  // SHARED: localhost.xml, the realtime torque profiles
     q.torque_reader = "lockstep_reader";
     q.observer_reader = q.control_observer_reader = q.torque_observer_reader = "lockstep_reader";
+    q.batched = true;
+    q.batch_writer = "lockstep_batch_writer";
+    q.batch_reader = "lockstep_batch_reader";
   }
   return q;
 }

@@ -3,9 +3,14 @@
 // 2.3's deserialize() reads a bounded sequence into an unbounded std::vector, so a sample
 // with 101 diag(P) entries would otherwise be accepted (and could not be re-serialized into
 // the type's maximum size). Bounded strings are fixed_string<N>, bounded by their type.
+#include <cstddef>
+
 #include "diagnostics.h"
 #include "health_status.h"
 #include "plan_request.h"
+#include "reference.h"
+#include "robot_state.h"
+#include "wheel_torque.h"
 
 namespace nadc::dds {
 
@@ -25,6 +30,28 @@ inline bool withinIdlBounds(const msg::HealthStatus& h) {
 
 inline bool withinIdlBounds(const msg::PlanRequest& p) {
   return p.waypoints().size() <= msg::WAYPOINTS_MAX;
+}
+
+/// A batch (lockstep): within its bound, and each of its samples within theirs.
+template <class Batch, std::size_t kMax>
+bool batchWithinIdlBounds(const Batch& b) {
+  if (b.samples().size() > kMax) return false;
+  for (const auto& m : b.samples()) {
+    if (!withinIdlBounds(m)) return false;
+  }
+  return true;
+}
+inline bool withinIdlBounds(const msg::RobotStateBatch& b) {
+  return batchWithinIdlBounds<msg::RobotStateBatch, msg::ROBOT_STATE_BATCH_MAX>(b);
+}
+inline bool withinIdlBounds(const msg::ReferenceBatch& b) {
+  return batchWithinIdlBounds<msg::ReferenceBatch, msg::REFERENCE_BATCH_MAX>(b);
+}
+inline bool withinIdlBounds(const msg::WheelTorqueBatch& b) {
+  return batchWithinIdlBounds<msg::WheelTorqueBatch, msg::WHEEL_TORQUE_BATCH_MAX>(b);
+}
+inline bool withinIdlBounds(const msg::EstimatorDiagnosticsBatch& b) {
+  return batchWithinIdlBounds<msg::EstimatorDiagnosticsBatch, msg::DIAGNOSTICS_BATCH_MAX>(b);
 }
 
 }  // namespace nadc::dds

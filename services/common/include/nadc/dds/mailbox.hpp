@@ -17,7 +17,9 @@ class Mailbox {
  public:
   explicit Mailbox(std::size_t capacity = 4096) : capacity_(capacity) {}
 
-  void push(const T& value) {
+  /// `notify` false: the loop is woken by a later notify() (a listener that pushes a batch's
+  /// samples wakes it once, to all of them).
+  void push(const T& value, bool notify = true) {
     {
       std::lock_guard lock(mutex_);
       if (queue_.size() >= capacity_) {
@@ -26,8 +28,10 @@ class Mailbox {
       }
       queue_.push_back(value);
     }
-    changed_.notify_all();
+    if (notify) changed_.notify_all();
   }
+
+  void notify() { changed_.notify_all(); }
 
   /// Moves every queued sample into `out` (cleared first); waits until there is one, the
   /// deadline passes or interrupt() is called.

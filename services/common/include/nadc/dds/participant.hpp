@@ -23,6 +23,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <functional>
+#include <initializer_list>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -125,6 +126,9 @@ int matchedReaders(fdds::DataWriter* writer);
 /// `keep_waiting()` turns false (false).
 bool waitForReaders(fdds::DataWriter* writer, int count, std::chrono::milliseconds timeout,
                     const std::function<bool()>& keep_waiting);
+/// Same for the readers of several writers together (nullptr: none).
+bool waitForReaders(std::initializer_list<fdds::DataWriter*> writers, int count,
+                    std::chrono::milliseconds timeout, const std::function<bool()>& keep_waiting);
 /// Same for a reader's matched writers.
 bool waitForWriters(fdds::DataReader* reader, int count, std::chrono::milliseconds timeout,
                     const std::function<bool()>& keep_waiting);
@@ -140,6 +144,10 @@ struct QosProfiles {
   /// lockstep. RobotState's and WheelTorque's with the control readers' deadline and liveliness.
   std::string observer_reader, control_observer_reader, torque_observer_reader;
   std::string command_writer{"command_writer"}, command_reader{"command_reader"};
+  /// Lockstep: the per-step topics travel as batches (batching.hpp), with these profiles; the
+  /// per-robot topics keep the profiles above for their own readers. Realtime: not batched.
+  bool batched{false};
+  std::string batch_writer, batch_reader;
 };
 QosProfiles qosProfiles(bool realtime);
 
