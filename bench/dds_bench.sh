@@ -3,7 +3,8 @@
 # dds_bench` does): the 180 s paper scenario through lockstep DDS (wall time and state →
 # torque round trip as seen by the loop), then plain Fast DDS ping-pong with the same sizes,
 # and fleet rounds of plain Fast DDS (N keyed states out, N torques back: the floor under
-# `nadc up --robots N`, which bench/fleet_bench.sh measures).
+# `nadc up --robots N`, which bench/fleet_bench.sh measures), one sample per robot and batched
+# as nadc's lockstep sends them.
 # Usage: dds_bench.sh BIN_DIR
 set -eu
 BIN=$1
@@ -23,3 +24,7 @@ timeout 120 "$BIN/nadc_dds_pingpong" "$((DOMAIN + 1))" 5000
 echo "== plain Fast DDS fleet rounds"
 timeout 120 "$BIN/nadc_dds_pingpong" "$((DOMAIN + 2))" 2000 "" 10
 timeout 120 "$BIN/nadc_dds_pingpong" "$((DOMAIN + 3))" 200 "" 100
+echo "== plain Fast DDS fleet rounds, batched (one sample of N states out, one of N torques back)"
+timeout 120 "$BIN/nadc_dds_pingpong" "$((DOMAIN + 4))" 2000 "" 10 batched
+timeout 120 "$BIN/nadc_dds_pingpong" "$((DOMAIN + 5))" 2000 "" 100 batched
+timeout 120 "$BIN/nadc_dds_pingpong" "$((DOMAIN + 6))" 1000 "" 256 batched

@@ -3,7 +3,10 @@
 // round trip. Two processes (the pong side is a forked child); run it inside a private
 // network namespace (bench/dds_bench.sh does). With ROBOTS > 1, each round is a fleet's
 // lockstep step: ROBOTS keyed states out, every torque back, then the next round; it prints
-// robot-steps per second and CPU per robot-step, the floor under `nadc up --robots N`.
+// robot-steps per second and CPU per robot-step, the floor under `nadc up --robots N`. With
+// `batched`, a round is one RobotStateBatch of ROBOTS states out and one WheelTorqueBatch back
+// (what nadc's lockstep sends: services/common/include/nadc/dds/batching.hpp), with the batch
+// profiles.
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -25,7 +28,17 @@ namespace {
 
 namespace dds = nadc::dds;
 using nadc::msg::RobotState;
+using nadc::msg::RobotStateBatch;
 using nadc::msg::WheelTorque;
+using nadc::msg::WheelTorqueBatch;
+
+WheelTorque answer(const RobotState& s) {
+  WheelTorque w;
+  w.robot_id(s.robot_id());
+  w.k(s.k());
+  w.state_sent_ns(s.sent_ns());
+  return w;
+}
 
 double cpuSeconds(int who) {
   rusage u{};
@@ -34,24 +47,39 @@ double cpuSeconds(int who) {
          static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-6;
 }
 
-int pong(const std::string& profile, int domain, long count) {
+int pong(const std::string& profile, int domain, long count, bool batched) {
   dds::Participant p(profile, domain, "pong");
-  auto* ping_topic = dds::topicOf<RobotState>(p, "bench/Ping");
-  auto* pong_topic = dds::topicOf<WheelTorque>(p, "bench/Pong");
-  dds::fdds::DataWriter* writer = p.writer(pong_topic, "lockstep_writer");
   std::mutex m;
   std::condition_variable cv;
   long answered = 0;
-  dds::TakeListener<RobotState> listener([&](const RobotState& s, const dds::fdds::SampleInfo&) {
-    WheelTorque w;  // answered from the listener: Fast DDS's own shortest path
-    w.k(s.k());
-    w.state_sent_ns(s.sent_ns());
-    writer->write(&w);
+  const auto counted = [&](long n) {
     std::lock_guard lock(m);
-    ++answered;
+    answered += n;
     cv.notify_all();
+  };
+  // Answered from the listener: Fast DDS's own shortest path.
+  dds::fdds::DataWriter* writer = nullptr;
+  WheelTorqueBatch answers;
+  dds::TakeListener<RobotState> single([&](const RobotState& s, const dds::fdds::SampleInfo&) {
+    WheelTorque w = answer(s);
+    writer->write(&w);
+    counted(1);
   });
-  p.reader(ping_topic, "lockstep_reader", &listener);
+  dds::TakeListener<RobotStateBatch> batch(
+      [&](const RobotStateBatch& b, const dds::fdds::SampleInfo&) {
+        answers.samples().clear();
+        for (const RobotState& s : b.samples()) answers.samples().push_back(answer(s));
+        writer->write(&answers);
+        counted(static_cast<long>(b.samples().size()));
+      });
+  if (batched) {
+    writer =
+        p.writer(dds::topicOf<WheelTorqueBatch>(p, "bench/PongBatch"), "lockstep_batch_writer");
+    p.reader(dds::topicOf<RobotStateBatch>(p, "bench/PingBatch"), "lockstep_batch_reader", &batch);
+  } else {
+    writer = p.writer(dds::topicOf<WheelTorque>(p, "bench/Pong"), "lockstep_writer");
+    p.reader(dds::topicOf<RobotState>(p, "bench/Ping"), "lockstep_reader", &single);
+  }
   std::unique_lock lock(m);
   cv.wait_for(lock, std::chrono::seconds(120), [&] { return answered >= count; });
   lock.unlock();
@@ -59,21 +87,28 @@ int pong(const std::string& profile, int domain, long count) {
   return 0;
 }
 
-int ping(const std::string& profile, int domain, long count, long warmup, long robots) {
+int ping(const std::string& profile, int domain, long count, long warmup, long robots,
+         bool batched) {
   dds::Participant p(profile, domain, "ping");
-  auto* ping_topic = dds::topicOf<RobotState>(p, "bench/Ping");
-  auto* pong_topic = dds::topicOf<WheelTorque>(p, "bench/Pong");
-  dds::fdds::DataWriter* writer = p.writer(ping_topic, "lockstep_writer");
   std::mutex m;
   std::condition_variable cv;
   long answers = 0;  // of the current round
   long round = -1;
-  dds::TakeListener<WheelTorque> listener([&](const WheelTorque& w, const dds::fdds::SampleInfo&) {
-    std::lock_guard lock(m);
-    if (w.k() == round) ++answers;
-    cv.notify_all();
-  });
-  dds::fdds::DataReader* reader = p.reader(pong_topic, "lockstep_reader", &listener);
+  // Each torque of a batch is counted on its own, as nadc's readers unpack it (takeEach).
+  dds::TakeListener<WheelTorque> listener(
+      [&](const WheelTorque& w, const dds::fdds::SampleInfo&) {
+        std::lock_guard lock(m);
+        if (w.k() == round) ++answers;
+      },
+      batched, [&] { cv.notify_all(); });
+  dds::fdds::DataWriter* writer =
+      batched
+          ? p.writer(dds::topicOf<RobotStateBatch>(p, "bench/PingBatch"), "lockstep_batch_writer")
+          : p.writer(dds::topicOf<RobotState>(p, "bench/Ping"), "lockstep_writer");
+  dds::fdds::DataReader* reader =
+      batched ? p.reader(dds::topicOf<WheelTorqueBatch>(p, "bench/PongBatch"),
+                         "lockstep_batch_reader", &listener)
+              : p.reader(dds::topicOf<WheelTorque>(p, "bench/Pong"), "lockstep_reader", &listener);
   const auto forever = [] { return true; };
   if (!dds::waitForReaders(writer, 1, std::chrono::seconds(30), forever) ||
       !dds::waitForWriters(reader, 1, std::chrono::seconds(30), forever)) {
@@ -85,6 +120,7 @@ int ping(const std::string& profile, int domain, long count, long warmup, long r
   rtt_us.reserve(static_cast<std::size_t>(count));
   RobotState s;
   s.pose({1, 2, 3});
+  RobotStateBatch states;
   auto t_measured = std::chrono::steady_clock::now();
   double cpu_measured = 0;
   for (long k = 0; k < count; ++k) {
@@ -99,11 +135,17 @@ int ping(const std::string& profile, int domain, long count, long warmup, long r
     }
     const auto t0 = std::chrono::steady_clock::now();
     s.k(k);
+    states.samples().clear();
     for (long r = 1; r <= robots; ++r) {
       s.robot_id(static_cast<std::uint32_t>(r));
       s.sent_ns(dds::steadyNowNs());
-      writer->write(&s);
+      if (batched) {
+        states.samples().push_back(s);
+      } else {
+        writer->write(&s);
+      }
     }
+    if (batched) writer->write(&states);
     std::unique_lock lock(m);
     if (!cv.wait_for(lock, std::chrono::seconds(5), [&] { return answers == robots; })) {
       std::fprintf(stderr, "ping: round %ld: %ld of %ld answers\n", k, answers, robots);
@@ -131,11 +173,12 @@ int ping(const std::string& profile, int domain, long count, long warmup, long r
   } else {
     const double steps = static_cast<double>(rtt_us.size()) * static_cast<double>(robots);
     std::printf(
-        "plain Fast DDS fleet rounds (%ld robots: %ld keyed RobotState out, every WheelTorque "
-        "back), %zu rounds:\n  %.0f robot-steps/s; round p50 %.2f ms, p99 %.2f ms; ping CPU "
-        "%.1f us per robot-step\n",
-        robots, robots, rtt_us.size(), steps / wall_s, q(0.5) / 1e3, q(0.99) / 1e3,
-        ping_cpu_s / steps * 1e6);
+        "plain Fast DDS fleet rounds (%ld robots: %s), %zu rounds:\n  %.0f robot-steps/s; "
+        "round p50 %.2f ms, p99 %.2f ms; ping CPU %.1f us per robot-step\n",
+        robots,
+        batched ? "one RobotStateBatch out, one WheelTorqueBatch back"
+                : "keyed RobotStates out, every WheelTorque back",
+        rtt_us.size(), steps / wall_s, q(0.5) / 1e3, q(0.99) / 1e3, ping_cpu_s / steps * 1e6);
   }
   return 0;
 }
@@ -147,17 +190,21 @@ int main(int argc, char** argv) {
   const long count = argc > 2 ? std::stol(argv[2]) : 5000;
   const std::string profile = nadc::dds::resolveProfileFile(argc > 3 ? argv[3] : "");
   const long robots = argc > 4 ? std::stol(argv[4]) : 1;
-  if (count < 1 || robots < 1) {
+  const bool batched = argc > 5 && std::string(argv[5]) == "batched";
+  if (count < 1 || robots < 1 || (argc > 5 && !batched) ||
+      (batched && robots > static_cast<long>(nadc::msg::ROBOT_STATE_BATCH_MAX))) {
     std::fprintf(stderr,
-                 "usage: nadc_dds_pingpong [DOMAIN] [ROUNDS >= 1] [PROFILE] [ROBOTS >= 1]\n");
+                 "usage: nadc_dds_pingpong [DOMAIN] [ROUNDS >= 1] [PROFILE] [ROBOTS >= 1] "
+                 "[batched (ROBOTS <= %u)]\n",
+                 static_cast<unsigned>(nadc::msg::ROBOT_STATE_BATCH_MAX));
     return 2;
   }
   const long warmup = std::min(200L, count / 10);
   const pid_t child = fork();
-  if (child == 0) _exit(pong(profile, domain, count * robots));
+  if (child == 0) _exit(pong(profile, domain, count * robots, batched));
   int rc = 1;
   try {
-    rc = ping(profile, domain, count, warmup, robots);
+    rc = ping(profile, domain, count, warmup, robots, batched);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "ping: %s\n", e.what());
   }
