@@ -381,6 +381,10 @@ void PlantApp::runLockstep() {
     }
     states_->flush();
   }
+  spdlog::info("RobotState: {} states sent in {} batches ({:.1f} per batch)", states_->samples(),
+               states_->batches(),
+               static_cast<double>(states_->samples()) /
+                   static_cast<double>(std::max<std::uint64_t>(1, states_->batches())));
 }
 
 // Every robot on one clock. State 0 of each waits for its answer (the wall clock starts once

@@ -1,8 +1,9 @@
 #pragma once
 // The simulated robot service: the DDS shell around one PlantLoop per robot (plant_loop.hpp,
 // the logic). One process simulates a set of robots (--robots 1-200, or the one robot of
-// --robot-id) with one participant and one writer per topic (an instance per robot); each
-// robot has its own scenario offset, noise stream, disturbances, k and gate.
+// --robot-id) with one participant and one writer per topic (an instance per robot; lockstep:
+// and a batch writer, batching.hpp); each robot has its own scenario offset, noise stream,
+// disturbances, k and gate.
 // Lockstep: the plant is each robot's clock — it publishes RobotState k of a robot and
 // integrates k → k+1 only after that robot's WheelTorque k arrived (the robots advance
 // independently; the states of one pass go out as one batch, batching.hpp). Realtime: every T on

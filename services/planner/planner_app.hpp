@@ -1,8 +1,9 @@
 #pragma once
 // The planner service for a set of robots (--robots 1-200, or the one robot of --robot-id), with
-// one participant and one Reference writer (an instance per robot). For each robot: Reference 0
-// and 1 at start, then Reference k+2 when it sees its RobotState k, so the controller always has
-// the reference of its step (one ahead).
+// one participant and one Reference writer (an instance per robot; lockstep: a pass's references
+// as one ReferenceBatch, batching.hpp). For each robot: Reference 0 and 1 at start, then
+// Reference k+2 when it sees its RobotState k, so the controller always has the reference of
+// its step (one ahead).
 // Reference j carries p_r, v_r, ω_r at t_j and at t_{j+1}. A PlanRequest replaces the plan
 // from the next reference it publishes: the new plan, translated by the robot's fleet offset,
 // starts there with a join from where the reference is (ActivePlan), so it never jumps. A

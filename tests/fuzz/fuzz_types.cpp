@@ -31,12 +31,21 @@ void roundTrip(const std::uint8_t* data, std::size_t size) {
 // The types, by the first input byte (its index here is the seed files' prefix byte:
 // make_type_seeds.cpp).
 using RoundTrip = void (*)(const std::uint8_t*, std::size_t);
-constexpr std::array<RoundTrip, 9> kTypes{
-    roundTrip<nadc::msg::RobotState>,   roundTrip<nadc::msg::Reference>,
-    roundTrip<nadc::msg::WheelTorque>,  roundTrip<nadc::msg::EstimatorDiagnostics>,
-    roundTrip<nadc::msg::HealthStatus>, roundTrip<nadc::msg::Disturbance>,
-    roundTrip<nadc::msg::PlanRequest>,  roundTrip<nadc::msg::GateRequest>,
+constexpr std::array<RoundTrip, 13> kTypes{
+    roundTrip<nadc::msg::RobotState>,
+    roundTrip<nadc::msg::Reference>,
+    roundTrip<nadc::msg::WheelTorque>,
+    roundTrip<nadc::msg::EstimatorDiagnostics>,
+    roundTrip<nadc::msg::HealthStatus>,
+    roundTrip<nadc::msg::Disturbance>,
+    roundTrip<nadc::msg::PlanRequest>,
+    roundTrip<nadc::msg::GateRequest>,
     roundTrip<nadc::msg::GateStatus>,
+    // the lockstep batches (batching.hpp)
+    roundTrip<nadc::msg::RobotStateBatch>,
+    roundTrip<nadc::msg::ReferenceBatch>,
+    roundTrip<nadc::msg::WheelTorqueBatch>,
+    roundTrip<nadc::msg::EstimatorDiagnosticsBatch>,
 };
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

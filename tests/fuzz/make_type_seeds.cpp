@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "nadc/dds/types.hpp"
 
@@ -55,5 +56,18 @@ int main(int argc, char** argv) {
   gate_request.reason("person in the aisle");
   write(dir, 7, "gate_request", gate_request);
   write(dir, 8, "gate_status", nadc::msg::GateStatus{});
+  // Batches of two samples each (the states and diagnostics above).
+  nadc::msg::RobotStateBatch states;
+  states.samples({state, state});
+  write(dir, 9, "robot_state_batch", states);
+  nadc::msg::ReferenceBatch references;
+  references.samples(std::vector<nadc::msg::Reference>(2));
+  write(dir, 10, "reference_batch", references);
+  nadc::msg::WheelTorqueBatch torques;
+  torques.samples(std::vector<nadc::msg::WheelTorque>(2));
+  write(dir, 11, "wheel_torque_batch", torques);
+  nadc::msg::EstimatorDiagnosticsBatch diags;
+  diags.samples({diagnostics, diagnostics});
+  write(dir, 12, "diagnostics_batch", diags);
   return 0;
 }

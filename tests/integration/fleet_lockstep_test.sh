@@ -33,6 +33,12 @@ done
 check "every robot's trace has its $((steps + 1)) rows (short: ${short[*]:-none})" test ${#short[@]} -eq 0
 check "every robot's trace equals its in-process run bit for bit (differ: ${differ[*]:-none})" \
   test ${#differ[@]} -eq 0
+# Lockstep batches (docs/TOPICS.md): the plant sends the states of a pass as one sample; the
+# robots advance together, so a batch carries about the whole fleet (one per robot: 1.0).
+per_batch=$(sed -n 's/.*RobotState: [0-9]* states sent in [0-9]* batches (\([0-9.]*\) per batch).*/\1/p' \
+  "$work/up/logs/nadc-plant.log")
+check "the plant sent its states in batches of ${per_batch:-?} on average (> $robots / 4)" \
+  awk -v b="${per_batch:-0}" -v n="$robots" 'BEGIN { exit !(b > n / 4) }'
 check "fleet.csv has a row per robot and window" \
   test "$(grep -c ',adaptive,' "$work/up/fleet.csv")" -ge "$robots"
 check "fleet.png drawn" test -s "$work/up/fleet.png"

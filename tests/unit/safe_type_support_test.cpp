@@ -122,6 +122,29 @@ TEST(SafeTypeSupport, BatchesUpToTheirBoundAndTheirSamplesBounds) {
   EXPECT_FALSE(accepted(references));
 }
 
+// A batch whose sample count is past its bound is dropped from the count alone, before fastcdr
+// would resize the sequence to it (up to one element per byte left: 200 times the payload).
+TEST(SafeTypeSupport, BatchCountPastItsBoundIsDroppedBeforeDeserialising) {
+  auto payload = serialized(states(2));
+  ASSERT_GE(payload.length, 8u);
+  const bool little = (payload.data[1] & 0x01) != 0;
+  std::uint32_t count = 0;
+  for (int i = 0; i < 4; ++i)
+    count |= std::uint32_t{payload.data[4 + i]} << (little ? 8 * i : 24 - 8 * i);
+  EXPECT_EQ(count, 2u);  // the count is where the pre-check reads it
+  EXPECT_TRUE(batchCountWithinBound(payload, msg::ROBOT_STATE_BATCH_MAX));
+  const std::uint32_t huge = payload.length - 8;  // fastcdr's own check lets this through
+  for (int i = 0; i < 4; ++i)
+    payload.data[4 + i] = static_cast<std::uint8_t>(huge >> (little ? 8 * i : 24 - 8 * i));
+  EXPECT_FALSE(batchCountWithinBound(payload, msg::ROBOT_STATE_BATCH_MAX));
+  TypeOf<msg::RobotStateBatch>::type support;
+  msg::RobotStateBatch out;
+  const auto before = malformedSampleCount().load();
+  EXPECT_FALSE(support.deserialize(&payload, &out));
+  EXPECT_EQ(malformedSampleCount().load(), before + 1);
+  EXPECT_TRUE(out.samples().empty());  // never resized
+}
+
 TEST(SafeTypeSupport, GateRequestAndStatusRoundTrip) {
   msg::GateRequest r;
   r.robot_id(3);

@@ -16,6 +16,10 @@ Clock::duration seconds(double s) {
 
 std::string writerProfileOf(const std::string& name) {
   namespace topic = nadc::dds::topic;
+  const std::string batch = "Batch";  // the lockstep batch topics (batching.hpp)
+  if (name.size() > batch.size() &&
+      name.compare(name.size() - batch.size(), batch.size(), batch) == 0)
+    return "lockstep_batch_writer";
   if (name == topic::kWheelTorque) return "realtime_torque_writer";
   if (name == topic::kRobotState) return "realtime_control_writer";
   if (name == topic::kReference) return "realtime_reference_writer";

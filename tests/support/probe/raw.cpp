@@ -37,10 +37,10 @@ struct RawSample {
 class RawType : public fdds::TopicDataType {
  public:
   static constexpr std::uint32_t kMaxBytes = 16384;
-  explicit RawType(const std::string& name) {
+  RawType(const std::string& name, bool keyed) {
     setName(name.c_str());
     m_typeSize = kMaxBytes + 4;
-    m_isGetKeyDefined = true;  // the real types are keyed: the topic kinds must match
+    m_isGetKeyDefined = keyed;  // as the real type (the batches have no key): the kinds must match
   }
   bool serialize(void* data, rtps::SerializedPayload_t* payload) override {
     const auto* s = static_cast<RawSample*>(data);
@@ -105,7 +105,18 @@ struct RawTopic {
   std::string type_name;
   std::vector<unsigned char> valid;  ///< a valid serialised sample of robot 1
   long sequence_length_at{-1};       ///< offset of a sequence length field, -1: no sequence
+  bool keyed{true};                  ///< false: a lockstep batch (its samples' count at 4)
 };
+
+/// The lockstep batch of `sample` alone, on the batch topic of `name`: its sample count is the
+/// first field, right after the encapsulation header.
+template <class BatchPubSubType, class Batch, class Msg>
+RawTopic batchOf(const std::string& name, const Msg& sample) {
+  Batch b;
+  b.samples({sample});
+  return {nadc::dds::batchTopicName(name), BatchPubSubType().getName(),
+          serialized<BatchPubSubType>(b), 4, false};
+}
 
 std::vector<RawTopic> rawTopics() {
   std::vector<RawTopic> all;
@@ -160,6 +171,28 @@ std::vector<RawTopic> rawTopics() {
     all.push_back({topic::kDisturbance, msg::DisturbancePubSubType().getName(),
                    serialized<msg::DisturbancePubSubType>(d)});
   }
+  {
+    msg::RobotState s;
+    s.robot_id(1);
+    s.k(5);
+    all.push_back(
+        batchOf<msg::RobotStateBatchPubSubType, msg::RobotStateBatch>(topic::kRobotState, s));
+    msg::WheelTorque w;
+    w.robot_id(1);
+    w.k(5);
+    all.push_back(
+        batchOf<msg::WheelTorqueBatchPubSubType, msg::WheelTorqueBatch>(topic::kWheelTorque, w));
+    msg::Reference r;
+    r.robot_id(1);
+    r.k(5);
+    all.push_back(
+        batchOf<msg::ReferenceBatchPubSubType, msg::ReferenceBatch>(topic::kReference, r));
+    msg::EstimatorDiagnostics d;
+    d.robot_id(1);
+    d.k(5);
+    all.push_back(batchOf<msg::EstimatorDiagnosticsBatchPubSubType, msg::EstimatorDiagnosticsBatch>(
+        topic::kDiagnostics, d));
+  }
   return all;
 }
 
@@ -180,8 +213,9 @@ std::vector<unsigned char> malformed(const RawTopic& t, const std::string& mode)
     std::memcpy(&b[static_cast<std::size_t>(t.sequence_length_at)], &kHugeLength, 4);
   } else if (mode == "over_bound") {
     // A sequence one element past its IDL bound, every element present. Not on PlanRequest:
-    // there the elements (kMarker m) would make a real, absurd plan if it were accepted.
-    if (t.sequence_length_at < 0 || t.topic == topic::kPlanRequest) return {};
+    // there the elements (kMarker m) would make a real, absurd plan if it were accepted. Not on
+    // a batch: one past its bound is past this type's kMaxBytes (tests/unit: the bound).
+    if (t.sequence_length_at < 0 || t.topic == topic::kPlanRequest || !t.keyed) return {};
     const std::size_t at = static_cast<std::size_t>(t.sequence_length_at);
     const std::uint32_t old_n = 3;
     const std::size_t element = t.topic == topic::kPlanRequest ? 16 : 8;
@@ -221,7 +255,7 @@ int raw(const Common& c, const std::vector<std::string>& topics,
   std::vector<Target> targets;
   for (const RawTopic& t : rawTopics()) {
     if (std::find(topics.begin(), topics.end(), t.topic) == topics.end()) continue;
-    fdds::Topic* ft = p.topic(t.topic, fdds::TypeSupport(new RawType(t.type_name)));
+    fdds::Topic* ft = p.topic(t.topic, fdds::TypeSupport(new RawType(t.type_name, t.keyed)));
     targets.push_back({t, testWriter(c, p, ft)});
     std::printf("raw: topic=%s type=%s valid_bytes=%zu\n", t.topic.c_str(), t.type_name.c_str(),
                 t.valid.size());

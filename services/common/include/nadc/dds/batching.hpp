@@ -44,6 +44,7 @@ class SampleWriter {
 
   /// Realtime: writes `m`. Lockstep: queues it (a full batch is written at once).
   void write(const Msg& m) {
+    ++samples_;
     if (batch_writer_ == nullptr) {
       single_->write(const_cast<Msg*>(&m));  // NOLINT: Fast DDS 2.9 takes void*, only reads it
       return;
@@ -85,7 +86,8 @@ class SampleWriter {
   fdds::DataWriter* primary() const { return batch_writer_ != nullptr ? batch_writer_ : single_; }
   fdds::DataWriter* single() const { return single_; }
   bool batched() const { return batch_writer_ != nullptr; }
-  /// Batches written so far (lockstep).
+  /// Samples written (or queued) so far, and the batches that carried them (lockstep).
+  std::uint64_t samples() const { return samples_; }
   std::uint64_t batches() const { return batches_; }
 
  private:
@@ -94,6 +96,7 @@ class SampleWriter {
   Batch batch_;
   std::size_t used_{0};   ///< samples of batch_ queued
   bool observed_{false};  ///< single_ has a reader this pass
+  std::uint64_t samples_{0};
   std::uint64_t batches_{0};
 };
 

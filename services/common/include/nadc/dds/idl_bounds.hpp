@@ -4,6 +4,7 @@
 // with 101 diag(P) entries would otherwise be accepted (and could not be re-serialized into
 // the type's maximum size). Bounded strings are fixed_string<N>, bounded by their type.
 #include <cstddef>
+#include <cstdint>
 
 #include "diagnostics.h"
 #include "health_status.h"
@@ -31,6 +32,21 @@ inline bool withinIdlBounds(const msg::HealthStatus& h) {
 inline bool withinIdlBounds(const msg::PlanRequest& p) {
   return p.waypoints().size() <= msg::WAYPOINTS_MAX;
 }
+
+/// The bound of a batch's sample count (0: not a batch), checked on the serialized bytes before
+/// the batch is deserialized (SafeTypeSupport): fastcdr resizes a sequence to any count up to
+/// the bytes left, which for a sequence of structs of ~200 bytes is 200 times the payload.
+template <class Msg>
+inline constexpr std::uint32_t kBatchBound = 0;
+template <>
+inline constexpr std::uint32_t kBatchBound<msg::RobotStateBatch> = msg::ROBOT_STATE_BATCH_MAX;
+template <>
+inline constexpr std::uint32_t kBatchBound<msg::ReferenceBatch> = msg::REFERENCE_BATCH_MAX;
+template <>
+inline constexpr std::uint32_t kBatchBound<msg::WheelTorqueBatch> = msg::WHEEL_TORQUE_BATCH_MAX;
+template <>
+inline constexpr std::uint32_t kBatchBound<msg::EstimatorDiagnosticsBatch> =
+    msg::DIAGNOSTICS_BATCH_MAX;
 
 /// A batch (lockstep): within its bound, and each of its samples within theirs.
 template <class Batch, std::size_t kMax>
