@@ -103,9 +103,10 @@ class Discovery : public eprosima::fastdds::dds::DomainParticipantListener {
 int runTopics(const TopicsOptions& o) {
   installInterruptHandler();
   Discovery discovery;
-  auto participant = o.dds.participant("topics");
-  // Discovery callbacks only: no status (in particular not data_on_readers) goes here.
-  participant->get()->set_listener(&discovery, eprosima::fastdds::dds::StatusMask::none());
+  // The listener from the participant's creation on (discovery callbacks only): set after it,
+  // a participant discovered in between was never named ("? (process not announced)", a
+  // clients_system_test failure here).
+  auto participant = o.dds.participant("topics", &discovery);
   std::cerr << "discovering for " << o.wait_s << " s on domain " << o.dds.domain << " …\n";
   sleepUnlessInterrupted(std::chrono::milliseconds(static_cast<long>(o.wait_s * 1000)));
   const auto topics = discovery.topics();
