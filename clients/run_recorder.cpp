@@ -64,12 +64,12 @@ RunRecorder::RunRecorder(const std::string& profile_file, int domain, bool realt
 
   participant_ = std::make_unique<dds::Participant>(profile_file, domain, "recorder");
   auto& p = *participant_;
-  const bool batched = qos.batched;  // lockstep: the batch topics (batching.hpp)
-  auto* state_topic = dds::sampleTopicOf<msg::RobotState>(p, dds::topic::kRobotState, batched);
-  auto* ref_topic = dds::sampleTopicOf<msg::Reference>(p, dds::topic::kReference, batched);
+  const bool batched = qos.batched;  // lockstep: the observers' log topics (batching.hpp)
+  auto* state_topic = dds::observerTopicOf<msg::RobotState>(p, dds::topic::kRobotState, batched);
+  auto* ref_topic = dds::observerTopicOf<msg::Reference>(p, dds::topic::kReference, batched);
   auto* diag_topic =
-      dds::sampleTopicOf<msg::EstimatorDiagnostics>(p, dds::topic::kDiagnostics, batched);
-  auto* torque_topic = dds::sampleTopicOf<msg::WheelTorque>(p, dds::topic::kWheelTorque, batched);
+      dds::observerTopicOf<msg::EstimatorDiagnostics>(p, dds::topic::kDiagnostics, batched);
+  auto* torque_topic = dds::observerTopicOf<msg::WheelTorque>(p, dds::topic::kWheelTorque, batched);
   auto* health_topic = dds::topicOf<msg::HealthStatus>(p, dds::topic::kHealth);
   const std::string& observer = batched ? qos.batch_reader : qos.observer_reader;
   p.reader(state_topic, observer, state_listener_.get());

@@ -130,10 +130,11 @@ PlantApp::PlantApp(const dds::ServiceOptions& options)
   auto* disturbance_topic = dds::topicOf<msg::Disturbance>(*participant_, dds::topic::kDisturbance);
   dds::fdds::DataWriter* state_writer = participant_->writer(state_topic, qos.control_writer);
   dds::requireInstances(state_writer, qos.control_writer, ids_.size());
+  // Lockstep: the controller and the planner read the batches, the observers the log.
   states_ = std::make_unique<dds::SampleWriter<msg::RobotState>>(
-      state_writer, qos.batched ? dds::batchWriterOf<msg::RobotState>(
-                                      *participant_, dds::topic::kRobotState, qos.batch_writer)
-                                : nullptr);
+      state_writer,
+      dds::batchWriterOf<msg::RobotState>(*participant_, dds::topic::kRobotState, qos),
+      dds::logWriterOf<msg::RobotState>(*participant_, dds::topic::kRobotState, qos));
   torque_reader_ = participant_->reader(
       torque_topic, qos.batched ? qos.batch_reader : qos.torque_reader, torque_listener_.get());
   participant_->reader(disturbance_topic, qos.command_reader, disturbance_listener_.get());
@@ -358,7 +359,7 @@ void PlantApp::runLockstep() {
         acknowledged = states_->batches();
       }
     }
-    takeTorques(Clock::now() + kResendAfter);
+    takeTorques(std::min(Clock::now() + kResendAfter, states_->logDue()));
     checkClaims();
     integrated = false;
     const auto now = Clock::now();
@@ -381,10 +382,14 @@ void PlantApp::runLockstep() {
     }
     states_->flush();
   }
-  spdlog::info("RobotState: {} states sent in {} batches ({:.1f} per batch)", states_->samples(),
-               states_->batches(),
-               static_cast<double>(states_->samples()) /
-                   static_cast<double>(std::max<std::uint64_t>(1, states_->batches())));
+  states_->flushAll();
+  spdlog::info(
+      "RobotState: {} states sent in {} batches ({:.1f} per batch), to the observers in {} "
+      "log batches",
+      states_->samples(), states_->batches(),
+      static_cast<double>(states_->samples()) /
+          static_cast<double>(std::max<std::uint64_t>(1, states_->batches())),
+      states_->logBatches());
 }
 
 // Every robot on one clock. State 0 of each waits for its answer (the wall clock starts once

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -108,16 +109,15 @@ ControllerApp::ControllerApp(const dds::ServiceOptions& options, ControllerKind 
   auto* ref_topic = dds::sampleTopicOf<msg::Reference>(p, dds::topic::kReference, qos.batched);
   auto* torque_topic = dds::topicOf<msg::WheelTorque>(p, dds::topic::kWheelTorque);
   auto* diag_topic = dds::topicOf<msg::EstimatorDiagnostics>(p, dds::topic::kDiagnostics);
+  // Lockstep: the plant reads the torque batches, the observers the logs (diagnostics: only
+  // they read them).
   torques_ = std::make_unique<dds::SampleWriter<msg::WheelTorque>>(
       p.writer(torque_topic, qos.torque_writer, ownership_strength),
-      qos.batched
-          ? dds::batchWriterOf<msg::WheelTorque>(p, dds::topic::kWheelTorque, qos.batch_writer)
-          : nullptr);
+      dds::batchWriterOf<msg::WheelTorque>(p, dds::topic::kWheelTorque, qos),
+      dds::logWriterOf<msg::WheelTorque>(p, dds::topic::kWheelTorque, qos));
   diagnostics_ = std::make_unique<dds::SampleWriter<msg::EstimatorDiagnostics>>(
-      p.writer(diag_topic, qos.stream_writer),
-      qos.batched ? dds::batchWriterOf<msg::EstimatorDiagnostics>(p, dds::topic::kDiagnostics,
-                                                                  qos.batch_writer)
-                  : nullptr);
+      p.writer(diag_topic, qos.stream_writer), nullptr,
+      dds::logWriterOf<msg::EstimatorDiagnostics>(p, dds::topic::kDiagnostics, qos));
   const auto served = [&](dds::fdds::Topic* topic) -> dds::fdds::TopicDescription* {
     if (!shard || qos.batched) return topic;
     return dds::shardTopic(p.get(), topic, *shard);
@@ -203,12 +203,20 @@ void ControllerApp::publishDiagnostics() {
 void ControllerApp::run() {
   std::vector<Event> events;
   while (!stopping_.load()) {
-    inbox_.drain(events, std::chrono::steady_clock::now() + std::chrono::milliseconds(200));
+    inbox_.drain(events,
+                 std::min({std::chrono::steady_clock::now() + std::chrono::milliseconds(200),
+                           torques_->logDue(), diagnostics_->logDue()}));
+    if (events.empty()) {  // idle: what the observers' logs hold goes out
+      torques_->flushAll();
+      diagnostics_->flushAll();
+    }
     for (const Event& e : events) accept(e);
     core_->stepReady([this](const StepResult& step) { publish(step); }, dds::steadyNowNs());
     torques_->flush();
     publishDiagnostics();
   }
+  torques_->flushAll();
+  diagnostics_->flushAll();
   core_->finish();
   if (history_skipped_.load() > 0)
     spdlog::info("{} RobotState samples from before this controller started skipped",

@@ -134,18 +134,19 @@ MonitorApp::MonitorApp(const MonitorOptions& options)
   // Durable (TRANSIENT_LOCAL, keep last per robot and service): a late `nadc health` or
   // dashboard gets the current state at once.
   health_writer_ = p.writer(health_topic, qos.command_writer);
-  // Lockstep: the batch topics (batching.hpp), all with the batch reader profile.
+  // Lockstep: the observers' log topics (batching.hpp), all with the batch reader profile.
   const auto profile = [&qos](const std::string& realtime_profile) {
     return qos.batched ? qos.batch_reader : realtime_profile;
   };
-  p.reader(dds::sampleTopicOf<msg::RobotState>(p, dds::topic::kRobotState, qos.batched),
+  p.reader(dds::observerTopicOf<msg::RobotState>(p, dds::topic::kRobotState, qos.batched),
            profile(qos.control_observer_reader), state_listener_.get());
-  p.reader(dds::sampleTopicOf<msg::Reference>(p, dds::topic::kReference, qos.batched),
+  p.reader(dds::observerTopicOf<msg::Reference>(p, dds::topic::kReference, qos.batched),
            profile(qos.observer_reader), reference_listener_.get());
-  p.reader(dds::sampleTopicOf<msg::WheelTorque>(p, dds::topic::kWheelTorque, qos.batched),
+  p.reader(dds::observerTopicOf<msg::WheelTorque>(p, dds::topic::kWheelTorque, qos.batched),
            profile(qos.torque_observer_reader), torque_listener_.get());
-  p.reader(dds::sampleTopicOf<msg::EstimatorDiagnostics>(p, dds::topic::kDiagnostics, qos.batched),
-           profile(qos.observer_reader), diag_listener_.get());
+  p.reader(
+      dds::observerTopicOf<msg::EstimatorDiagnostics>(p, dds::topic::kDiagnostics, qos.batched),
+      profile(qos.observer_reader), diag_listener_.get());
   spdlog::info("monitor ready (domain {}, {} mode, NIS bound {}, rate window {} s)",
                options.service.domain, realtime_ ? "realtime" : "lockstep",
                scenario_.health.nis_bound, scenario_.health.nis_rate_window_s);

@@ -63,10 +63,10 @@ PlannerApp::PlannerApp(const dds::ServiceOptions& options)
   auto* plan_topic = dds::topicOf<msg::PlanRequest>(p, dds::topic::kPlanRequest);
   dds::fdds::DataWriter* reference_writer = p.writer(ref_topic, qos.reference_writer);
   dds::requireInstances(reference_writer, qos.reference_writer, ids_.size());
+  // Lockstep: the controller reads the batches, the observers the log.
   references_ = std::make_unique<dds::SampleWriter<msg::Reference>>(
-      reference_writer,
-      qos.batched ? dds::batchWriterOf<msg::Reference>(p, dds::topic::kReference, qos.batch_writer)
-                  : nullptr);
+      reference_writer, dds::batchWriterOf<msg::Reference>(p, dds::topic::kReference, qos),
+      dds::logWriterOf<msg::Reference>(p, dds::topic::kReference, qos));
   p.reader(state_topic, qos.batched ? qos.batch_reader : qos.control_reader, state_listener_.get());
   participant_->reader(plan_topic, qos.command_reader, plan_listener_.get());
   spdlog::info("robot{} {} planner ready ({} mode, domain {})", ids_.size() == 1 ? "" : "s", set,
@@ -165,10 +165,13 @@ void PlannerApp::run() {
                ids_.size() == 1 ? "" : "s", formatRobotSet(ids_));
   std::vector<Event> events;
   while (!stopping_.load()) {
-    inbox_.drain(events, std::chrono::steady_clock::now() + std::chrono::milliseconds(200));
+    inbox_.drain(events, std::min(std::chrono::steady_clock::now() + std::chrono::milliseconds(200),
+                                  references_->logDue()));
+    if (events.empty()) references_->flushAll();  // idle: the observers' log goes out
     for (const Event& e : events) handle(e);
     references_->flush();
   }
+  references_->flushAll();
   for (const Robot& r : robots_) {
     spdlog::info(
         "robot {}: published references 0..{}; plan clock set on {} braked states, "

@@ -2,8 +2,9 @@
 # fault/dds test: malformed lockstep batches (docs/TOPICS.md, "Batches") while the lockstep loop
 # runs (plant, planner, controller, monitor). A raw-bytes type under each batch type name
 # publishes bad encapsulation, truncated, header-only and all-0xff payloads, and a sample count
-# far beyond the payload, on nadc/RobotStateBatch, WheelTorqueBatch, ReferenceBatch and
-# EstimatorDiagnosticsBatch (each a batch of one sample of robot 1, broken).
+# far beyond the payload, on the batch topics nadc/RobotStateBatch, WheelTorqueBatch and
+# ReferenceBatch and the observers' logs nadc/RobotStateLog and EstimatorDiagnosticsLog (each a
+# batch of one sample of robot 1, broken).
 # Asserted: every service stays up; lockstep still answers every step (the plant integrates
 # step k only after WheelTorque k, so "run finished at step N" with 0 stale intervals is the
 # whole run); the drops are counted where the batches are read: the plant (WheelTorqueBatch: 5
@@ -26,11 +27,11 @@ wait_for_log plant "every peer matched, starting" 60 || fail "the plant did not 
 
 run_probe inject raw --count $n --rate-hz 400 \
   --topic nadc/RobotStateBatch nadc/WheelTorqueBatch nadc/ReferenceBatch \
-  nadc/EstimatorDiagnosticsBatch --mode $modes || true
+  nadc/RobotStateLog nadc/EstimatorDiagnosticsLog --mode $modes || true
 cat "$work/logs/inject.log"
 grep -q '^mark end' "$work/logs/inject.log" || fail "the probe did not inject"
-check "the probe wrote every malformed batch ($((4 * 5 * n)))" \
-  grep -q "raw: total_written=$((4 * 5 * n))$" "$work/logs/inject.log"
+check "the probe wrote every malformed batch ($((5 * 5 * n)))" \
+  grep -q "raw: total_written=$((5 * 5 * n))$" "$work/logs/inject.log"
 check "the loop was still running when the injection ended" \
   bash -c "! grep -q 'run finished at step' '$work/logs/plant.log'"
 wait_for_log plant "run finished at step" 120 || fail "the lockstep run did not finish"

@@ -357,8 +357,10 @@ check "capture: only the hosts' addresses, no multicast, nothing but ARP and IPv
   pcap_report "$work/logs/bridge.pcap" --allowed "$all" --domain "$domain" "${ds_ports[@]}"
 report=$(pcap_report "$work/logs/bridge.pcap" --domain "$domain" "${ds_ports[@]}" --window 10 \
   --text "nadc::msg::RobotState" --text "nadc::msg::WheelTorque" --text "nadc/RobotState" \
-  --text "<topic>nadc/RobotState</topic>" --text "nadc/WheelTorque" \
-  --text "<topic>nadc/WheelTorque</topic>" || true)
+  --text "<topic>nadc/RobotState</topic>" --text "<topic>nadc/RobotStateBatch</topic>" \
+  --text "<topic>nadc/RobotStateLog</topic>" --text "nadc/WheelTorque" \
+  --text "<topic>nadc/WheelTorque</topic>" --text "<topic>nadc/WheelTorqueBatch</topic>" \
+  --text "<topic>nadc/WheelTorqueLog</topic>" || true)
 echo "$report" | sed 's/^/      /'
 echo "FIGURE mode=$mode robots=$robots first_10s $(grep -o 'discovery_packets=.*' <<<"$report")"
 echo "FIGURE mode=$mode robots=$robots wire_discovery_s=$(sed -n 's/^user_start_s=.* latest=//p' <<<"$report") (the capture: first RTPS datagram -> the last pair of hosts' first user datagram)"
@@ -367,10 +369,13 @@ if $secure; then
   check "secure: RTPS on the wire (the capture saw the system)" test "$(field rtps "$report")" -gt 100
   check "secure: no type name of the control topics on the wire" \
     test "$(text_count 'nadc::msg::RobotState')" -eq 0 -a "$(text_count 'nadc::msg::WheelTorque')" -eq 0
-  # The topic name may stand only inside the signed permissions documents of the handshake.
+  # The topic name may stand only inside the signed permissions documents of the handshake (the
+  # name, and those of its lockstep batch and log topics, which it begins: docs/TOPICS.md).
+  in_grants() { echo $(($(text_count "<topic>$1</topic>") + $(text_count "<topic>$1Batch</topic>") +
+    $(text_count "<topic>$1Log</topic>"))); }
   check "secure: the topic name only inside permissions documents" \
-    test "$(text_count 'nadc/RobotState')" -eq "$(text_count '<topic>nadc/RobotState</topic>')" \
-      -a "$(text_count 'nadc/WheelTorque')" -eq "$(text_count '<topic>nadc/WheelTorque</topic>')"
+    test "$(text_count 'nadc/RobotState')" -eq "$(in_grants nadc/RobotState)" \
+      -a "$(text_count 'nadc/WheelTorque')" -eq "$(in_grants nadc/WheelTorque)"
 else
   check "plain: the type names are readable on the wire (the method works)" \
     test "$(text_count 'nadc::msg::RobotState')" -gt 0 -a "$(text_count 'nadc::msg::WheelTorque')" -gt 0

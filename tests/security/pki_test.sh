@@ -35,6 +35,11 @@ check "governance does not verify against the identity CA" \
 topics=$(sed -n 's/.*inline constexpr const char\* k[A-Za-z]* = "\(nadc\/[A-Za-z]*\)";.*/\1/p' \
   "$NADC_SOURCE_DIR/services/common/include/nadc/dds/participant.hpp")
 check "participant.hpp names the 9 nadc topics" test "$(wc -l <<<"$topics")" -eq 9
+# The lockstep batch and log topics (docs/TOPICS.md, "Batches"; named from the per-step topics by
+# batchTopicName and logTopicName, types.hpp).
+batch_topics="nadc/RobotStateBatch nadc/ReferenceBatch nadc/WheelTorqueBatch"
+log_topics="nadc/RobotStateLog nadc/ReferenceLog nadc/WheelTorqueLog nadc/EstimatorDiagnosticsLog"
+topics=$(printf '%s\n' $topics $batch_topics $log_topics)
 governance_protects() { # every topic has a rule with access control on and ENCRYPT
   local t rule
   for t in $topics; do
@@ -102,16 +107,19 @@ check "a secure profile is localhost.xml plus the security block, nothing else c
 only_controller_publishes_torque() {
   local name
   for name in $names; do
-    if grep -q -x 'nadc/WheelTorque' <<<"$(published_by "$name")"; then
+    if grep -q -E -x 'nadc/WheelTorque(Batch|Log)?' <<<"$(published_by "$name")"; then
       [ "$name" = controller ] || { echo "$name may publish nadc/WheelTorque"; return 1; }
     fi
   done
   grep -q -x 'nadc/WheelTorque' <<<"$(published_by controller)"
 }
 check "only the controller's grant publishes nadc/WheelTorque" only_controller_publishes_torque
-check "the plant may publish only nadc/RobotState and nadc/GateStatus" \
-  test "$(published_by plant | sort | tr '\n' ' ')" = "nadc/GateStatus nadc/RobotState "
-check "the planner may publish only nadc/Reference" test "$(published_by planner)" = "nadc/Reference"
+check "the plant may publish only nadc/RobotState (and its batch and log) and nadc/GateStatus" \
+  test "$(published_by plant | sort | tr '\n' ' ')" = \
+  "nadc/GateStatus nadc/RobotState nadc/RobotStateBatch nadc/RobotStateLog "
+check "the planner may publish only nadc/Reference (and its batch and log)" \
+  test "$(published_by planner | sort | tr '\n' ' ')" = \
+  "nadc/Reference nadc/ReferenceBatch nadc/ReferenceLog "
 
 # A PKI where one CA would sign both must be refused by the generator itself.
 same="$work/same-ca"

@@ -57,10 +57,11 @@ capture secure "$work/controller-udp.xml" "$work/plant-udp.xml"
 seen "plain: RTPS traffic captured" yes has_text "$work/plain.pcap" RTPS
 seen "plain: the sample marker is readable on the wire" yes has_marker "$work/plain.pcap"
 type_name=nadc::msg::WheelTorque
-# Occurrences of the topic name (or of its lockstep batch topic's, nadc/WheelTorqueBatch, which
-# the permissions grant beside it) outside a <topic> element of a permissions document.
-bare_topic() { [ "$(grep -a -o -E 'nadc/WheelTorque(Batch)?' "$1" | wc -l)" -gt \
-  "$(grep -a -o -E '<topic>nadc/WheelTorque(Batch)?</topic>' "$1" | wc -l)" ]; }
+# Occurrences of the topic name (or of its lockstep batch and log topics', nadc/WheelTorqueBatch
+# and nadc/WheelTorqueLog, which the permissions grant beside it) outside a <topic> element of a
+# permissions document.
+bare_topic() { [ "$(grep -a -o -E 'nadc/WheelTorque(Batch|Log)?' "$1" | wc -l)" -gt \
+  "$(grep -a -o -E '<topic>nadc/WheelTorque(Batch|Log)?</topic>' "$1" | wc -l)" ]; }
 seen "plain: the type name is readable on the wire (discovery)" yes has_text "$work/plain.pcap" "$type_name"
 seen "plain: the topic name is readable on the wire (discovery)" yes bare_topic "$work/plain.pcap"
 seen "secure: RTPS traffic captured" yes has_text "$work/secure.pcap" RTPS

@@ -16,10 +16,12 @@ Clock::duration seconds(double s) {
 
 std::string writerProfileOf(const std::string& name) {
   namespace topic = nadc::dds::topic;
-  const std::string batch = "Batch";  // the lockstep batch topics (batching.hpp)
-  if (name.size() > batch.size() &&
-      name.compare(name.size() - batch.size(), batch.size(), batch) == 0)
-    return "lockstep_batch_writer";
+  // The lockstep batch and log topics (batching.hpp).
+  const auto ends_with = [&name](const std::string& tail) {
+    return name.size() > tail.size() &&
+           name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
+  };
+  if (ends_with("Batch") || ends_with("Log")) return "lockstep_batch_writer";
   if (name == topic::kWheelTorque) return "realtime_torque_writer";
   if (name == topic::kRobotState) return "realtime_control_writer";
   if (name == topic::kReference) return "realtime_reference_writer";

@@ -108,14 +108,13 @@ struct RawTopic {
   bool keyed{true};                  ///< false: a lockstep batch (its samples' count at 4)
 };
 
-/// The lockstep batch of `sample` alone, on the batch topic of `name`: its sample count is the
-/// first field, right after the encapsulation header.
+/// The lockstep batch of `sample` alone, on `topic` (a batch or log topic): its sample count is
+/// the first field, right after the encapsulation header.
 template <class BatchPubSubType, class Batch, class Msg>
-RawTopic batchOf(const std::string& name, const Msg& sample) {
+RawTopic batchOf(const std::string& topic, const Msg& sample) {
   Batch b;
   b.samples({sample});
-  return {nadc::dds::batchTopicName(name), BatchPubSubType().getName(),
-          serialized<BatchPubSubType>(b), 4, false};
+  return {topic, BatchPubSubType().getName(), serialized<BatchPubSubType>(b), 4, false};
 }
 
 std::vector<RawTopic> rawTopics() {
@@ -175,23 +174,27 @@ std::vector<RawTopic> rawTopics() {
     msg::RobotState s;
     s.robot_id(1);
     s.k(5);
-    all.push_back(
-        batchOf<msg::RobotStateBatchPubSubType, msg::RobotStateBatch>(topic::kRobotState, s));
+    using nadc::dds::batchTopicName;
+    using nadc::dds::logTopicName;
+    all.push_back(batchOf<msg::RobotStateBatchPubSubType, msg::RobotStateBatch>(
+        batchTopicName(topic::kRobotState), s));
+    all.push_back(batchOf<msg::RobotStateBatchPubSubType, msg::RobotStateBatch>(
+        logTopicName(topic::kRobotState), s));
     msg::WheelTorque w;
     w.robot_id(1);
     w.k(5);
-    all.push_back(
-        batchOf<msg::WheelTorqueBatchPubSubType, msg::WheelTorqueBatch>(topic::kWheelTorque, w));
+    all.push_back(batchOf<msg::WheelTorqueBatchPubSubType, msg::WheelTorqueBatch>(
+        batchTopicName(topic::kWheelTorque), w));
     msg::Reference r;
     r.robot_id(1);
     r.k(5);
-    all.push_back(
-        batchOf<msg::ReferenceBatchPubSubType, msg::ReferenceBatch>(topic::kReference, r));
+    all.push_back(batchOf<msg::ReferenceBatchPubSubType, msg::ReferenceBatch>(
+        batchTopicName(topic::kReference), r));
     msg::EstimatorDiagnostics d;
     d.robot_id(1);
     d.k(5);
     all.push_back(batchOf<msg::EstimatorDiagnosticsBatchPubSubType, msg::EstimatorDiagnosticsBatch>(
-        topic::kDiagnostics, d));
+        logTopicName(topic::kDiagnostics), d));
   }
   return all;
 }

@@ -16,6 +16,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <initializer_list>
 #include <string>
 
 #include "nadc/dds/participant.hpp"
@@ -23,12 +24,26 @@
 
 namespace nadc::dds {
 
-/// A writer of the batch topic of `name` (lockstep) with `profile`.
+/// A writer of the batch topic of `name` (the control loop's), with the batch profile of `qos`;
+/// nullptr unless `qos` is batched (lockstep).
 template <class Msg>
 fdds::DataWriter* batchWriterOf(Participant& participant, const std::string& name,
-                                const std::string& profile) {
-  return participant.writer(sampleTopicOf<Msg>(participant, name, /*batched=*/true), profile);
+                                const QosProfiles& qos) {
+  if (!qos.batched) return nullptr;
+  return participant.writer(sampleTopicOf<Msg>(participant, name, true), qos.batch_writer);
 }
+
+/// A writer of the observers' log topic of `name`, likewise.
+template <class Msg>
+fdds::DataWriter* logWriterOf(Participant& participant, const std::string& name,
+                              const QosProfiles& qos) {
+  if (!qos.batched) return nullptr;
+  return participant.writer(observerTopicOf<Msg>(participant, name, true), qos.batch_writer);
+}
+
+/// How long a sample may wait in an observers' log before it is written (lockstep; unless the
+/// log fills first).
+inline constexpr std::chrono::milliseconds kLogAfter{20};
 
 /// Writes Msg one per sample (realtime) or batched (lockstep); not thread-safe (one pass's
 /// thread).
@@ -36,68 +51,107 @@ template <class Msg>
 class SampleWriter {
  public:
   using Batch = typename BatchOf<Msg>::type;
+  using Clock = std::chrono::steady_clock;
 
-  /// `single`: the writer of the per-robot topic; `batch`: of its batch topic, or nullptr
-  /// (realtime: every sample is written at once on `single`).
-  SampleWriter(fdds::DataWriter* single, fdds::DataWriter* batch)
-      : single_(single), batch_writer_(batch) {}
+  /// `single`: the writer of the per-robot topic. Lockstep: `batch`, of its batch topic (the
+  /// control loop's readers: written at each flush), and `log`, of its log topic (the
+  /// observers': written once it is full or its oldest sample waited kLogAfter); either may be
+  /// nullptr. Both nullptr (realtime): every sample is written at once on `single`.
+  SampleWriter(fdds::DataWriter* single, fdds::DataWriter* batch, fdds::DataWriter* log = nullptr)
+      : single_(single), batch_{batch}, log_{log} {}
 
-  /// Realtime: writes `m`. Lockstep: queues it (a full batch is written at once).
+  /// Realtime: writes `m`. Lockstep: queues it (a full batch or log is written at once).
   void write(const Msg& m) {
     ++samples_;
-    if (batch_writer_ == nullptr) {
+    if (batch_.writer == nullptr && log_.writer == nullptr) {
       single_->write(const_cast<Msg*>(&m));  // NOLINT: Fast DDS 2.9 takes void*, only reads it
       return;
     }
-    if (used_ == 0) observed_ = matchedReaders(single_) > 0;
-    if (observed_) single_->write(const_cast<Msg*>(&m));  // NOLINT: as above
-    auto& samples = batch_.samples();
-    if (used_ == samples.size()) {
-      samples.push_back(m);
-    } else {
-      samples[used_] = m;  // copy-assigned into a slot kept from an earlier pass
+    if (!pass_started_) {
+      observed_ = matchedReaders(single_) > 0;
+      pass_started_ = true;
     }
-    if (++used_ == BatchOf<Msg>::kMax) flush();
+    if (observed_) single_->write(const_cast<Msg*>(&m));  // NOLINT: as above
+    if (batch_.writer != nullptr) batch_.add(m);
+    if (log_.writer != nullptr) {
+      if (log_.used == 0) log_since_ = Clock::now();
+      log_.add(m);
+    }
   }
 
-  /// Writes the queued samples as one batch (nothing when none is queued).
+  /// The end of a pass: writes the queued batch, and the log if its oldest sample has waited
+  /// kLogAfter.
   void flush() {
-    if (used_ == 0) return;
-    auto& samples = batch_.samples();
-    if (samples.size() > used_) samples.resize(used_);
-    batch_writer_->write(&batch_);
-    ++batches_;
-    used_ = 0;
+    batch_.write();
+    if (log_.used > 0 && Clock::now() - log_since_ >= kLogAfter) log_.write();
+    pass_started_ = false;
+  }
+  /// Writes everything queued (a service about to wait, or at its end).
+  void flushAll() {
+    flush();
+    log_.write();
+  }
+  /// When the log must be written (flush() after it), or Clock::time_point::max() if empty.
+  Clock::time_point logDue() const {
+    return log_.used > 0 ? log_since_ + kLogAfter : Clock::time_point::max();
   }
 
-  /// Waits until the per-robot and the batch writer have `count` readers together: a lockstep
-  /// reader of either kind gets every sample written after that.
+  /// Waits until the per-robot, batch and log writers have `count` readers together: a
+  /// lockstep reader of any of them gets every sample written after that.
   bool waitForReaders(int count, std::chrono::milliseconds timeout,
                       const std::function<bool()>& keep_waiting) const {
-    return dds::waitForReaders({single_, batch_writer_}, count, timeout, keep_waiting);
+    return dds::waitForReaders({single_, batch_.writer, log_.writer}, count, timeout, keep_waiting);
   }
   /// Waits (up to `timeout`) until every reader acknowledged every sample written.
   void waitForAcknowledgments(const eprosima::fastrtps::Duration_t& timeout) {
-    if (batch_writer_ != nullptr) batch_writer_->wait_for_acknowledgments(timeout);
+    for (fdds::DataWriter* w : {batch_.writer, log_.writer}) {
+      if (w != nullptr) w->wait_for_acknowledgments(timeout);
+    }
     single_->wait_for_acknowledgments(timeout);
   }
 
   /// The batch writer (lockstep), else the per-robot one: its GUID names this writer.
-  fdds::DataWriter* primary() const { return batch_writer_ != nullptr ? batch_writer_ : single_; }
-  fdds::DataWriter* single() const { return single_; }
-  bool batched() const { return batch_writer_ != nullptr; }
-  /// Samples written (or queued) so far, and the batches that carried them (lockstep).
+  fdds::DataWriter* primary() const { return batch_.writer != nullptr ? batch_.writer : single_; }
+  /// Samples written (or queued) so far, and the batches that carried them to the control loop
+  /// and to the observers (lockstep).
   std::uint64_t samples() const { return samples_; }
-  std::uint64_t batches() const { return batches_; }
+  std::uint64_t batches() const { return batch_.written; }
+  std::uint64_t logBatches() const { return log_.written; }
 
  private:
+  /// A batch being filled for one writer.
+  struct Queue {
+    fdds::DataWriter* writer;
+    Batch batch{};
+    std::size_t used{0};  ///< samples of batch queued
+    std::uint64_t written{0};
+
+    void add(const Msg& m) {
+      auto& samples = batch.samples();
+      if (used == samples.size()) {
+        samples.push_back(m);
+      } else {
+        samples[used] = m;  // copy-assigned into a slot kept from an earlier pass
+      }
+      if (++used == BatchOf<Msg>::kMax) write();
+    }
+    void write() {
+      if (used == 0) return;
+      auto& samples = batch.samples();
+      if (samples.size() > used) samples.resize(used);
+      writer->write(&batch);
+      ++written;
+      used = 0;
+    }
+  };
+
   fdds::DataWriter* single_;
-  fdds::DataWriter* batch_writer_;
-  Batch batch_;
-  std::size_t used_{0};   ///< samples of batch_ queued
+  Queue batch_;
+  Queue log_;
+  Clock::time_point log_since_{};  ///< when the log's oldest queued sample came
+  bool pass_started_{false};
   bool observed_{false};  ///< single_ has a reader this pass
   std::uint64_t samples_{0};
-  std::uint64_t batches_{0};
 };
 
 }  // namespace nadc::dds

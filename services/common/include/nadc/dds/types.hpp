@@ -126,6 +126,18 @@ fdds::Topic* sampleTopicOf(Participant& participant, const std::string& name, bo
   return topicOf<typename BatchOf<Msg>::type>(participant, batchTopicName(name));
 }
 
+/// The observers' log topic of topic `name` (batching.hpp): "nadc/RobotState" →
+/// "nadc/RobotStateLog".
+inline std::string logTopicName(const std::string& name) { return name + "Log"; }
+
+/// The topic an observer (the monitor, a recorder) reads samples of Msg from: `name`
+/// (realtime), or its log topic (lockstep, `batched`: of BatchOf<Msg>).
+template <class Msg>
+fdds::Topic* observerTopicOf(Participant& participant, const std::string& name, bool batched) {
+  if (!batched) return topicOf<Msg>(participant, name);
+  return topicOf<typename BatchOf<Msg>::type>(participant, logTopicName(name));
+}
+
 /// Takes every sample of `reader` (of Msg; `batched`: of BatchOf<Msg>, unpacked) and calls
 /// `f(sample, info)` for each valid one; a batch's samples share its SampleInfo.
 template <class Msg, class F>
