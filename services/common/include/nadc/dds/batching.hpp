@@ -42,8 +42,11 @@ fdds::DataWriter* logWriterOf(Participant& participant, const std::string& name,
 }
 
 /// How long a sample may wait in an observers' log before it is written (lockstep; unless the
-/// log fills first).
+/// log fills first), and how many steps a log may span: the monitor judges a lockstep run's
+/// samples a log at a time, and names the step of a change from it (10 steps: 0.5 s at T = 50 ms;
+/// a log of 36 steps made it log the disturbance of t = 10 s at t = 11.00 s).
 inline constexpr std::chrono::milliseconds kLogAfter{20};
+inline constexpr long kLogSpanSteps = 10;
 
 /// Writes Msg one per sample (realtime) or batched (lockstep); not thread-safe (one pass's
 /// thread).
@@ -55,8 +58,9 @@ class SampleWriter {
 
   /// `single`: the writer of the per-robot topic. Lockstep: `batch`, of its batch topic (the
   /// control loop's readers: written at each flush), and `log`, of its log topic (the
-  /// observers': written once it is full or its oldest sample waited kLogAfter); either may be
-  /// nullptr. Both nullptr (realtime): every sample is written at once on `single`.
+  /// observers': written once it is full, spans kLogSpanSteps or its oldest sample waited
+  /// kLogAfter); either may be nullptr. Both nullptr (realtime): every sample is written at once
+  /// on `single`.
   SampleWriter(fdds::DataWriter* single, fdds::DataWriter* batch, fdds::DataWriter* log = nullptr)
       : single_(single), batch_{batch}, log_{log} {}
 
@@ -74,8 +78,12 @@ class SampleWriter {
     if (observed_) single_->write(const_cast<Msg*>(&m));  // NOLINT: as above
     if (batch_.writer != nullptr) batch_.add(m);
     if (log_.writer != nullptr) {
-      if (log_.used == 0) log_since_ = Clock::now();
+      if (log_.used == 0) {
+        log_since_ = Clock::now();
+        log_first_k_ = static_cast<long>(m.k());
+      }
       log_.add(m);
+      if (static_cast<long>(m.k()) - log_first_k_ >= kLogSpanSteps) log_.write();
     }
   }
 
@@ -149,6 +157,7 @@ class SampleWriter {
   Queue batch_;
   Queue log_;
   Clock::time_point log_since_{};  ///< when the log's oldest queued sample came
+  long log_first_k_{0};            ///< its step
   bool pass_started_{false};
   bool observed_{false};  ///< single_ has a reader this pass
   std::uint64_t samples_{0};
